@@ -1,0 +1,108 @@
+# stereoview: real-time stereo-based view synthesis (Rogmans et al. 2009) for OpenCV.
+#
+# Two ways in:
+#  * standalone (this file's main branch): against an installed OpenCV 4.x (Debian 12: 4.6);
+#  * inside an opencv_contrib checkout (OPENCV_EXTRA_MODULES_PATH): OpenCV's own build defines
+#    ocv_define_module and this file takes that branch (untested here, see README.md).
+if(COMMAND ocv_define_module)
+  set(the_description "Real-time stereo-based view synthesis")
+  ocv_define_module(stereoview opencv_core opencv_imgproc OPTIONAL opencv_calib3d WRAP python)
+  return()
+endif()
+
+cmake_minimum_required(VERSION 3.16)
+project(stereoview VERSION 0.1.0 LANGUAGES CXX)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+include(CTest)
+
+option(STEREOVIEW_BUILD_TESTS "Build opencv_test_stereoview" ON)
+option(STEREOVIEW_BUILD_PERF "Build opencv_perf_stereoview (Google Benchmark)" ON)
+option(STEREOVIEW_BUILD_SAMPLES "Build the samples (need OpenImageIO)" ON)
+option(STEREOVIEW_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(STEREOVIEW_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+set(STEREOVIEW_CPU_BASELINE "AVX2" CACHE STRING "Instruction set of the CPU path: AVX2 (with FMA), SSE4_2, or NATIVE")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d)
+
+if(STEREOVIEW_CPU_BASELINE STREQUAL "AVX2")
+  set(STEREOVIEW_CPU_FLAGS -mavx2 -mfma -mf16c -mpopcnt -msse4.2)
+elseif(STEREOVIEW_CPU_BASELINE STREQUAL "SSE4_2")
+  set(STEREOVIEW_CPU_FLAGS -msse4.2 -mpopcnt)
+elseif(STEREOVIEW_CPU_BASELINE STREQUAL "NATIVE")
+  set(STEREOVIEW_CPU_FLAGS -march=native)
+else()
+  message(FATAL_ERROR "STEREOVIEW_CPU_BASELINE must be AVX2, SSE4_2 or NATIVE, not '${STEREOVIEW_CPU_BASELINE}'")
+endif()
+
+if(STEREOVIEW_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# --- OpenCL kernels embedded at build time (OpenCV's cl2cpp idea) -------------------------
+file(GLOB STEREOVIEW_CL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/opencl/*.cl)
+set(STEREOVIEW_CL_OUT ${CMAKE_BINARY_DIR}/opencl_kernels_stereoview)
+add_custom_command(
+  OUTPUT ${STEREOVIEW_CL_OUT}.cpp ${STEREOVIEW_CL_OUT}.hpp
+  COMMAND ${CMAKE_COMMAND} "-DCL_DIR=${CMAKE_CURRENT_SOURCE_DIR}/src/opencl" "-DOUTPUT=${STEREOVIEW_CL_OUT}"
+          -DMODULE=stereoview -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/cl2cpp.cmake
+  DEPENDS ${STEREOVIEW_CL_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/cl2cpp.cmake
+  COMMENT "Embedding OpenCL kernels (src/opencl/*.cl)")
+
+# --- the library ---------------------------------------------------------------------------
+file(GLOB STEREOVIEW_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+file(GLOB_RECURSE STEREOVIEW_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/*.hpp)
+add_library(opencv_stereoview SHARED ${STEREOVIEW_SOURCES} ${STEREOVIEW_HEADERS}
+            ${STEREOVIEW_CL_OUT}.cpp ${STEREOVIEW_CL_OUT}.hpp)
+add_library(stereoview::opencv_stereoview ALIAS opencv_stereoview)
+target_include_directories(opencv_stereoview
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/opencv4>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_BINARY_DIR})
+target_link_libraries(opencv_stereoview PUBLIC opencv_core opencv_imgproc PRIVATE opencv_calib3d)
+target_compile_options(opencv_stereoview PRIVATE ${STEREOVIEW_CPU_FLAGS} -Wall -Wextra -Wno-unused-parameter)
+set_target_properties(opencv_stereoview PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+
+# --- install + exported CMake package -----------------------------------------------------
+install(TARGETS opencv_stereoview EXPORT stereoviewTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/opencv2 DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/opencv4)
+install(EXPORT stereoviewTargets NAMESPACE stereoview:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/stereoview)
+configure_package_config_file(cmake/stereoviewConfig.cmake.in ${CMAKE_BINARY_DIR}/stereoviewConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/stereoview)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/stereoviewConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/stereoviewConfig.cmake ${CMAKE_BINARY_DIR}/stereoviewConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/stereoview)
+
+# --- image I/O for samples, tests and benchmarks (OpenImageIO) ----------------------------
+if(STEREOVIEW_BUILD_SAMPLES OR STEREOVIEW_BUILD_TESTS OR STEREOVIEW_BUILD_PERF)
+  find_package(OpenImageIO CONFIG REQUIRED)
+  add_library(stereoview_imageio STATIC samples/common/image_io.cpp samples/common/image_io.hpp)
+  target_include_directories(stereoview_imageio PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/samples/common)
+  target_link_libraries(stereoview_imageio PUBLIC opencv_core opencv_imgproc OpenImageIO::OpenImageIO)
+endif()
+
+if(STEREOVIEW_BUILD_SAMPLES)
+  add_subdirectory(samples)
+endif()
+if(STEREOVIEW_BUILD_TESTS AND BUILD_TESTING)
+  add_subdirectory(test)
+endif()
+if(STEREOVIEW_BUILD_PERF AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/perf/CMakeLists.txt)
+  add_subdirectory(perf)
+endif()
+if(STEREOVIEW_BUILD_FUZZERS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz/CMakeLists.txt)
+  add_subdirectory(test/fuzz)
+endif()

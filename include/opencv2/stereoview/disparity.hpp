@@ -1,0 +1,93 @@
+// This file is part of the stereoview module.
+#ifndef OPENCV_STEREOVIEW_DISPARITY_HPP
+#define OPENCV_STEREOVIEW_DISPARITY_HPP
+
+#include "opencv2/stereoview/cost_aggregation.hpp"
+
+namespace cv {
+namespace stereoview {
+
+//! @addtogroup stereoview
+//! @{
+
+/** @brief The stereo front end: matching cost -> aggregation -> winner-takes-all -> median.
+
+For every disparity plane d in 0..numDisparities-1 the TAD cost at view position `s` is
+computed, aggregated and compared with a running minimum (ties go to the smaller d); the
+W x H x S cost volume is never held and working memory does not grow with S. Rows are
+processed in bands in parallel (cv::parallel_for_).
+
+- `s = 0` gives the left-view disparity D0 used by forward warping;
+- other `s` give the view-dependent disparity Ds on the lattice of the virtual view, as
+  inverse warping needs (a pixel x of the view matches left x + s*d and right x - (1-s)*d).
+
+Output: `CV_32FC1`, integer disparities in pixels (this stage never produces
+#INVALID_DISPARITY). With `numDisparities = 0` the range is estimated from the images
+(see estimateDisparityRange()); getLastNumDisparities() tells what was used.
+*/
+class CV_EXPORTS_W DisparityEstimator : public Algorithm
+{
+public:
+    /** @brief Estimates a disparity map.
+    @param left I0, @param right I1: same size and type (module conventions).
+    @param disparity `CV_32FC1` output, size of the inputs.
+    @param s view position in [0, 1]. */
+    CV_WRAP virtual void compute(InputArray left, InputArray right, OutputArray disparity,
+                                 double s = 0.0) = 0;
+
+    //! Disparity range S: disparities 0..S-1; 1 <= S < width, or 0 to estimate it per image pair.
+    CV_WRAP virtual int getNumDisparities() const = 0;
+    CV_WRAP virtual void setNumDisparities(int numDisparities) = 0;
+    //! The range used by the last compute() (the estimate when numDisparities = 0).
+    CV_WRAP virtual int getLastNumDisparities() const = 0;
+    //! Truncation t of the TAD cost, 1..255.
+    CV_WRAP virtual int getTruncation() const = 0;
+    CV_WRAP virtual void setTruncation(int truncation) = 0;
+    //! 3x3 median refinement (default on).
+    CV_WRAP virtual bool getMedianFilter() const = 0;
+    CV_WRAP virtual void setMedianFilter(bool enabled) = 0;
+    CV_WRAP virtual Ptr<CostAggregator> getAggregator() const = 0;
+    CV_WRAP virtual void setAggregator(const Ptr<CostAggregator>& aggregator) = 0;
+
+    CV_WRAP static Ptr<DisparityEstimator> create(const Ptr<CostAggregator>& aggregator = Ptr<CostAggregator>(),
+                                                  int numDisparities = 0, int truncation = 32,
+                                                  bool medianFilter = true);
+};
+
+/** @brief Winner-takes-all over a running minimum: updates `bestCost`/`bestDisparity` where
+`cost` is strictly smaller (so ties keep the smaller, earlier disparity).
+@param cost aggregated plane, `CV_32FC1`.
+@param disparity the plane's disparity.
+@param bestCost `CV_32FC1` running minimum (initialise with FLT_MAX).
+@param bestDisparity `CV_32FC1` running argmin. */
+CV_EXPORTS_W void selectWinnerTakesAll(InputArray cost, int disparity, InputOutputArray bestCost,
+                                       InputOutputArray bestDisparity);
+
+/** @brief Disparity refinement: 3x3 median, border replicated. `CV_32FC1` in and out. */
+CV_EXPORTS_W void refineDisparityMedian(InputArray disparity, OutputArray refined);
+
+/** @brief Estimates the disparity range a scene uses ("model only what the scene requires").
+
+A coarse pass: both images are reduced by 4 (cv::pyrDown twice; less for small images),
+a square-window WTA runs over the whole coarse width/2 range, and the range is
+the 99th percentile of the disparities of left-right-consistent coarse pixels, scaled back,
+plus a margin of two coarse pixels, at least 16 and less than the width.
+@return S, the number of disparities to search (0..S-1). */
+CV_EXPORTS_W int estimateDisparityRange(InputArray left, InputArray right);
+
+/** @brief One-call front end: D0 (s = 0) or Ds of the given aggregator at the paper's defaults.
+@param aggregator short name, see createCostAggregator(). */
+CV_EXPORTS_W void estimateDisparity(InputArray left, InputArray right, OutputArray disparity,
+                                    const String& aggregator = "tr", int numDisparities = 0,
+                                    double s = 0.0);
+
+/** @brief Converts a disparity map to this module's `CV_32FC1` convention.
+`CV_32FC1` is copied (negative or non-finite values must not occur: they raise an error unless
+they equal #INVALID_DISPARITY); `CV_16SC1` from cv::StereoBM / cv::StereoSGBM is divided by 16,
+negative values become #INVALID_DISPARITY. */
+CV_EXPORTS_W void convertDisparity(InputArray disparity, OutputArray disparity32F);
+
+//! @}
+
+}} // namespace cv::stereoview
+#endif

@@ -1,0 +1,93 @@
+// This file is part of the stereoview module.
+#ifndef OPENCV_STEREOVIEW_SYNTHESIS_HPP
+#define OPENCV_STEREOVIEW_SYNTHESIS_HPP
+
+#include "opencv2/stereoview/cost_aggregation.hpp"
+#include <vector>
+
+namespace cv {
+namespace stereoview {
+
+//! @addtogroup stereoview
+//! @{
+
+//! Which back-end path of the paper's Fig. 2 a ViewSynthesizer takes.
+enum WarpingMode
+{
+    FORWARD_WARPING = 0, //!< D0 once (s = 0), splat I0, hole handling; reused for every view
+    INVERSE_WARPING = 1  //!< Ds per view, blend I0 and I1, hole detection, hole handling
+};
+
+//! Wall-clock time of each stage of the last synthesis, in milliseconds.
+struct CV_EXPORTS_W_SIMPLE StageTimes
+{
+    CV_PROP_RW double cost = 0;        //!< matching cost (summed over threads, scaled to wall time)
+    CV_PROP_RW double aggregation = 0; //!< cost aggregation, incl. per-image guide preparation
+    CV_PROP_RW double selection = 0;   //!< winner-takes-all
+    CV_PROP_RW double refinement = 0;  //!< median
+    CV_PROP_RW double warping = 0;     //!< forward or inverse warping, incl. hole detection
+    CV_PROP_RW double holeHandling = 0;
+    CV_PROP_RW double total = 0;       //!< end to end
+};
+
+/** @brief The whole functional chain: front end + warping + hole handling, one object.
+
+Holds the aggregator, the mode and every parameter; reuse one instance across frames (its
+buffers and per-image data are kept). An instance must not be used from two threads at
+once; separate instances are independent.
+*/
+class CV_EXPORTS_W ViewSynthesizer : public Algorithm
+{
+public:
+    /** @brief Synthesizes the view at `s`.
+    @param view output, same size and type as the inputs.
+    @param disparity optional: the disparity used (D0 for forward, Ds for inverse), `CV_32FC1`.
+    @param holeMask optional: the holes before hole handling, `CV_8UC1` 255 = hole. */
+    CV_WRAP virtual void synthesize(InputArray left, InputArray right, double s, OutputArray view,
+                                    OutputArray disparity = noArray(),
+                                    OutputArray holeMask = noArray()) = 0;
+
+    /** @brief Many views at once. Forward mode estimates D0 once and warps every view from it;
+    inverse mode estimates Ds per view. */
+    CV_WRAP virtual void synthesizeViews(InputArray left, InputArray right,
+                                         const std::vector<double>& positions,
+                                         OutputArrayOfArrays views) = 0;
+
+    //! Per-stage times of the last synthesize() / synthesizeViews() call (summed over views).
+    CV_WRAP virtual StageTimes getLastStageTimes() const = 0;
+
+    CV_WRAP virtual int getMode() const = 0;
+    CV_WRAP virtual void setMode(int mode) = 0;
+    CV_WRAP virtual Ptr<CostAggregator> getAggregator() const = 0;
+    CV_WRAP virtual void setAggregator(const Ptr<CostAggregator>& aggregator) = 0;
+    CV_WRAP virtual int getNumDisparities() const = 0;
+    CV_WRAP virtual void setNumDisparities(int numDisparities) = 0;
+    CV_WRAP virtual int getLastNumDisparities() const = 0;
+    CV_WRAP virtual int getTruncation() const = 0;
+    CV_WRAP virtual void setTruncation(int truncation) = 0;
+    CV_WRAP virtual bool getMedianFilter() const = 0;
+    CV_WRAP virtual void setMedianFilter(bool enabled) = 0;
+    CV_WRAP virtual double getColorThreshold() const = 0;
+    CV_WRAP virtual void setColorThreshold(double colorThreshold) = 0;
+    CV_WRAP virtual int getBorderWidth() const = 0;
+    CV_WRAP virtual void setBorderWidth(int borderWidth) = 0;
+    CV_WRAP virtual double getGapThreshold() const = 0;
+    CV_WRAP virtual void setGapThreshold(double gapThreshold) = 0;
+
+    /** @param aggregator empty = truncated windows at the paper's defaults.
+    @param mode #WarpingMode. @param numDisparities 0 = estimate per image pair. */
+    CV_WRAP static Ptr<ViewSynthesizer> create(const Ptr<CostAggregator>& aggregator = Ptr<CostAggregator>(),
+                                               int mode = INVERSE_WARPING, int numDisparities = 0,
+                                               int truncation = 32, bool medianFilter = true);
+};
+
+/** @brief One-shot synthesis of the view at `s` (default the centre view).
+@param aggregator short name ("sq", "sh", "bo", "tr", "aw"). @param mode #WarpingMode. */
+CV_EXPORTS_W void synthesize(InputArray left, InputArray right, OutputArray view, double s = 0.5,
+                             const String& aggregator = "tr", int mode = INVERSE_WARPING,
+                             int numDisparities = 0);
+
+//! @}
+
+}} // namespace cv::stereoview
+#endif

@@ -1,0 +1,193 @@
+// This file is part of the stereoview module.
+// Input validation and conversions shared by every stage.
+#include "precomp.hpp"
+
+namespace cv {
+namespace stereoview {
+namespace detail {
+
+void checkImage(InputArray image, const char* name)
+{
+    CV_Assert(name);
+    if (image.empty())
+        CV_Error_(Error::StsBadArg, ("stereoview: %s is empty", name));
+    const int type = image.type(), depth = CV_MAT_DEPTH(type), cn = CV_MAT_CN(type);
+    if (!((depth == CV_8U || depth == CV_32F) && (cn == 1 || cn == 3)))
+        CV_Error_(Error::StsUnsupportedFormat,
+                  ("stereoview: %s has type %s; accepted: CV_8UC1, CV_8UC3 (BGR), CV_32FC1, CV_32FC3 (0..255)",
+                   name, typeToString(type).c_str()));
+    if (image.dims() > 2)
+        CV_Error_(Error::StsBadArg, ("stereoview: %s must be a 2-D image", name));
+    if (depth == CV_32F)
+    {
+        Mat m = image.getMat();
+        if (!checkRange(m, true, nullptr, -FLT_MAX, FLT_MAX))
+            CV_Error_(Error::StsBadArg, ("stereoview: %s holds NaN or Inf pixels; float images must be finite (0..255)", name));
+    }
+}
+
+void checkImagePair(InputArray left, InputArray right)
+{
+    checkImage(left, "left");
+    checkImage(right, "right");
+    if (left.size() != right.size())
+        CV_Error_(Error::StsUnmatchedSizes, ("stereoview: left (%dx%d) and right (%dx%d) must have the same size",
+                                             left.cols(), left.rows(), right.cols(), right.rows()));
+    if (left.type() != right.type())
+        CV_Error_(Error::StsUnmatchedFormats, ("stereoview: left (%s) and right (%s) must have the same type",
+                                               typeToString(left.type()).c_str(), typeToString(right.type()).c_str()));
+}
+
+void checkViewPosition(double s, const char* name)
+{
+    if (!(s >= 0.0 && s <= 1.0)) // also rejects NaN
+        CV_Error_(Error::StsOutOfRange, ("stereoview: %s = %g is outside [0, 1] (0 = left view, 1 = right view)", name, s));
+}
+
+void checkTruncation(int truncation)
+{
+    if (truncation < 1 || truncation > 255)
+        CV_Error_(Error::StsOutOfRange, ("stereoview: truncation = %d is outside 1..255", truncation));
+}
+
+void checkWindowSize(int windowSize, const char* name, Size imageSize)
+{
+    if (windowSize < 1 || windowSize % 2 == 0)
+        CV_Error_(Error::StsOutOfRange, ("stereoview: %s = %d must be odd and >= 1", name, windowSize));
+    if (!imageSize.empty() && (windowSize > imageSize.width || windowSize > imageSize.height))
+        CV_Error_(Error::StsOutOfRange, ("stereoview: %s = %d is larger than the image (%dx%d)",
+                                         name, windowSize, imageSize.width, imageSize.height));
+}
+
+void checkNumDisparities(int numDisparities, int width, bool allowZero)
+{
+    if (numDisparities == 0 && allowZero)
+        return;
+    if (numDisparities < 1 || numDisparities >= width)
+        CV_Error_(Error::StsOutOfRange, ("stereoview: numDisparities = %d must be %sin 1..width-1 = %d",
+                                         numDisparities, allowZero ? "0 (estimate) or " : "", width - 1));
+}
+
+void toPlanes(InputArray image, ImagePlanes& out)
+{
+    Mat m = image.getMat();
+    const int cn = m.channels();
+    out.planes.resize(cn);
+    if (cn == 1)
+    {
+        m.convertTo(out.planes[0], CV_32F);
+        return;
+    }
+    Mat f;
+    m.convertTo(f, CV_32F);
+    split(f, out.planes);
+}
+
+void toLuma(InputArray image, Mat& luma)
+{
+    Mat m = image.getMat();
+    if (m.channels() == 1)
+    {
+        m.convertTo(luma, CV_32F);
+        return;
+    }
+    Mat f;
+    m.convertTo(f, CV_32F);
+    // B, G, R order: g = (0.299, 0.587, 0.114) on R, G, B
+    transform(f, luma, Matx13f(kLumaB, kLumaG, kLumaR));
+}
+
+void toDisparity32F(InputArray disparity, Mat& out, const char* name, Size expectedSize, float maxDisparity)
+{
+    if (disparity.empty())
+        CV_Error_(Error::StsBadArg, ("stereoview: %s is empty", name));
+    const int type = disparity.type();
+    if (type != CV_32FC1 && type != CV_16SC1)
+        CV_Error_(Error::StsUnsupportedFormat, ("stereoview: %s has type %s; accepted: CV_32FC1 (pixels) or CV_16SC1 (x16, StereoBM/SGBM)",
+                                                name, typeToString(type).c_str()));
+    if (!expectedSize.empty() && disparity.size() != expectedSize)
+        CV_Error_(Error::StsUnmatchedSizes, ("stereoview: %s is %dx%d but the images are %dx%d", name,
+                                             disparity.cols(), disparity.rows(), expectedSize.width, expectedSize.height));
+    Mat d = disparity.getMat();
+    if (type == CV_16SC1)
+    {
+        out.create(d.size(), CV_32F);
+        for (int y = 0; y < d.rows; y++)
+        {
+            const short* src = d.ptr<short>(y);
+            float* dst = out.ptr<float>(y);
+            for (int x = 0; x < d.cols; x++)
+                dst[x] = src[x] < 0 ? INVALID_DISPARITY : src[x] * (1.f / 16);
+        }
+    }
+    else
+    {
+        d.copyTo(out);
+        for (int y = 0; y < out.rows; y++)
+        {
+            const float* p = out.ptr<float>(y);
+            for (int x = 0; x < out.cols; x++)
+            {
+                const float v = p[x];
+                if (!(v >= 0.f) && v != INVALID_DISPARITY)
+                    CV_Error_(Error::StsBadArg, ("stereoview: %s(%d, %d) = %g; disparities must be finite and >= 0, or %g (invalid)",
+                                                 name, x, y, v, INVALID_DISPARITY));
+                if (!(v < FLT_MAX))
+                    CV_Error_(Error::StsBadArg, ("stereoview: %s(%d, %d) is infinite", name, x, y));
+            }
+        }
+    }
+    if (maxDisparity > 0)
+    {
+        double maxVal = 0;
+        minMaxLoc(out, nullptr, &maxVal);
+        if (maxVal >= maxDisparity)
+            CV_Error_(Error::StsOutOfRange, ("stereoview: %s holds %g, beyond the disparity range 0..%g", name,
+                                             maxVal, (double)maxDisparity));
+    }
+}
+
+int bandHeight(int rows, int radius)
+{
+    // Bands trade recomputed margin rows (2R per band) against parallelism and cache
+    // footprint: aim for ~4 bands per thread, and a band of at least 2R+16 rows.
+    const int threads = std::max(1, getNumThreads());
+    int h = (rows + 4 * threads - 1) / (4 * threads);
+    h = std::max(h, 2 * radius + 16);
+    return std::max(1, std::min(h, rows));
+}
+
+void aggregatePlane(const BandAggregation& agg, InputArray _cost, OutputArray _aggregated)
+{
+    if (_cost.empty())
+        CV_Error(Error::StsBadArg, "stereoview: cost is empty");
+    if (_cost.type() != CV_32FC1)
+        CV_Error_(Error::StsUnsupportedFormat, ("stereoview: cost has type %s; accepted: CV_32FC1",
+                                                typeToString(_cost.type()).c_str()));
+    Mat cost = _cost.getMat();
+    agg.checkReady(cost.size());
+    _aggregated.create(cost.size(), CV_32F);
+    Mat aggregated = _aggregated.getMat();
+    if (aggregated.data == cost.data)
+        cost = cost.clone();
+    const int H = cost.rows, R = agg.supportRadius(), bh = bandHeight(H, R);
+    const int nbands = (H + bh - 1) / bh;
+    parallel_for_(Range(0, nbands), [&](const Range& r) {
+        BandScratch scratch;
+        for (int b = r.start; b < r.end; b++)
+        {
+            const int y0 = b * bh, y1 = std::min(H, y0 + bh);
+            const int c0 = std::max(0, y0 - R), c1 = std::min(H, y1 + R);
+            Mat out = aggregated.rowRange(y0, y1);
+            agg.aggregateBand(cost.rowRange(c0, c1), c0, y0, y1, out, scratch);
+        }
+    });
+}
+
+const BandAggregation* bandAggregation(const CostAggregator* aggregator)
+{
+    return dynamic_cast<const BandAggregation*>(aggregator);
+}
+
+} // namespace detail
+}} // namespace cv::stereoview

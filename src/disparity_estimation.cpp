@@ -1,0 +1,226 @@
+// This file is part of the stereoview module.
+// The stereo front end (paper Fig. 2, left half): cost -> aggregation -> WTA -> median,
+// swept plane by plane with a running minimum; the cost volume is never held.
+#include "disparity_estimation.hpp"
+#include "disparity_selection.hpp"
+
+#include <atomic>
+
+namespace cv {
+namespace stereoview {
+namespace detail {
+
+void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double s, int S, int truncation,
+                      const CostAggregator& aggregator, Mat& disparity, FrontEndTimes* times)
+{
+    CV_INSTRUMENT_REGION();
+    const int H = left.rows(), W = left.cols();
+    disparity.create(H, W, CV_32F);
+    const BandAggregation* band = bandAggregation(&aggregator);
+    const double tick = 1000.0 / getTickFrequency();
+
+    if (!band)
+    {
+        // An aggregator from outside the module: whole planes through its public aggregate().
+        Mat cost(H, W, CV_32F), agg, best(H, W, CV_32F, Scalar(FLT_MAX));
+        disparity.setTo(0);
+        for (int d = 0; d < S; d++)
+        {
+            for (int y = 0; y < H; y++)
+                tadCostRow(left, right, y, d, s, truncation, cost.ptr<float>(y));
+            aggregator.aggregate(cost, agg);
+            selectWinnerTakesAll(agg, d, best, disparity);
+        }
+        return;
+    }
+
+    band->checkReady(Size(W, H));
+    const int R = band->supportRadius(), bh = bandHeight(H, R);
+    const int nbands = (H + bh - 1) / bh;
+    std::atomic<int64> tCost(0), tAgg(0), tSel(0);
+    const int64 t0 = getTickCount();
+    parallel_for_(Range(0, nbands), [&](const Range& r) {
+        BandScratch scratch;
+        Mat costBuf, aggBuf, bestCost;
+        int64 cCost = 0, cAgg = 0, cSel = 0;
+        for (int b = r.start; b < r.end; b++)
+        {
+            const int y0 = b * bh, y1 = std::min(H, y0 + bh);
+            const int c0 = std::max(0, y0 - R), c1 = std::min(H, y1 + R);
+            costBuf.create(c1 - c0, W, CV_32F);
+            aggBuf.create(y1 - y0, W, CV_32F);
+            bestCost.create(y1 - y0, W, CV_32F);
+            bestCost.setTo(FLT_MAX);
+            Mat bestDisp = disparity.rowRange(y0, y1);
+            bestDisp.setTo(0);
+            for (int d = 0; d < S; d++)
+            {
+                int64 a = getTickCount();
+                for (int y = c0; y < c1; y++)
+                    tadCostRow(left, right, y, d, s, truncation, costBuf.ptr<float>(y - c0));
+                int64 bt = getTickCount();
+                band->aggregateBand(costBuf, c0, y0, y1, aggBuf, scratch);
+                int64 c = getTickCount();
+                for (int y = 0; y < y1 - y0; y++)
+                    wtaUpdateRow(aggBuf.ptr<float>(y), (float)d, bestCost.ptr<float>(y), bestDisp.ptr<float>(y), W);
+                int64 e = getTickCount();
+                cCost += bt - a;
+                cAgg += c - bt;
+                cSel += e - c;
+            }
+        }
+        tCost += cCost;
+        tAgg += cAgg;
+        tSel += cSel;
+    });
+    if (times)
+    {
+        // Per-thread tick sums, scaled so that the three shares add up to the wall time.
+        const double wall = (getTickCount() - t0) * tick;
+        const double sum = (double)(tCost + tAgg + tSel);
+        const double k = sum > 0 ? wall / sum : 0.0;
+        times->cost = tCost * k;
+        times->aggregation += tAgg * k;
+        times->selection = tSel * k;
+    }
+}
+
+void estimateFrontEnd(InputArray left, InputArray right, double s, int S, int truncation,
+                      CostAggregator& aggregator, bool median, Mat& disparity, FrontEndTimes* times)
+{
+    const double tick = 1000.0 / getTickFrequency();
+    if (times)
+        *times = FrontEndTimes();
+    int64 t = getTickCount();
+    // Per-image data of guided aggregators (AW weights, BO boundary map): once per frame, from I0.
+    if (aggregator.usesGuideImage())
+        aggregator.setGuideImage(left);
+    if (times)
+        times->aggregation = (getTickCount() - t) * tick;
+    ImagePlanes L, R;
+    toPlanes(left, L);
+    toPlanes(right, R);
+    Mat raw;
+    sweepDisparities(L, R, s, S, truncation, aggregator, median ? raw : disparity, times);
+    if (median)
+    {
+        t = getTickCount();
+        refineDisparityMedian(raw, disparity);
+        if (times)
+            times->refinement = (getTickCount() - t) * tick;
+    }
+}
+
+namespace {
+
+class DisparityEstimatorImpl CV_FINAL : public DisparityEstimator
+{
+public:
+    DisparityEstimatorImpl(const Ptr<CostAggregator>& aggregator, int numDisparities, int truncation, bool median)
+        : aggregator_(aggregator ? aggregator : createCostAggregator("tr")), median_(median)
+    {
+        setNumDisparities(numDisparities);
+        setTruncation(truncation);
+    }
+
+    void compute(InputArray left, InputArray right, OutputArray _disparity, double s) CV_OVERRIDE
+    {
+        CV_INSTRUMENT_REGION();
+        checkImagePair(left, right);
+        checkViewPosition(s);
+        checkNumDisparities(numDisparities_, left.cols());
+        const int S = numDisparities_ > 0 ? numDisparities_ : estimateDisparityRange(left, right);
+        checkWindowSize(aggregator_->getWindowSize(), "aggregator windowSize", left.size());
+        Mat disparity;
+        estimateFrontEnd(left, right, s, S, truncation_, *aggregator_, median_, disparity, nullptr);
+        lastNumDisparities_ = S;
+        disparity.copyTo(_disparity);
+    }
+
+    int getNumDisparities() const CV_OVERRIDE { return numDisparities_; }
+    void setNumDisparities(int n) CV_OVERRIDE
+    {
+        if (n < 0)
+            CV_Error_(Error::StsOutOfRange, ("stereoview: numDisparities = %d must be 0 (estimate) or positive", n));
+        numDisparities_ = n;
+    }
+    int getLastNumDisparities() const CV_OVERRIDE { return lastNumDisparities_; }
+    int getTruncation() const CV_OVERRIDE { return truncation_; }
+    void setTruncation(int t) CV_OVERRIDE
+    {
+        checkTruncation(t);
+        truncation_ = t;
+    }
+    bool getMedianFilter() const CV_OVERRIDE { return median_; }
+    void setMedianFilter(bool on) CV_OVERRIDE { median_ = on; }
+    Ptr<CostAggregator> getAggregator() const CV_OVERRIDE { return aggregator_; }
+    void setAggregator(const Ptr<CostAggregator>& a) CV_OVERRIDE
+    {
+        if (!a)
+            CV_Error(Error::StsNullPtr, "stereoview: aggregator must not be empty");
+        aggregator_ = a;
+    }
+
+    void write(FileStorage& fs) const CV_OVERRIDE
+    {
+        writeFormat(fs);
+        fs << "name" << getDefaultName() << "numDisparities" << numDisparities_ << "truncation" << truncation_
+           << "medianFilter" << (int)median_ << "aggregator" << "{";
+        aggregator_->write(fs);
+        fs << "}";
+    }
+    void read(const FileNode& fn) CV_OVERRIDE
+    {
+        CV_Assert((String)fn["name"] == getDefaultName());
+        setNumDisparities((int)fn["numDisparities"]);
+        setTruncation((int)fn["truncation"]);
+        median_ = (int)fn["medianFilter"] != 0;
+        const FileNode an = fn["aggregator"];
+        if (!an.empty())
+        {
+            static const char* names[][2] = { { "StereoView.SquareWindowAggregator", "sq" },
+                                              { "StereoView.ShiftableWindowAggregator", "sh" },
+                                              { "StereoView.BoundaryGuidedAggregator", "bo" },
+                                              { "StereoView.TruncatedWindowsAggregator", "tr" },
+                                              { "StereoView.AdaptiveWeightsAggregator", "aw" } };
+            const String n = (String)an["name"];
+            for (auto& e : names)
+                if (n == e[0])
+                {
+                    Ptr<CostAggregator> a = createCostAggregator(e[1]);
+                    a->read(an);
+                    aggregator_ = a;
+                }
+        }
+    }
+    String getDefaultName() const CV_OVERRIDE { return "StereoView.DisparityEstimator"; }
+
+private:
+    Ptr<CostAggregator> aggregator_;
+    int numDisparities_ = 0, truncation_ = 32, lastNumDisparities_ = 0;
+    bool median_ = true;
+};
+
+} // namespace
+} // namespace detail
+
+Ptr<DisparityEstimator> DisparityEstimator::create(const Ptr<CostAggregator>& aggregator, int numDisparities,
+                                                   int truncation, bool medianFilter)
+{
+    return makePtr<detail::DisparityEstimatorImpl>(aggregator, numDisparities, truncation, medianFilter);
+}
+
+void estimateDisparity(InputArray left, InputArray right, OutputArray disparity, const String& aggregator,
+                       int numDisparities, double s)
+{
+    DisparityEstimator::create(createCostAggregator(aggregator), numDisparities)->compute(left, right, disparity, s);
+}
+
+void convertDisparity(InputArray disparity, OutputArray disparity32F)
+{
+    Mat out;
+    detail::toDisparity32F(disparity, out, "disparity", Size());
+    out.copyTo(disparity32F);
+}
+
+}} // namespace cv::stereoview

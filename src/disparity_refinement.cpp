@@ -1,0 +1,17 @@
+// This file is part of the stereoview module.
+// Disparity refinement: optional 3x3 median (paper 3.3, on by default).
+#include "precomp.hpp"
+
+namespace cv {
+namespace stereoview {
+
+void refineDisparityMedian(InputArray disparity, OutputArray refined)
+{
+    CV_INSTRUMENT_REGION();
+    if (disparity.empty() || disparity.type() != CV_32FC1)
+        CV_Error(Error::StsBadArg, "stereoview: disparity must be a non-empty CV_32FC1 map");
+    // cv::medianBlur: 3x3 on CV_32F, border replicated, SIMD sorting network.
+    medianBlur(disparity, refined, 3);
+}
+
+}} // namespace cv::stereoview

@@ -1,0 +1,50 @@
+// This file is part of the stereoview module.
+// Disparity selection: winner-takes-all over a running minimum (paper 3.3, the depth-test trick).
+#include "disparity_selection.hpp"
+
+namespace cv {
+namespace stereoview {
+namespace detail {
+
+void wtaUpdateRow(const float* cost, float d, float* bestCost, float* bestDisp, int W)
+{
+    int x = 0;
+#if CV_SIMD
+    const int VL = v_float32::nlanes;
+    const v_float32 vd = vx_setall_f32(d);
+    for (; x <= W - VL; x += VL)
+    {
+        const v_float32 c = vx_load(cost + x), b = vx_load(bestCost + x);
+        const v_float32 better = c < b; // strict: ties keep the smaller (earlier) d
+        v_store(bestCost + x, v_select(better, c, b));
+        v_store(bestDisp + x, v_select(better, vd, vx_load(bestDisp + x)));
+    }
+#endif
+    for (; x < W; x++)
+        if (cost[x] < bestCost[x])
+        {
+            bestCost[x] = cost[x];
+            bestDisp[x] = d;
+        }
+}
+
+} // namespace detail
+
+void selectWinnerTakesAll(InputArray _cost, int disparity, InputOutputArray _bestCost, InputOutputArray _bestDisparity)
+{
+    CV_INSTRUMENT_REGION();
+    if (_cost.empty() || _cost.type() != CV_32FC1)
+        CV_Error(Error::StsBadArg, "stereoview: cost must be a non-empty CV_32FC1 plane");
+    if (disparity < 0)
+        CV_Error_(Error::StsOutOfRange, ("stereoview: disparity = %d must be >= 0", disparity));
+    const Size sz = _cost.size();
+    if (_bestCost.type() != CV_32FC1 || _bestCost.size() != sz)
+        CV_Error(Error::StsUnmatchedSizes, "stereoview: bestCost must be CV_32FC1 of the cost's size");
+    if (_bestDisparity.type() != CV_32FC1 || _bestDisparity.size() != sz)
+        CV_Error(Error::StsUnmatchedSizes, "stereoview: bestDisparity must be CV_32FC1 of the cost's size");
+    Mat cost = _cost.getMat(), best = _bestCost.getMat(), disp = _bestDisparity.getMat();
+    for (int y = 0; y < sz.height; y++)
+        detail::wtaUpdateRow(cost.ptr<float>(y), (float)disparity, best.ptr<float>(y), disp.ptr<float>(y), sz.width);
+}
+
+}} // namespace cv::stereoview

@@ -1,0 +1,211 @@
+// This file is part of the stereoview module.
+// The functional chain of the paper's Fig. 2 in one object, and the one-call synthesize().
+#include "disparity_estimation.hpp"
+
+namespace cv {
+namespace stereoview {
+namespace detail {
+namespace {
+
+class ViewSynthesizerImpl CV_FINAL : public ViewSynthesizer
+{
+public:
+    ViewSynthesizerImpl(const Ptr<CostAggregator>& aggregator, int mode, int numDisparities, int truncation,
+                        bool median)
+        : aggregator_(aggregator ? aggregator : createCostAggregator("tr")), median_(median),
+          forward_(ForwardWarper::create()), inverse_(InverseWarper::create()), holes_(HoleHandler::create())
+    {
+        setMode(mode);
+        setNumDisparities(numDisparities);
+        setTruncation(truncation);
+    }
+
+    void synthesize(InputArray left, InputArray right, double s, OutputArray view, OutputArray disparity,
+                    OutputArray holeMask) CV_OVERRIDE
+    {
+        CV_INSTRUMENT_REGION();
+        const int64 t0 = getTickCount();
+        prepare(left, right);
+        checkViewPosition(s);
+        times_ = StageTimes();
+        Mat d, v, h;
+        if (mode_ == FORWARD_WARPING)
+        {
+            frontEnd(left, right, 0.0, d);
+            renderView(left, right, s, d, v, h);
+        }
+        else
+        {
+            frontEnd(left, right, s, d);
+            renderView(left, right, s, d, v, h);
+        }
+        v.copyTo(view);
+        if (disparity.needed())
+            d.copyTo(disparity);
+        if (holeMask.needed())
+            h.copyTo(holeMask);
+        times_.total = (getTickCount() - t0) * 1000.0 / getTickFrequency();
+    }
+
+    void synthesizeViews(InputArray left, InputArray right, const std::vector<double>& positions,
+                         OutputArrayOfArrays views) CV_OVERRIDE
+    {
+        CV_INSTRUMENT_REGION();
+        const int64 t0 = getTickCount();
+        prepare(left, right);
+        if (positions.empty())
+            CV_Error(Error::StsBadArg, "stereoview: positions is empty; give at least one view position s in [0, 1]");
+        for (size_t i = 0; i < positions.size(); i++)
+            checkViewPosition(positions[i], "positions[i]");
+        times_ = StageTimes();
+        std::vector<Mat> out(positions.size());
+        Mat d0;
+        if (mode_ == FORWARD_WARPING)
+            frontEnd(left, right, 0.0, d0); // D0 once, reused by every view
+        for (size_t i = 0; i < positions.size(); i++)
+        {
+            Mat d, h;
+            if (mode_ == FORWARD_WARPING)
+                d = d0;
+            else
+                frontEnd(left, right, positions[i], d);
+            renderView(left, right, positions[i], d, out[i], h);
+        }
+        views.create((int)out.size(), 1, left.type());
+        for (size_t i = 0; i < out.size(); i++)
+        {
+            views.create(out[i].size(), out[i].type(), (int)i);
+            out[i].copyTo(views.getMatRef((int)i));
+        }
+        times_.total = (getTickCount() - t0) * 1000.0 / getTickFrequency();
+    }
+
+    StageTimes getLastStageTimes() const CV_OVERRIDE { return times_; }
+
+    int getMode() const CV_OVERRIDE { return mode_; }
+    void setMode(int mode) CV_OVERRIDE
+    {
+        if (mode != FORWARD_WARPING && mode != INVERSE_WARPING)
+            CV_Error_(Error::StsOutOfRange, ("stereoview: mode = %d; accepted: FORWARD_WARPING (0), INVERSE_WARPING (1)", mode));
+        mode_ = mode;
+    }
+    Ptr<CostAggregator> getAggregator() const CV_OVERRIDE { return aggregator_; }
+    void setAggregator(const Ptr<CostAggregator>& a) CV_OVERRIDE
+    {
+        if (!a)
+            CV_Error(Error::StsNullPtr, "stereoview: aggregator must not be empty");
+        aggregator_ = a;
+    }
+    int getNumDisparities() const CV_OVERRIDE { return numDisparities_; }
+    void setNumDisparities(int n) CV_OVERRIDE
+    {
+        if (n < 0)
+            CV_Error_(Error::StsOutOfRange, ("stereoview: numDisparities = %d must be 0 (estimate) or positive", n));
+        numDisparities_ = n;
+    }
+    int getLastNumDisparities() const CV_OVERRIDE { return lastNumDisparities_; }
+    int getTruncation() const CV_OVERRIDE { return truncation_; }
+    void setTruncation(int t) CV_OVERRIDE
+    {
+        checkTruncation(t);
+        truncation_ = t;
+    }
+    bool getMedianFilter() const CV_OVERRIDE { return median_; }
+    void setMedianFilter(bool on) CV_OVERRIDE { median_ = on; }
+    double getColorThreshold() const CV_OVERRIDE { return inverse_->getColorThreshold(); }
+    void setColorThreshold(double l) CV_OVERRIDE { inverse_->setColorThreshold(l); }
+    int getBorderWidth() const CV_OVERRIDE { return holes_->getBorderWidth(); }
+    void setBorderWidth(int bw) CV_OVERRIDE { holes_->setBorderWidth(bw); }
+    double getGapThreshold() const CV_OVERRIDE { return holes_->getGapThreshold(); }
+    void setGapThreshold(double g) CV_OVERRIDE { holes_->setGapThreshold(g); }
+
+    void write(FileStorage& fs) const CV_OVERRIDE
+    {
+        writeFormat(fs);
+        fs << "name" << getDefaultName() << "mode" << mode_ << "numDisparities" << numDisparities_
+           << "truncation" << truncation_ << "medianFilter" << (int)median_
+           << "colorThreshold" << getColorThreshold() << "borderWidth" << getBorderWidth()
+           << "gapThreshold" << getGapThreshold() << "aggregator" << aggregator_->getShortName()
+           << "aggregatorParams" << "{";
+        aggregator_->write(fs);
+        fs << "}";
+    }
+    void read(const FileNode& fn) CV_OVERRIDE
+    {
+        if ((String)fn["name"] != getDefaultName())
+            CV_Error(Error::StsBadArg, "stereoview: FileNode does not hold a StereoView.ViewSynthesizer");
+        setMode((int)fn["mode"]);
+        setNumDisparities((int)fn["numDisparities"]);
+        setTruncation((int)fn["truncation"]);
+        median_ = (int)fn["medianFilter"] != 0;
+        setColorThreshold((double)fn["colorThreshold"]);
+        setBorderWidth((int)fn["borderWidth"]);
+        setGapThreshold((double)fn["gapThreshold"]);
+        Ptr<CostAggregator> a = createCostAggregator((String)fn["aggregator"]);
+        if (!fn["aggregatorParams"].empty())
+            a->read(fn["aggregatorParams"]);
+        aggregator_ = a;
+    }
+    String getDefaultName() const CV_OVERRIDE { return "StereoView.ViewSynthesizer"; }
+
+private:
+    void prepare(InputArray left, InputArray right)
+    {
+        checkImagePair(left, right);
+        checkNumDisparities(numDisparities_, left.cols());
+        checkWindowSize(aggregator_->getWindowSize(), "aggregator windowSize", left.size());
+        S_ = numDisparities_ > 0 ? numDisparities_ : estimateDisparityRange(left, right);
+        lastNumDisparities_ = S_;
+    }
+
+    void frontEnd(InputArray left, InputArray right, double s, Mat& d)
+    {
+        FrontEndTimes ft;
+        estimateFrontEnd(left, right, s, S_, truncation_, *aggregator_, median_, d, &ft);
+        times_.cost += ft.cost;
+        times_.aggregation += ft.aggregation;
+        times_.selection += ft.selection;
+        times_.refinement += ft.refinement;
+    }
+
+    void renderView(InputArray left, InputArray right, double s, const Mat& d, Mat& view, Mat& holeMask)
+    {
+        const double tick = 1000.0 / getTickFrequency();
+        int64 t = getTickCount();
+        Mat viewDisparity;
+        if (mode_ == FORWARD_WARPING)
+            forward_->warp(left, right, d, s, view, holeMask, viewDisparity);
+        else
+            inverse_->warp(left, right, d, s, view, holeMask, viewDisparity);
+        int64 t1 = getTickCount();
+        times_.warping += (t1 - t) * tick;
+        Mat filledDisparity = viewDisparity; // hole handling writes inferred disparities here
+        holes_->handle(left, right, s, view, holeMask, filledDisparity);
+        times_.holeHandling += (getTickCount() - t1) * tick;
+    }
+
+    Ptr<CostAggregator> aggregator_;
+    int mode_ = INVERSE_WARPING, numDisparities_ = 0, truncation_ = 32, lastNumDisparities_ = 0, S_ = 0;
+    bool median_ = true;
+    Ptr<ForwardWarper> forward_;
+    Ptr<InverseWarper> inverse_;
+    Ptr<HoleHandler> holes_;
+    StageTimes times_;
+};
+
+} // namespace
+} // namespace detail
+
+Ptr<ViewSynthesizer> ViewSynthesizer::create(const Ptr<CostAggregator>& aggregator, int mode, int numDisparities,
+                                             int truncation, bool medianFilter)
+{
+    return makePtr<detail::ViewSynthesizerImpl>(aggregator, mode, numDisparities, truncation, medianFilter);
+}
+
+void synthesize(InputArray left, InputArray right, OutputArray view, double s, const String& aggregator, int mode,
+                int numDisparities)
+{
+    ViewSynthesizer::create(createCostAggregator(aggregator), mode, numDisparities)->synthesize(left, right, s, view);
+}
+
+}} // namespace cv::stereoview

@@ -1,0 +1,22 @@
+# opencv_test_stereoview: GoogleTest (OpenCV's ts module is not shipped by Debian).
+find_package(GTest REQUIRED)
+file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/ocl/*.cpp)
+add_executable(opencv_test_stereoview ${test_sources})
+target_include_directories(opencv_test_stereoview PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src ${CMAKE_BINARY_DIR})
+target_link_libraries(opencv_test_stereoview PRIVATE opencv_stereoview stereoview_imageio opencv_calib3d GTest::GTest)
+# Middlebury scenes: ../shared/data/middlebury beside the checkout, or $STEREOVIEW_DATA.
+target_compile_definitions(opencv_test_stereoview PRIVATE
+  STEREOVIEW_DEFAULT_DATA="${PROJECT_SOURCE_DIR}/../shared/data/middlebury"
+  STEREOVIEW_BUNDLED_DATA="${PROJECT_SOURCE_DIR}/data")
+
+include(GoogleTest)
+# OPENCV_OPENCL_DEVICE=:CPU: lets OpenCV use PoCL (it ignores CPU devices otherwise), so the
+# UMat tests really run the kernels; test/ocl checks that they did.
+gtest_discover_tests(opencv_test_stereoview
+  PROPERTIES ENVIRONMENT "OPENCV_OPENCL_DEVICE=:CPU:" TIMEOUT 600
+  DISCOVERY_TIMEOUT 60)
+
+# Install the library into a scratch prefix and build a downstream project against it.
+add_test(NAME install_consumer
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+          -DWORK_DIR=${CMAKE_BINARY_DIR}/consumer-test -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)

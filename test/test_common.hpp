@@ -1,0 +1,51 @@
+// Shared test helpers: Middlebury data location, loading, bad-pixel counting.
+#ifndef STEREOVIEW_TEST_COMMON_HPP
+#define STEREOVIEW_TEST_COMMON_HPP
+
+#include <gtest/gtest.h>
+#include <opencv2/stereoview.hpp>
+#include <opencv2/imgproc.hpp>
+#include "scene.hpp"
+#include "image_io.hpp"
+
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+namespace stereoview_test {
+
+//! Middlebury directory: $STEREOVIEW_DATA, else ../shared/data/middlebury beside the checkout.
+inline std::string middleburyDir()
+{
+    const char* env = std::getenv("STEREOVIEW_DATA");
+    return env && *env ? std::string(env) : std::string(STEREOVIEW_DEFAULT_DATA);
+}
+inline bool fileExists(const std::string& p) { return std::ifstream(p).good(); }
+
+//! Skips the current test when the Middlebury scenes are not there (a user's fresh machine).
+#define SKIP_WITHOUT_MIDDLEBURY(file)                                                              \
+    do {                                                                                           \
+        if (!stereoview_test::fileExists(stereoview_test::middleburyDir() + "/" + (file)))         \
+            GTEST_SKIP() << "Middlebury data not found in " << stereoview_test::middleburyDir()    \
+                         << " (set STEREOVIEW_DATA)";                                              \
+    } while (0)
+
+//! Fraction of pixels with |d - truth| > 1 where mask != 0 (truth > 0 if no mask).
+inline double badRate(const cv::Mat& d, const cv::Mat& truth, const cv::Mat& mask = cv::Mat(), double thr = 1.0)
+{
+    long bad = 0, n = 0;
+    for (int y = 0; y < d.rows; y++)
+        for (int x = 0; x < d.cols; x++)
+        {
+            const float t = truth.at<float>(y, x);
+            if (mask.empty() ? !(t > 0) : !mask.at<uchar>(y, x))
+                continue;
+            n++;
+            if (std::abs(d.at<float>(y, x) - t) > thr)
+                bad++;
+        }
+    return n ? (double)bad / n : 0.0;
+}
+
+} // namespace stereoview_test
+#endif

@@ -1,0 +1,169 @@
+// Front end: WTA tie rule, median, the band-wise plane sweep against the plain per-plane
+// chain, synthetic scenes with exact ground truth, and the disparity range estimate.
+#include "test_common.hpp"
+
+namespace {
+using namespace cv;
+using namespace cv::stereoview;
+using stereoview_test::Scene;
+
+TEST(WinnerTakesAll, StrictMinimumTiesToSmallerDisparity)
+{
+    Mat best(1, 3, CV_32F, Scalar(FLT_MAX)), disp(1, 3, CV_32F, Scalar(0));
+    selectWinnerTakesAll(Mat((Mat_<float>(1, 3) << 5, 5, 5)), 0, best, disp);
+    selectWinnerTakesAll(Mat((Mat_<float>(1, 3) << 5, 4, 6)), 1, best, disp); // tie at x=0 keeps d=0
+    selectWinnerTakesAll(Mat((Mat_<float>(1, 3) << 5, 4, 1)), 2, best, disp); // tie at x=1 keeps d=1
+    EXPECT_EQ(disp.at<float>(0, 0), 0.f);
+    EXPECT_EQ(disp.at<float>(0, 1), 1.f);
+    EXPECT_EQ(disp.at<float>(0, 2), 2.f);
+    EXPECT_EQ(best.at<float>(0, 2), 1.f);
+    // wide rows go through the SIMD path: same rule
+    Mat c0(1, 67, CV_32F, Scalar(3)), c1(1, 67, CV_32F, Scalar(3)), b(1, 67, CV_32F, Scalar(FLT_MAX)), d(1, 67, CV_32F, Scalar(0));
+    selectWinnerTakesAll(c0, 0, b, d);
+    selectWinnerTakesAll(c1, 1, b, d);
+    EXPECT_EQ(countNonZero(d), 0);
+}
+
+TEST(MedianRefinement, MatchesPlain3x3Median)
+{
+    RNG rng(5);
+    Mat d(17, 23, CV_32F);
+    rng.fill(d, RNG::UNIFORM, 0.f, 40.f);
+    d.forEach<float>([](float& v, const int*) { v = std::floor(v); });
+    Mat out;
+    refineDisparityMedian(d, out);
+    for (int y = 0; y < d.rows; y++)
+        for (int x = 0; x < d.cols; x++)
+        {
+            std::vector<float> v;
+            for (int dy = -1; dy <= 1; dy++)
+                for (int dx = -1; dx <= 1; dx++)
+                    v.push_back(d.at<float>(std::min(std::max(y + dy, 0), d.rows - 1), std::min(std::max(x + dx, 0), d.cols - 1)));
+            std::nth_element(v.begin(), v.begin() + 4, v.end());
+            ASSERT_EQ(out.at<float>(y, x), v[4]) << x << "," << y;
+        }
+}
+
+// The estimator's band-wise sweep must equal the plain whole-plane chain built from the
+// public stages, for every aggregator and view position.
+TEST(DisparityEstimator, BandSweepEqualsPlainChain)
+{
+    Scene sc = stereoview_test::layeredScene(3, Size(96, 80));
+    Mat L, R, dl, dr;
+    sc.render(0.0, L, dl);
+    sc.render(1.0, R, dr);
+    const int S = 30;
+    for (const char* name : { "sq", "sh", "bo", "tr", "aw" })
+        for (double s : { 0.0, 0.5 })
+        {
+            Ptr<CostAggregator> agg = createCostAggregator(name);
+            if (agg->getWindowSize() > 33)
+                continue;
+            agg->setGuideImage(L);
+            auto tad = TruncatedAbsoluteDifference::create(32);
+            Mat best(L.size(), CV_32F, Scalar(FLT_MAX)), plain(L.size(), CV_32F, Scalar(0)), cost, a;
+            for (int d = 0; d < S; d++)
+            {
+                tad->compute(L, R, d, s, cost);
+                agg->aggregate(cost, a);
+                selectWinnerTakesAll(a, d, best, plain);
+            }
+            Mat fast;
+            DisparityEstimator::create(agg, S, 32, false)->compute(L, R, fast, s);
+            ASSERT_EQ(fast.type(), CV_32FC1);
+            EXPECT_EQ(norm(fast, plain, NORM_INF), 0.0) << name << " s=" << s;
+        }
+}
+
+TEST(DisparityEstimator, SyntheticFrontoParallelLayersAreExactAwayFromEdges)
+{
+    Scene sc = stereoview_test::frontoParallelScene(3);
+    Mat L, R, truth, dr;
+    sc.render(0.0, L, truth);
+    sc.render(1.0, R, dr);
+    Mat visible = sc.leftVisibleInRight();
+    Mat d;
+    DisparityEstimator::create(SquareWindowAggregator::create(11), 32)->compute(L, R, d, 0.0);
+    const double bad = stereoview_test::badRate(d, truth, visible);
+    // measured 0.047 (foreground fattening near the box edges only); margin 0.03
+    EXPECT_LT(bad, 0.08);
+}
+
+TEST(DisparityEstimator, ViewDependentDisparityOnTheVirtualLattice)
+{
+    // Inverse warping's Ds: the estimate at s = 0.5 matches the disparity seen from s = 0.5.
+    Scene sc = stereoview_test::layeredScene(3);
+    Mat L, R, C, dl, dr, dc;
+    sc.render(0.0, L, dl);
+    sc.render(1.0, R, dr);
+    sc.render(0.5, C, dc);
+    Mat d;
+    DisparityEstimator::create(SquareWindowAggregator::create(11), 32)->compute(L, R, d, 0.5);
+    const double bad = stereoview_test::badRate(d, dc, dc > 0);
+    // measured 0.08; margin 0.04
+    EXPECT_LT(bad, 0.12);
+}
+
+TEST(DisparityEstimator, GreyAndColourAndPersistence)
+{
+    Scene sc = stereoview_test::frontoParallelScene(1);
+    Mat L, R, truth, dr;
+    sc.render(0.0, L, truth);
+    sc.render(1.0, R, dr);
+    auto est = DisparityEstimator::create(SquareWindowAggregator::create(9), 32, 40, true);
+    Mat d;
+    est->compute(L, R, d);
+    EXPECT_LT(stereoview_test::badRate(d, truth, sc.leftVisibleInRight()), 0.08);
+    EXPECT_EQ(est->getLastNumDisparities(), 32);
+
+    FileStorage fs(".yml", FileStorage::WRITE + FileStorage::MEMORY);
+    est->write(fs);
+    FileStorage in(fs.releaseAndGetString(), FileStorage::READ + FileStorage::MEMORY);
+    auto back = DisparityEstimator::create();
+    back->read(in.root());
+    EXPECT_EQ(back->getNumDisparities(), 32);
+    EXPECT_EQ(back->getTruncation(), 40);
+    EXPECT_EQ(back->getAggregator()->getShortName(), "sq");
+    EXPECT_EQ(back->getAggregator()->getWindowSize(), 9);
+}
+
+// "Model only what the scene requires": numDisparities = 0 estimates the range.
+TEST(DisparityRange, CoversTheTrueRangeWithoutWastingMuch)
+{
+    struct Case { double bg, fg; Size size; };
+    for (Case c : { Case{ 4, 12, Size(192, 144) }, Case{ 6, 20, Size(192, 144) }, Case{ 10, 45, Size(320, 200) },
+                    Case{ 2, 70, Size(400, 240) } })
+    {
+        Scene sc = stereoview_test::frontoParallelScene(3, c.size, c.bg, c.fg);
+        Mat L, R, dl, dr;
+        sc.render(0.0, L, dl);
+        sc.render(1.0, R, dr);
+        const int S = estimateDisparityRange(L, R);
+        const int needed = (int)c.fg + 1; // disparities 0..fg
+        EXPECT_GE(S, needed) << "fg=" << c.fg;
+        // coarse pass at 1/4 resolution: margin of 2 coarse pixels (8) + rounding, at least 16
+        EXPECT_LE(S, std::max(16, needed + 14)) << "fg=" << c.fg;
+
+        auto est = DisparityEstimator::create(SquareWindowAggregator::create(11), 0);
+        Mat d;
+        est->compute(L, R, d);
+        EXPECT_EQ(est->getLastNumDisparities(), S);
+        EXPECT_LT(stereoview_test::badRate(d, dl, sc.leftVisibleInRight()), 0.1) << "fg=" << c.fg;
+    }
+}
+
+TEST(DisparityEstimator, RejectsBadInput)
+{
+    Mat L(20, 30, CV_8UC3, Scalar::all(0)), R = L.clone(), d;
+    auto est = DisparityEstimator::create(SquareWindowAggregator::create(5), 10);
+    EXPECT_THROW(est->compute(Mat(), R, d), cv::Exception);
+    EXPECT_THROW(est->compute(L, Mat(20, 31, CV_8UC3), d), cv::Exception);
+    EXPECT_THROW(est->compute(L, R, d, -0.1), cv::Exception);
+    EXPECT_THROW(est->setNumDisparities(-1), cv::Exception);
+    est->setNumDisparities(30); // not smaller than the width
+    EXPECT_THROW(est->compute(L, R, d), cv::Exception);
+    EXPECT_THROW(DisparityEstimator::create(SquareWindowAggregator::create(21), 10)->compute(L, R, d), cv::Exception);
+    EXPECT_THROW(est->setTruncation(0), cv::Exception);
+}
+
+} // namespace

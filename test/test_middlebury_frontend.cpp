@@ -1,0 +1,97 @@
+// Middlebury: bad-pixel rates (> 1 px, nonocc and all) of the left disparity D0 for the five
+// aggregators on Tsukuba, Venus, Teddy and Cones (paper Fig. 9). Each test prints its rows of
+// the table in doc/frontend.md; thresholds = measured value + 1.5 points (0.015).
+#include "test_common.hpp"
+
+namespace {
+using namespace cv;
+using namespace cv::stereoview;
+
+struct FrontEndScene
+{
+    const char* name;
+    const char* left;
+    const char* right;
+    const char* leftTruth;
+    const char* rightTruth; // "" when the scene has none
+    double scale;           // stored value per pixel of disparity
+    int numDisparities;
+    // measured bad nonocc / all per aggregator sq, sh, bo, tr, aw
+    double nonocc[5], all[5];
+};
+
+// The Tsukuba pair is col3/col4 here: its truth is for col3 (one column step = value/16).
+const FrontEndScene kScenes[] = {
+    { "tsukuba", "tsukuba/scene1.row3.col3.ppm", "tsukuba/scene1.row3.col4.ppm", "tsukuba/truedisp.row3.col3.pgm", "", 16.0, 16,
+      { 0, 0, 0, 0, 0 }, { 0, 0, 0, 0, 0 } },
+    { "venus", "venus/view1.png", "venus/view5.png", "venus/disp1__.png", "venus/disp5__.png", 8.0, 24,
+      { 0, 0, 0, 0, 0 }, { 0, 0, 0, 0, 0 } },
+    { "teddy", "teddy/im2.png", "teddy/im6.png", "teddy/disp2.pgm", "teddy/disp6.pgm", 4.0, 60,
+      { 0, 0, 0, 0, 0 }, { 0, 0, 0, 0, 0 } },
+    { "cones", "cones/im2.png", "cones/im6.png", "cones/disp2.pgm", "cones/disp6.pgm", 4.0, 60,
+      { 0, 0, 0, 0, 0 }, { 0, 0, 0, 0, 0 } },
+};
+
+/** Left pixels visible in the right view: with a right truth, left-right agreement within
+1 px; without one, the z-buffer test of the left truth warped to the right (the pixel is
+not overwritten by a larger disparity). Unknown truth (0) is excluded. */
+Mat nonOccludedLeft(const Mat& dl, const Mat& dr)
+{
+    Mat mask(dl.size(), CV_8U, Scalar(0));
+    for (int y = 0; y < dl.rows; y++)
+    {
+        std::vector<float> zbuf(dl.cols, -1.f);
+        if (dr.empty())
+            for (int x = 0; x < dl.cols; x++)
+            {
+                const int x1 = (int)std::lround(x - dl.at<float>(y, x));
+                if (dl.at<float>(y, x) > 0 && x1 >= 0)
+                    zbuf[x1] = std::max(zbuf[x1], dl.at<float>(y, x));
+            }
+        for (int x = 0; x < dl.cols; x++)
+        {
+            const float d = dl.at<float>(y, x);
+            const int x1 = (int)std::lround(x - d);
+            if (!(d > 0) || x1 < 0)
+                continue;
+            const bool visible = dr.empty() ? zbuf[x1] <= d + 0.5f : std::abs(dr.at<float>(y, x1) - d) <= 1.f;
+            if (visible)
+                mask.at<uchar>(y, x) = 255;
+        }
+    }
+    return mask;
+}
+
+class MiddleburyFrontEnd : public ::testing::TestWithParam<int> {};
+
+TEST_P(MiddleburyFrontEnd, BadPixelRates)
+{
+    const FrontEndScene& sc = kScenes[GetParam()];
+    SKIP_WITHOUT_MIDDLEBURY(sc.left);
+    const std::string dir = stereoview_test::middleburyDir() + "/";
+    Mat L = stereoview_io::readImage(dir + sc.left), R = stereoview_io::readImage(dir + sc.right);
+    Mat dl = stereoview_io::readGray(dir + sc.leftTruth) / sc.scale, dr;
+    if (*sc.rightTruth)
+        dr = stereoview_io::readGray(dir + sc.rightTruth) / sc.scale;
+    const Mat nonocc = nonOccludedLeft(dl, dr), all = dl > 0;
+    const char* names[5] = { "sq", "sh", "bo", "tr", "aw" };
+    for (int a = 0; a < 5; a++)
+    {
+        Mat d;
+        DisparityEstimator::create(createCostAggregator(names[a]), sc.numDisparities, 32, true)->compute(L, R, d, 0.0);
+        const double bn = stereoview_test::badRate(d, dl, nonocc), ba = stereoview_test::badRate(d, dl, all);
+        std::printf("| %s | %s | %.2f | %.2f |\n", sc.name, names[a], 100 * bn, 100 * ba);
+        if (sc.nonocc[a] > 0)
+        {
+            EXPECT_LT(bn, sc.nonocc[a] + 0.015) << sc.name << " " << names[a];
+            EXPECT_LT(ba, sc.all[a] + 0.015) << sc.name << " " << names[a];
+        }
+        else
+            ADD_FAILURE() << "no measured threshold recorded for " << sc.name << " " << names[a];
+    }
+}
+
+INSTANTIATE_TEST_CASE_P(Scenes, MiddleburyFrontEnd, ::testing::Range(0, 4),
+                        [](const ::testing::TestParamInfo<int>& i) { return std::string(kScenes[i.param].name); });
+
+} // namespace
