@@ -11,7 +11,7 @@ int estimateDisparityRange(InputArray left, InputArray right)
     detail::checkImagePair(left, right);
     const int W = left.cols();
     if (W < 3)
-        CV_Error_(Error::StsBadArg, ("stereoview: cannot estimate a disparity range on an image %d pixels wide", W));
+        CV_Error_(Error::StsBadArg, ("stereoview: cannot estimate a disparity range on an image %d pixels wide; it needs at least 3 columns", W));
     Mat l = left.getMat(), r = right.getMat();
     // Reduce by 4 (by 2 or not at all for small images): coarse pixels, cheap full-range search.
     int scale = 1;
@@ -23,7 +23,7 @@ int estimateDisparityRange(InputArray left, InputArray right)
     }
     const int Wc = l.cols;
     const int Sc = std::max(1, std::min(Wc - 1, Wc / 2));
-    const int win = std::min(5, std::min(l.rows, l.cols) | 1) >= 5 ? 5 : 1;
+    const int win = std::min(l.rows, l.cols) >= 5 ? 5 : 1; // 5x5 at coarse = 20x20 at full size
     Ptr<CostAggregator> sq = SquareWindowAggregator::create(win);
     detail::ImagePlanes L, R;
     detail::toPlanes(l, L);

@@ -53,7 +53,15 @@ struct Scene
     static double lattice(const Layer& l, int i, int y, int c)
     {
         const double noise = (hash(l.seed + 31u * (uint32_t)c, (uint32_t)i, (uint32_t)y) & 0xFFFF) / 65535.0;
-        const double pattern = 0.5 + 0.5 * std::sin(0.37 * i + 0.23 * y + l.seed + 2.1 * c) * std::cos(0.11 * y - 0.07 * i);
+        // smooth value noise on an 8-px lattice: mid-frequency structure that is not periodic
+        // (a periodic pattern would make coarse matching ambiguous, unlike real scenes)
+        const int gi = (int)std::floor(i / 8.0), gy = (int)std::floor(y / 8.0);
+        const double fi = i / 8.0 - gi, fy = y / 8.0 - gy;
+        auto node = [&](int a, int b) {
+            return (hash(l.seed * 7u + 101u * (uint32_t)c, (uint32_t)a, (uint32_t)b) & 0xFFFF) / 65535.0;
+        };
+        const double pattern = (1 - fy) * ((1 - fi) * node(gi, gy) + fi * node(gi + 1, gy)) +
+                               fy * ((1 - fi) * node(gi, gy + 1) + fi * node(gi + 1, gy + 1));
         return 20.0 + 215.0 * (0.55 * noise + 0.45 * pattern);
     }
     static double texture(const Layer& l, double x0, int y, int c)

@@ -85,8 +85,8 @@ TEST(DisparityEstimator, SyntheticFrontoParallelLayersAreExactAwayFromEdges)
     Mat d;
     DisparityEstimator::create(SquareWindowAggregator::create(11), 32)->compute(L, R, d, 0.0);
     const double bad = stereoview_test::badRate(d, truth, visible);
-    // measured 0.047 (foreground fattening near the box edges only); margin 0.03
-    EXPECT_LT(bad, 0.08);
+    // measured 0.0013 (a few pixels of foreground fattening at the box edges); margin 0.009
+    EXPECT_LT(bad, 0.01);
 }
 
 TEST(DisparityEstimator, ViewDependentDisparityOnTheVirtualLattice)
@@ -100,8 +100,8 @@ TEST(DisparityEstimator, ViewDependentDisparityOnTheVirtualLattice)
     Mat d;
     DisparityEstimator::create(SquareWindowAggregator::create(11), 32)->compute(L, R, d, 0.5);
     const double bad = stereoview_test::badRate(d, dc, dc > 0);
-    // measured 0.08; margin 0.04
-    EXPECT_LT(bad, 0.12);
+    // measured 0.036 (slanted background: integer WTA vs fractional truth, box edges); margin 0.024
+    EXPECT_LT(bad, 0.06);
 }
 
 TEST(DisparityEstimator, GreyAndColourAndPersistence)
@@ -113,7 +113,8 @@ TEST(DisparityEstimator, GreyAndColourAndPersistence)
     auto est = DisparityEstimator::create(SquareWindowAggregator::create(9), 32, 40, true);
     Mat d;
     est->compute(L, R, d);
-    EXPECT_LT(stereoview_test::badRate(d, truth, sc.leftVisibleInRight()), 0.08);
+    // measured 0.0008; margin 0.009
+    EXPECT_LT(stereoview_test::badRate(d, truth, sc.leftVisibleInRight()), 0.01);
     EXPECT_EQ(est->getLastNumDisparities(), 32);
 
     FileStorage fs(".yml", FileStorage::WRITE + FileStorage::MEMORY);
@@ -141,14 +142,16 @@ TEST(DisparityRange, CoversTheTrueRangeWithoutWastingMuch)
         const int S = estimateDisparityRange(L, R);
         const int needed = (int)c.fg + 1; // disparities 0..fg
         EXPECT_GE(S, needed) << "fg=" << c.fg;
-        // coarse pass at 1/4 resolution: margin of 2 coarse pixels (8) + rounding, at least 16
+        // coarse pass at 1/4 resolution: margin of 2 coarse pixels (8) + rounding, at least 16;
+        // measured S - needed = 8, 8, 7, 10 for the four cases
         EXPECT_LE(S, std::max(16, needed + 14)) << "fg=" << c.fg;
 
         auto est = DisparityEstimator::create(SquareWindowAggregator::create(11), 0);
         Mat d;
         est->compute(L, R, d);
         EXPECT_EQ(est->getLastNumDisparities(), S);
-        EXPECT_LT(stereoview_test::badRate(d, dl, sc.leftVisibleInRight()), 0.1) << "fg=" << c.fg;
+        // measured 0.0003..0.0013; margin ~0.009
+        EXPECT_LT(stereoview_test::badRate(d, dl, sc.leftVisibleInRight()), 0.01) << "fg=" << c.fg;
     }
 }
 

@@ -23,13 +23,13 @@ struct FrontEndScene
 // The Tsukuba pair is col3/col4 here: its truth is for col3 (one column step = value/16).
 const FrontEndScene kScenes[] = {
     { "tsukuba", "tsukuba/scene1.row3.col3.ppm", "tsukuba/scene1.row3.col4.ppm", "tsukuba/truedisp.row3.col3.pgm", "", 16.0, 16,
-      { 0, 0, 0, 0, 0 }, { 0, 0, 0, 0, 0 } },
+      { 0.0705, 0.0725, 0.0678, 0.0478, 0.0357 }, { 0.0906, 0.0872, 0.0882, 0.0643, 0.0492 } },
     { "venus", "venus/view1.png", "venus/view5.png", "venus/disp1__.png", "venus/disp5__.png", 8.0, 24,
-      { 0, 0, 0, 0, 0 }, { 0, 0, 0, 0, 0 } },
+      { 0.0826, 0.0839, 0.0765, 0.0265, 0.0386 }, { 0.1059, 0.1037, 0.0989, 0.0436, 0.0533 } },
     { "teddy", "teddy/im2.png", "teddy/im6.png", "teddy/disp2.pgm", "teddy/disp6.pgm", 4.0, 60,
-      { 0, 0, 0, 0, 0 }, { 0, 0, 0, 0, 0 } },
+      { 0.1753, 0.1819, 0.1515, 0.1241, 0.1215 }, { 0.2522, 0.2502, 0.2268, 0.1934, 0.1914 } },
     { "cones", "cones/im2.png", "cones/im6.png", "cones/disp2.pgm", "cones/disp6.pgm", 4.0, 60,
-      { 0, 0, 0, 0, 0 }, { 0, 0, 0, 0, 0 } },
+      { 0.1020, 0.1609, 0.1153, 0.0759, 0.0567 }, { 0.1945, 0.2338, 0.2047, 0.1522, 0.1383 } },
 };
 
 /** Left pixels visible in the right view: with a right truth, left-right agreement within
@@ -75,11 +75,13 @@ TEST_P(MiddleburyFrontEnd, BadPixelRates)
         dr = stereoview_io::readGray(dir + sc.rightTruth) / sc.scale;
     const Mat nonocc = nonOccludedLeft(dl, dr), all = dl > 0;
     const char* names[5] = { "sq", "sh", "bo", "tr", "aw" };
+    double rate[5] = { 0, 0, 0, 0, 0 };
     for (int a = 0; a < 5; a++)
     {
         Mat d;
         DisparityEstimator::create(createCostAggregator(names[a]), sc.numDisparities, 32, true)->compute(L, R, d, 0.0);
         const double bn = stereoview_test::badRate(d, dl, nonocc), ba = stereoview_test::badRate(d, dl, all);
+        rate[a] = bn;
         std::printf("| %s | %s | %.2f | %.2f |\n", sc.name, names[a], 100 * bn, 100 * ba);
         if (sc.nonocc[a] > 0)
         {
@@ -89,6 +91,10 @@ TEST_P(MiddleburyFrontEnd, BadPixelRates)
         else
             ADD_FAILURE() << "no measured threshold recorded for " << sc.name << " " << names[a];
     }
+    // Paper Fig. 9: truncated windows and adaptive weights are the most accurate; both beat
+    // the square window on every scene (measured margins 2.3..5.6 points).
+    EXPECT_LT(rate[3], rate[0]) << sc.name;
+    EXPECT_LT(rate[4], rate[0]) << sc.name;
 }
 
 INSTANTIATE_TEST_CASE_P(Scenes, MiddleburyFrontEnd, ::testing::Range(0, 4),

@@ -1,0 +1,95 @@
+// The whole chain on the device (ViewSynthesizer::synthesize with UMat in and out): every
+// aggregator x warping mode against the CPU path, and the fallback with OpenCL disabled.
+#include "ocl_test_common.hpp"
+
+namespace stereoview_test {
+namespace {
+
+using namespace cv;
+using namespace cv::stereoview;
+
+struct SynthCase
+{
+    const char* aggregator;
+    int mode;
+};
+
+class OCL_Synthesis : public ::testing::TestWithParam<SynthCase> {};
+
+// Tolerances: disparities identical except at float-rounding cost ties (< 0.5 % of the
+// pixels); the view follows them: < 1 % of the pixels differ by more than one grey level.
+TEST_P(OCL_Synthesis, UMatMatchesMat)
+{
+    OCL_REQUIRE_DEVICE();
+    const SynthCase p = GetParam();
+    Pair pair(3);
+    Ptr<ViewSynthesizer> vs = ViewSynthesizer::create(createCostAggregator(p.aggregator), p.mode, 32);
+    Mat view, disp, holes;
+    vs->synthesize(pair.left, pair.right, 0.5, view, disp, holes);
+    UMat uL = pair.left.getUMat(ACCESS_READ), uR = pair.right.getUMat(ACCESS_READ), uview, udisp, uholes;
+    const int64_t before = launches();
+    vs->synthesize(uL, uR, 0.5, uview, udisp, uholes);
+    EXPECT_GT(launches() - before, 8 * 3 + 2) << "the chain did not run on the device";
+    ASSERT_EQ(uview.type(), view.type());
+    EXPECT_LT(differingFraction(udisp.getMat(ACCESS_READ), disp), 0.005);
+    EXPECT_LT(differingFraction(uholes.getMat(ACCESS_READ), holes), 0.005);
+    EXPECT_LT(differingFraction(uview.getMat(ACCESS_READ), view, 1.0), 0.01);
+    const StageTimes t = vs->getLastStageTimes();
+    EXPECT_GT(t.total, 0.0);
+    EXPECT_GE(t.total, t.cost + t.aggregation + t.selection + t.warping);
+}
+
+INSTANTIATE_TEST_CASE_P(Stereoview, OCL_Synthesis,
+                        ::testing::Values(SynthCase{ "sq", FORWARD_WARPING }, SynthCase{ "sq", INVERSE_WARPING },
+                                          SynthCase{ "sh", FORWARD_WARPING }, SynthCase{ "sh", INVERSE_WARPING },
+                                          SynthCase{ "bo", FORWARD_WARPING }, SynthCase{ "bo", INVERSE_WARPING },
+                                          SynthCase{ "tr", FORWARD_WARPING }, SynthCase{ "tr", INVERSE_WARPING },
+                                          SynthCase{ "aw", FORWARD_WARPING }, SynthCase{ "aw", INVERSE_WARPING }));
+
+// setUseOpenCL(false): UMat arguments take the CPU path: no kernel launch, the CPU result.
+TEST(OCL_Fallback, DisabledOpenCLRunsCpuPath)
+{
+    OCL_REQUIRE_DEVICE();
+    Pair pair(3);
+    Ptr<ViewSynthesizer> vs = ViewSynthesizer::create(createCostAggregator("tr"), INVERSE_WARPING, 32);
+    Mat view, disp;
+    vs->synthesize(pair.left, pair.right, 0.5, view, disp);
+    Ptr<DisparityEstimator> est = DisparityEstimator::create(createCostAggregator("sq"), 32);
+    Mat d0;
+    est->compute(pair.left, pair.right, d0);
+
+    cv::ocl::setUseOpenCL(false);
+    UMat uL = pair.left.getUMat(ACCESS_READ), uR = pair.right.getUMat(ACCESS_READ), uview, udisp, ud0;
+    const int64_t before = launches();
+    vs->synthesize(uL, uR, 0.5, uview, udisp);
+    est->compute(uL, uR, ud0);
+    const int64_t after = launches();
+    cv::ocl::setUseOpenCL(true);
+    EXPECT_EQ(after, before) << "kernels ran although OpenCL was disabled";
+    EXPECT_EQ(maxAbsDiff(uview.getMat(ACCESS_READ), view), 0.0);
+    EXPECT_EQ(maxAbsDiff(udisp.getMat(ACCESS_READ), disp), 0.0);
+    EXPECT_EQ(maxAbsDiff(ud0.getMat(ACCESS_READ), d0), 0.0);
+}
+
+// Programs are built once per option set: a second run of the same chain must not pay the
+// build again (a rebuild costs hundreds of ms on PoCL; the chain itself a few ms here).
+TEST(OCL_Fallback, NoRebuildPerCall)
+{
+    OCL_REQUIRE_DEVICE();
+    Pair pair(3);
+    Ptr<ViewSynthesizer> vs = ViewSynthesizer::create(createCostAggregator("sh"), FORWARD_WARPING, 16);
+    UMat uL = pair.left.getUMat(ACCESS_READ), uR = pair.right.getUMat(ACCESS_READ), uview;
+    vs->synthesize(uL, uR, 0.5, uview); // warm-up: builds (or loads from the cache)
+    double best = 1e9;
+    for (int i = 0; i < 3; i++)
+    {
+        const int64 t = getTickCount();
+        vs->synthesize(uL, uR, 0.5, uview);
+        cv::ocl::finish();
+        best = std::min(best, (getTickCount() - t) * 1000.0 / getTickFrequency());
+    }
+    EXPECT_LT(best, 150.0) << "ms per call: looks like a per-call program build";
+}
+
+} // namespace
+} // namespace stereoview_test

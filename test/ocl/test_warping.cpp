@@ -1,0 +1,97 @@
+// OpenCL forward and inverse warping (with hole detection) against the CPU warpers, on the
+// true disparities of the synthetic scene. The device stage functions are called directly:
+// the one-line hooks in forward_warping.cpp / inverse_warping.cpp route UMat calls to them.
+#include "ocl_test_common.hpp"
+
+namespace stereoview_test {
+namespace {
+
+using namespace cv;
+using namespace cv::stereoview;
+
+struct WarpCase
+{
+    int channels;
+    int depth;
+    double s;
+};
+
+class OCL_Warping : public ::testing::TestWithParam<WarpCase> {};
+
+// Forward: exact (integer splat positions from the same double arithmetic, copies of pixels).
+TEST_P(OCL_Warping, ForwardExact)
+{
+    OCL_REQUIRE_DEVICE();
+    const WarpCase p = GetParam();
+    Pair pair(p.channels);
+    Mat L, R, D;
+    pair.left.convertTo(L, p.depth);
+    pair.right.convertTo(R, p.depth);
+    D = pair.trueLeftDisparity.clone();
+    D(Rect(10, 10, 5, 5)).setTo(INVALID_DISPARITY); // invalid pixels do not splat
+    for (int source : { ForwardWarper::FROM_LEFT, ForwardWarper::FROM_RIGHT })
+    {
+        Ptr<ForwardWarper> fw = ForwardWarper::create(source);
+        Mat v, h, vd;
+        fw->warp(L, R, D, p.s, v, h, vd);
+        UMat uv, uh, uvd;
+        const int64_t before = launches();
+        ASSERT_TRUE(cv::stereoview::detail::ocl_forwardWarp(L.getUMat(ACCESS_READ), R.getUMat(ACCESS_READ), D.getUMat(ACCESS_READ), p.s,
+                                            source, uv, uh, uvd));
+        EXPECT_GT(launches(), before);
+        EXPECT_EQ(maxAbsDiff(uv.getMat(ACCESS_READ), v), 0.0);
+        EXPECT_EQ(maxAbsDiff(uh.getMat(ACCESS_READ), h), 0.0);
+        EXPECT_EQ(maxAbsDiff(uvd.getMat(ACCESS_READ), vd), 0.0);
+    }
+}
+
+// Inverse: view within 1 grey level (float rounding before the rounding to 8 bits; 1e-3 for
+// float images); the hole test compares a float with l, so at most 0.5 % of the mask differs.
+TEST_P(OCL_Warping, InverseWithHoleDetection)
+{
+    OCL_REQUIRE_DEVICE();
+    const WarpCase p = GetParam();
+    Scene sc = layeredScene(p.channels);
+    Mat l8, r8, Ds, dl, dr;
+    sc.render(0.0, l8, dl);
+    sc.render(1.0, r8, dr);
+    Mat tmp;
+    sc.render(p.s, tmp, Ds);
+    Mat L, R;
+    l8.convertTo(L, p.depth);
+    r8.convertTo(R, p.depth);
+    Ds(Rect(40, 20, 6, 3)).setTo(INVALID_DISPARITY);
+    Ptr<InverseWarper> iw = InverseWarper::create(20.0);
+    Mat v, h, vd;
+    iw->warp(L, R, Ds, p.s, v, h, vd);
+    UMat uv, uh, uvd;
+    const int64_t before = launches();
+    ASSERT_TRUE(cv::stereoview::detail::ocl_inverseWarp(L.getUMat(ACCESS_READ), R.getUMat(ACCESS_READ), Ds.getUMat(ACCESS_READ), p.s,
+                                        20.0, uv, uh, uvd));
+    EXPECT_GT(launches(), before);
+    EXPECT_LE(maxAbsDiff(uv.getMat(ACCESS_READ), v), p.depth == CV_8U ? 1.0 : 1e-3);
+    EXPECT_LT(differingFraction(uh.getMat(ACCESS_READ), h), 0.005);
+    EXPECT_EQ(maxAbsDiff(uvd.getMat(ACCESS_READ), vd), 0.0);
+}
+
+INSTANTIATE_TEST_CASE_P(Stereoview, OCL_Warping,
+                        ::testing::Values(WarpCase{ 3, CV_8U, 0.5 }, WarpCase{ 3, CV_8U, 0.3 }, WarpCase{ 1, CV_8U, 0.7 },
+                                          WarpCase{ 3, CV_32F, 0.5 }, WarpCase{ 1, CV_32F, 1.0 }));
+
+// Invalid user input falls back to the CPU path, which raises its error.
+TEST(OCL_Warping, BadDisparityFallsBackToCpuError)
+{
+    OCL_REQUIRE_DEVICE();
+    Pair pair(3);
+    Mat D = pair.trueLeftDisparity.clone();
+    D.at<float>(3, 3) = -0.5f;
+    UMat uv, uh;
+    EXPECT_FALSE(cv::stereoview::detail::ocl_forwardWarp(pair.left.getUMat(ACCESS_READ), pair.right.getUMat(ACCESS_READ),
+                                         D.getUMat(ACCESS_READ), 0.5, ForwardWarper::FROM_LEFT, uv, uh, noArray()));
+    EXPECT_THROW(ForwardWarper::create()->warp(pair.left.getUMat(ACCESS_READ), pair.right.getUMat(ACCESS_READ),
+                                               D.getUMat(ACCESS_READ), 0.5, uv, uh),
+                 cv::Exception);
+}
+
+} // namespace
+} // namespace stereoview_test

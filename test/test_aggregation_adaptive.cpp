@@ -1,0 +1,323 @@
+// Adaptive weights aggregation (AW): against a brute-force double reference with explicit
+// separable weights, persistence, parameter checks, guide handling, long rows, constant
+// planes, and the synthetic scene end to end.
+#include "test_common.hpp"
+
+#include <opencv2/core/utility.hpp>
+#include <cstdio>
+
+namespace {
+
+using cv::Mat;
+using cv::Ptr;
+using namespace cv::stereoview;
+
+//! Guide channel c at (y, x) as a double, from CV_8U or CV_32F, 1 or 3 channels.
+double guideAt(const Mat& g, int y, int x, int c)
+{
+    const int cn = g.channels();
+    return g.depth() == CV_8U ? (double)g.ptr<uchar>(y)[x * cn + c] : (double)g.ptr<float>(y)[x * cn + c];
+}
+
+//! Explicit weight exp(-dc/gs) * exp(-|t|/gp), dc the Euclidean distance of the two pixels.
+double awWeight(const Mat& g, int y, int x, int yb, int xb, int t, double gs, double gp)
+{
+    double d2 = 0;
+    for (int c = 0; c < g.channels(); c++)
+    {
+        const double e = guideAt(g, y, x, c) - guideAt(g, yb, xb, c);
+        d2 += e * e;
+    }
+    return std::exp(-std::sqrt(d2) / gs) * std::exp(-std::abs(t) / gp);
+}
+
+/** Plain reference: horizontal pass sum_u wH c(x+u) / sum_u wH over in-image u, then the
+vertical pass on its result, likewise. */
+Mat referenceAW(const Mat& cost, const Mat& guide, int windowSize, double gs, double gp)
+{
+    const int r = windowSize / 2, H = cost.rows, W = cost.cols;
+    std::vector<double> h((size_t)H * W);
+    for (int y = 0; y < H; y++)
+        for (int x = 0; x < W; x++)
+        {
+            double num = 0, den = 0;
+            for (int u = -r; u <= r; u++)
+            {
+                if (x + u < 0 || x + u >= W)
+                    continue;
+                const double w = awWeight(guide, y, x, y, x + u, u, gs, gp);
+                num += w * cost.at<float>(y, x + u);
+                den += w;
+            }
+            h[(size_t)y * W + x] = num / den;
+        }
+    Mat out(cost.size(), CV_32F);
+    for (int y = 0; y < H; y++)
+        for (int x = 0; x < W; x++)
+        {
+            double num = 0, den = 0;
+            for (int v = -r; v <= r; v++)
+            {
+                if (y + v < 0 || y + v >= H)
+                    continue;
+                const double w = awWeight(guide, y, x, y + v, x, v, gs, gp);
+                num += w * h[(size_t)(y + v) * W + x];
+                den += w;
+            }
+            out.at<float>(y, x) = (float)(num / den);
+        }
+    return out;
+}
+
+Mat randomCost(cv::Size size, uint64 seed)
+{
+    Mat c(size, CV_32F);
+    cv::RNG rng(seed);
+    rng.fill(c, cv::RNG::UNIFORM, 0.f, 255.f);
+    return c;
+}
+
+//! A guide with structure (blocks) and noise, so the weights vary strongly.
+Mat randomGuide(cv::Size size, int type, uint64 seed)
+{
+    cv::RNG rng(seed);
+    Mat g(size, CV_MAKETYPE(CV_32F, CV_MAT_CN(type)));
+    rng.fill(g, cv::RNG::UNIFORM, 0.f, 40.f);
+    for (int i = 0; i < 6; i++)
+    {
+        const cv::Rect rc(rng.uniform(0, size.width), rng.uniform(0, size.height), rng.uniform(3, size.width),
+                          rng.uniform(3, size.height));
+        cv::Mat roi = g(rc & cv::Rect(cv::Point(), size));
+        roi += cv::Scalar(rng.uniform(0, 200), rng.uniform(0, 200), rng.uniform(0, 200));
+    }
+    Mat out;
+    g.convertTo(out, type);
+    return out;
+}
+
+double maxAbsDiff(const Mat& a, const Mat& b) { return cv::norm(a, b, cv::NORM_INF); }
+
+// Tolerance: 1e-3 absolute on the 0..255 cost (float weights and sums vs double loops).
+const double kTol = 1e-3;
+
+TEST(AdaptiveWeights, MatchesBruteForceReference)
+{
+    struct Case
+    {
+        cv::Size size;
+        int guideType, windowSize;
+        double gs, gp;
+    };
+    const Case cases[] = {
+        { cv::Size(37, 23), CV_8UC3, 5, 17.6, 40.0 },
+        { cv::Size(37, 23), CV_8UC3, 21, 17.6, 40.0 },  // windows cross both borders
+        { cv::Size(70, 50), CV_8UC3, 33, 17.6, 40.0 },  // defaults
+        { cv::Size(70, 50), CV_8UC1, 33, 17.6, 40.0 },  // grey guide: dc = |difference|
+        { cv::Size(70, 50), CV_32FC3, 33, 5.0, 10.0 },  // float guide, sharp weights
+        { cv::Size(45, 40), CV_32FC1, 9, 100.0, 3.0 },
+        { cv::Size(33, 33), CV_8UC3, 33, 17.6, 40.0 },  // window as large as the image
+        { cv::Size(40, 35), CV_8UC3, 1, 17.6, 40.0 },   // r = 0: identity
+        { cv::Size(131, 61), CV_8UC3, 17, 17.6, 40.0 }, // SIMD body plus scalar tails
+    };
+    int seed = 3;
+    for (const Case& c : cases)
+    {
+        SCOPED_TRACE(cv::format("%dx%d type %d window %d gs %g gp %g", c.size.width, c.size.height, c.guideType,
+                                c.windowSize, c.gs, c.gp));
+        const Mat guide = randomGuide(c.size, c.guideType, seed++), cost = randomCost(c.size, seed++);
+        Ptr<AdaptiveWeightsAggregator> agg = AdaptiveWeightsAggregator::create(c.windowSize, c.gs, c.gp);
+        agg->setGuideImage(guide);
+        Mat out;
+        agg->aggregate(cost, out);
+        ASSERT_EQ(out.type(), CV_32FC1);
+        ASSERT_EQ(out.size(), cost.size());
+        EXPECT_LE(maxAbsDiff(out, referenceAW(cost, guide, c.windowSize, c.gs, c.gp)), kTol);
+    }
+}
+
+TEST(AdaptiveWeights, SeparableWeightsMatchReference)
+{
+    // The weights alone: a cost that is a unit impulse at (x0, y0) aggregates to
+    // A(x, y) = wV(x,y,y0-y)/mV(x,y) * wH(x,y0,x0-x)/mH(x,y0): the separable normalised
+    // weights, checked tap by tap against explicit ones (exp(-dc/gs)*exp(-|u|/gp)).
+    const cv::Size sz(60, 45);
+    const Mat guide = randomGuide(sz, CV_8UC3, 11);
+    const int r = 16, x0 = 30, y0 = 5;
+    Mat cost(sz, CV_32F, cv::Scalar(0)), out;
+    cost.at<float>(y0, x0) = 1.f;
+    Ptr<AdaptiveWeightsAggregator> agg = AdaptiveWeightsAggregator::create();
+    agg->setGuideImage(guide);
+    agg->aggregate(cost, out);
+    auto normWeight = [&](int y, int x, bool vertical, int t) {
+        double den = 0;
+        for (int k = -r; k <= r; k++)
+        {
+            const int yy = vertical ? y + k : y, xx = vertical ? x : x + k;
+            if (yy >= 0 && yy < sz.height && xx >= 0 && xx < sz.width)
+                den += awWeight(guide, y, x, yy, xx, k, 17.6, 40.0);
+        }
+        return awWeight(guide, y, x, vertical ? y + t : y, vertical ? x : x + t, t, 17.6, 40.0) / den;
+    };
+    double worst = 0;
+    for (int y = 0; y < sz.height; y++)
+        for (int x = 0; x < sz.width; x++)
+        {
+            double expected = 0;
+            if (std::abs(y0 - y) <= r && std::abs(x0 - x) <= r)
+                expected = normWeight(y, x, true, y0 - y) * normWeight(y0, x, false, x0 - x);
+            worst = std::max(worst, std::abs(out.at<float>(y, x) - expected) / std::max(expected, 1e-3));
+        }
+    EXPECT_LE(worst, 1e-4); // relative (or absolute below 1e-3)
+}
+
+TEST(AdaptiveWeights, LongRowsAndColumns)
+{
+    // 4096-px rows and columns against the double reference (tolerance 1e-3 on 0..255).
+    for (const cv::Size sz : { cv::Size(4096, 33), cv::Size(33, 4096) })
+    {
+        SCOPED_TRACE(cv::format("%dx%d", sz.width, sz.height));
+        const Mat guide = randomGuide(sz, CV_8UC3, 21), cost = randomCost(sz, 22);
+        Ptr<AdaptiveWeightsAggregator> agg = AdaptiveWeightsAggregator::create();
+        agg->setGuideImage(guide);
+        Mat out;
+        agg->aggregate(cost, out);
+        EXPECT_LE(maxAbsDiff(out, referenceAW(cost, guide, 33, 17.6, 40.0)), kTol);
+    }
+}
+
+TEST(AdaptiveWeights, BandsGiveSameResultAsOneBand)
+{
+    const cv::Size sz(90, 180);
+    const Mat guide = randomGuide(sz, CV_8UC3, 5), cost = randomCost(sz, 6);
+    Ptr<AdaptiveWeightsAggregator> agg = AdaptiveWeightsAggregator::create();
+    agg->setGuideImage(guide);
+    Mat multi, single;
+    agg->aggregate(cost, multi);
+    const int nt = cv::getNumThreads();
+    cv::setNumThreads(1);
+    agg->aggregate(cost, single);
+    cv::setNumThreads(nt);
+    EXPECT_LE(maxAbsDiff(multi, single), 1e-5);
+}
+
+TEST(AdaptiveWeights, ConstantPlaneStaysConstant)
+{
+    // Normalised weights sum to 1 (the centre weight is 1, so a sum is never zero), also
+    // where the guide varies sharply and at the borders.
+    const cv::Size sz(77, 41);
+    const Mat guide = randomGuide(sz, CV_8UC3, 8);
+    Ptr<AdaptiveWeightsAggregator> agg = AdaptiveWeightsAggregator::create(33, 1.0, 1.0); // very sharp weights
+    agg->setGuideImage(guide);
+    for (float v : { 0.f, 1.f, 200.f, 255.f })
+    {
+        Mat cost(sz, CV_32F, cv::Scalar(v)), out;
+        agg->aggregate(cost, out);
+        EXPECT_LE(maxAbsDiff(out, cost), 1e-3) << v;
+    }
+}
+
+TEST(AdaptiveWeights, ParameterChangesRecomputeWeights)
+{
+    const cv::Size sz(50, 40);
+    const Mat guide = randomGuide(sz, CV_8UC3, 13), cost = randomCost(sz, 14);
+    Ptr<AdaptiveWeightsAggregator> agg = AdaptiveWeightsAggregator::create();
+    agg->setGuideImage(guide);
+    agg->setWindowSize(11);
+    agg->setGammaColor(8.0);
+    agg->setGammaProximity(5.0);
+    Mat out;
+    agg->aggregate(cost, out);
+    EXPECT_LE(maxAbsDiff(out, referenceAW(cost, guide, 11, 8.0, 5.0)), kTol);
+}
+
+TEST(AdaptiveWeights, GuideRequiredAndSizeChecked)
+{
+    Ptr<AdaptiveWeightsAggregator> agg = AdaptiveWeightsAggregator::create();
+    EXPECT_TRUE(agg->usesGuideImage());
+    const Mat cost = randomCost(cv::Size(50, 40), 1);
+    Mat out;
+    try
+    {
+        agg->aggregate(cost, out);
+        FAIL() << "no guide image: expected an exception";
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_NE(std::string(e.what()).find("setGuideImage"), std::string::npos) << e.what();
+    }
+    agg->setGuideImage(randomGuide(cv::Size(51, 40), CV_8UC3, 2));
+    EXPECT_THROW(agg->aggregate(cost, out), cv::Exception);
+    EXPECT_THROW(agg->setGuideImage(Mat()), cv::Exception);
+    EXPECT_THROW(agg->setGuideImage(Mat(40, 50, CV_16UC1, cv::Scalar(0))), cv::Exception);
+    agg->setGuideImage(randomGuide(cv::Size(50, 40), CV_8UC1, 2));
+    EXPECT_NO_THROW(agg->aggregate(cost, out));
+}
+
+TEST(AdaptiveWeights, WriteReadRoundTrip)
+{
+    Ptr<AdaptiveWeightsAggregator> agg = AdaptiveWeightsAggregator::create(21, 12.5, 30.0);
+    cv::FileStorage fs("aw.yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
+    agg->write(fs);
+    cv::FileStorage in(fs.releaseAndGetString(), cv::FileStorage::READ | cv::FileStorage::MEMORY);
+    Ptr<AdaptiveWeightsAggregator> back = AdaptiveWeightsAggregator::create();
+    back->read(in.root());
+    EXPECT_EQ(back->getWindowSize(), 21);
+    EXPECT_DOUBLE_EQ(back->getGammaColor(), 12.5);
+    EXPECT_DOUBLE_EQ(back->getGammaProximity(), 30.0);
+    EXPECT_EQ(back->getShortName(), "aw");
+    EXPECT_EQ(back->getDefaultName(), "StereoView.AdaptiveWeightsAggregator");
+    cv::FileStorage fs2("tr.yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
+    TruncatedWindowsAggregator::create()->write(fs2);
+    cv::FileStorage in2(fs2.releaseAndGetString(), cv::FileStorage::READ | cv::FileStorage::MEMORY);
+    EXPECT_THROW(back->read(in2.root()), cv::Exception);
+}
+
+TEST(AdaptiveWeights, Defaults)
+{
+    Ptr<AdaptiveWeightsAggregator> agg = AdaptiveWeightsAggregator::create();
+    EXPECT_EQ(agg->getWindowSize(), 33);
+    EXPECT_DOUBLE_EQ(agg->getGammaColor(), 17.6);
+    EXPECT_DOUBLE_EQ(agg->getGammaProximity(), 40.0);
+    EXPECT_EQ(createCostAggregator("aw")->getShortName(), "aw");
+    EXPECT_EQ(createCostAggregator("adaptive")->getShortName(), "aw");
+}
+
+TEST(AdaptiveWeights, BadParametersThrow)
+{
+    const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_THROW(AdaptiveWeightsAggregator::create(34), cv::Exception);
+    EXPECT_THROW(AdaptiveWeightsAggregator::create(-1), cv::Exception);
+    EXPECT_THROW(AdaptiveWeightsAggregator::create(33, 0.0), cv::Exception);
+    EXPECT_THROW(AdaptiveWeightsAggregator::create(33, -3.0), cv::Exception);
+    EXPECT_THROW(AdaptiveWeightsAggregator::create(33, nan), cv::Exception);
+    EXPECT_THROW(AdaptiveWeightsAggregator::create(33, 17.6, 0.0), cv::Exception);
+    EXPECT_THROW(AdaptiveWeightsAggregator::create(33, 17.6, inf), cv::Exception);
+    Ptr<AdaptiveWeightsAggregator> agg = AdaptiveWeightsAggregator::create();
+    try
+    {
+        agg->setGammaProximity(-1.0);
+        FAIL();
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_NE(std::string(e.what()).find("gammaProximity"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(agg->setGammaColor(inf), cv::Exception);
+    EXPECT_DOUBLE_EQ(agg->getGammaColor(), 17.6);
+    EXPECT_DOUBLE_EQ(agg->getGammaProximity(), 40.0);
+}
+
+TEST(AdaptiveWeights, SyntheticSceneEndToEnd)
+{
+    // Measured bad-pixel rate (> 1 px, visible pixels): 0.0024. Threshold: measured + 0.02.
+    const stereoview_test::Scene sc = stereoview_test::layeredScene();
+    Mat left, right, dl, dr, disp;
+    sc.render(0.0, left, dl);
+    sc.render(1.0, right, dr);
+    DisparityEstimator::create(AdaptiveWeightsAggregator::create(), 32)->compute(left, right, disp, 0.0);
+    const double rate = stereoview_test::badRate(disp, dl, sc.leftVisibleInRight());
+    std::printf("[ AW scene ] bad pixels: %.4f\n", rate);
+    EXPECT_LT(rate, 0.0024 + 0.02);
+}
+
+} // namespace

@@ -1,0 +1,394 @@
+// Unified hole handling (paper 3.4.3) on both warping paths.
+#include "test_common.hpp"
+
+#include <opencv2/calib3d.hpp>
+#include <iostream>
+
+using namespace cv;
+using namespace cv::stereoview;
+using stereoview_test::Scene;
+
+namespace {
+
+Mat maxAbsDiff(const Mat& a, const Mat& b)
+{
+    Mat d;
+    absdiff(a, b, d);
+    if (d.channels() > 1)
+    {
+        Mat flat = d.reshape(1, d.rows * d.cols);
+        reduce(flat, flat, 1, REDUCE_MAX);
+        d = flat.reshape(1, a.rows);
+    }
+    return d;
+}
+
+//! The large test scene: background d = 8, box d = 24, 320x160; at s = 0.5 all shifts are integers.
+Scene bigScene(int channels = 3) { return stereoview_test::frontoParallelScene(channels, Size(320, 160), 8, 24); }
+
+//! 255 where the view pixel at s shows a point that both inputs show (from the renderer).
+Mat visibleInBoth(const Scene& sc, double s)
+{
+    Mat Is, Ds, I0, D0, I1, D1;
+    sc.render(s, Is, Ds);
+    sc.render(0.0, I0, D0);
+    sc.render(1.0, I1, D1);
+    Mat vis(sc.size, CV_8U, Scalar(0));
+    for (int y = 0; y < sc.size.height; y++)
+        for (int x = 0; x < sc.size.width; x++)
+        {
+            const float d = Ds.at<float>(y, x);
+            const int r0 = (int)std::floor(x + s * d + 0.5), r1 = (int)std::floor(x - (1 - s) * d + 0.5);
+            if (d >= 0 && r0 >= 0 && r0 < sc.size.width && std::abs(D0.at<float>(y, r0) - d) < 0.5f && r1 >= 0 &&
+                r1 < sc.size.width && std::abs(D1.at<float>(y, r1) - d) < 0.5f)
+                vis.at<uchar>(y, x) = 255;
+        }
+    return vis;
+}
+
+/** The pixels of `cols` on the rows where the hole mask equals the truly occluded pixels there
+(the photometric test missed none of them, so each occlusion is one run). */
+Mat completeRows(const Mat& holes, const Mat& occluded, Range cols)
+{
+    Mat out(holes.size(), CV_8U, Scalar(0));
+    for (int y = 0; y < holes.rows; y++)
+        if (countNonZero(holes.row(y).colRange(cols) != occluded.row(y).colRange(cols)) == 0)
+            out.row(y).colRange(cols).setTo(255);
+    return out;
+}
+
+struct Rendered
+{
+    Mat I0, D0, I1, D1, It, Dt;
+    Rendered(const Scene& sc, double s)
+    {
+        sc.render(0.0, I0, D0);
+        sc.render(1.0, I1, D1);
+        sc.render(s, It, Dt);
+    }
+};
+
+} // namespace
+
+// Inverse path with the true Ds: holes in the left band (right sample outside the image), the
+// right band, occlusions on both sides of the box (left image on its left, right image on its
+// right), plus punched holes in flat areas (no depth gap: colour-match branch). Each has an
+// exact answer with integer shifts. Where the photometric test misses an occluded pixel (its
+// two samples agree within l) the occlusion is split into runs bordered by that pixel, the
+// gap test sees no gap and the colour match guesses on this noise texture: those rows are
+// only counted, not required exact.
+TEST(HoleHandling, InversePathEveryBranchIsExact)
+{
+    const Scene sc = bigScene();
+    const double s = 0.5;
+    Rendered r(sc, s);
+    Mat view, holes, Ds;
+    InverseWarper::create()->warp(r.I0, r.I1, r.Dt, s, view, holes, Ds);
+    const Mat occluded = visibleInBoth(sc, s) == 0;
+    const int W = sc.size.width;
+    const Mat leftOcc = completeRows(holes, occluded, Range(70, 90));
+    const Mat rightOcc = completeRows(holes, occluded, Range(190, 210));
+    // colour-match holes: 3x3 blocks in the background and inside the box, away from the edges
+    Mat punched(sc.size, CV_8U, Scalar(0));
+    for (Point p : { Point(40, 20), Point(150, 70), Point(160, 60), Point(250, 130), Point(120, 50) })
+        punched(Rect(p, Size(3, 3))).setTo(255);
+    ASSERT_EQ(countNonZero(holes & punched), 0);
+    holes |= punched;
+    view.setTo(Scalar::all(0), holes); // the handler must write every hole
+    const Mat before = view.clone(), holesBefore = holes.clone();
+    // every branch has holes
+    Mat band(sc.size, CV_8U, Scalar(0));
+    band.colRange(0, 12).setTo(255);
+    band.colRange(W - 12, W).setTo(255);
+    EXPECT_GT(countNonZero(holes.colRange(0, 4)), 0);         // left band
+    EXPECT_GT(countNonZero(holes.colRange(W - 4, W)), 0);     // right band
+    EXPECT_GT(countNonZero(holes & leftOcc), 100);            // occlusion left of the box
+    EXPECT_GT(countNonZero(holes & rightOcc), 100);           // occlusion right of the box
+
+    Ptr<HoleHandler> hh = HoleHandler::create();
+    hh->handle(r.I0, r.I1, s, view, holes, Ds);
+    EXPECT_EQ(hh->getLastBorderWidth(), 24);
+    EXPECT_EQ(countNonZero(Ds < 0), 0); // no holes remain: every disparity is valid
+    EXPECT_EQ(countNonZero(maxAbsDiff(view, before) & (holesBefore == 0)), 0); // non-holes untouched
+    const Mat wrong = maxAbsDiff(view, r.It) & holesBefore;
+    EXPECT_EQ(countNonZero(wrong & band), 0);
+    EXPECT_EQ(countNonZero(wrong & punched), 0);
+    EXPECT_EQ(countNonZero(wrong & leftOcc), 0);
+    EXPECT_EQ(countNonZero(wrong & rightOcc), 0);
+    const int nHoles = countNonZero(holesBefore), wrongColour = countNonZero(wrong);
+    const int wrongDisp = countNonZero((Ds != r.Dt) & holesBefore);
+    const double nrmseBefore = computeNRMSE(before, r.It), nrmse = computeNRMSE(view, r.It);
+    std::cout << "[ measured ] holes " << nHoles << " wrong colour " << wrongColour << " wrong disparity " << wrongDisp
+              << " complete occlusion rows " << countNonZero(leftOcc.col(80)) << " + " << countNonZero(rightOcc.col(200))
+              << " NRMSE before " << nrmseBefore << " after " << nrmse << std::endl;
+    // measured: 2263 holes, 102 wrong (4.5 %, all in split occlusion runs), 0 wrong disparities,
+    // NRMSE 2.50 -> 0.156
+    EXPECT_LT(wrongColour, nHoles * 0.07);
+    EXPECT_EQ(wrongDisp, 0);
+    EXPECT_LT(nrmse, 0.25);
+}
+
+// Forward path from the left: disocclusions on the right of the box (right image) and the right
+// border band (right image).
+TEST(HoleHandling, ForwardPathDisocclusionsAndBorderAreExact)
+{
+    const Scene sc = bigScene();
+    for (double s : { 0.5, 0.25 })
+    {
+        SCOPED_TRACE(cv::format("s = %g", s));
+        Rendered r(sc, s);
+        Mat view, holes, Ds;
+        ForwardWarper::create()->warp(r.I0, r.I1, r.D0, s, view, holes, Ds);
+        const Mat holesBefore = holes.clone();
+        ASSERT_GT(countNonZero(holes), 0);
+        Ptr<HoleHandler> hh = HoleHandler::create();
+        hh->handle(r.I0, r.I1, s, view, holes, Ds);
+        EXPECT_EQ(countNonZero(Ds < 0), 0);
+        EXPECT_EQ(countNonZero(maxAbsDiff(view, r.It) & holesBefore), 0);
+        EXPECT_EQ(countNonZero((Ds != r.Dt) & holesBefore), 0);
+        EXPECT_EQ(computeNRMSE(view, r.It), 0.0);
+    }
+    // the mirror: from the right, disocclusions left of the box and the left band (left image)
+    Rendered r(sc, 0.5);
+    Mat view, holes, Ds;
+    ForwardWarper::create(ForwardWarper::FROM_RIGHT)->warp(r.I0, r.I1, r.D1, 0.5, view, holes, Ds);
+    HoleHandler::create()->handle(r.I0, r.I1, 0.5, view, holes, Ds);
+    EXPECT_EQ(computeNRMSE(view, r.It), 0.0);
+}
+
+// Slanted surfaces (layeredScene): forward-warping cracks and punched holes where dL and dR
+// differ by less than the gap: filled by colour matching, close to the true view.
+TEST(HoleHandling, SlantedSceneColourMatchAndOcclusions)
+{
+    const Scene sc = stereoview_test::layeredScene();
+    Rendered r(sc, 0.5);
+    Mat view, holes, Ds;
+    ForwardWarper::create()->warp(r.I0, r.I1, r.D0, 0.5, view, holes, Ds);
+    for (Point p : { Point(20, 10), Point(90, 120), Point(170, 30) })
+        holes(Rect(p, Size(4, 2))).setTo(255);
+    const Mat holesBefore = holes.clone();
+    const double before = computeNRMSE(view, r.It);
+    Ptr<HoleHandler> hh = HoleHandler::create();
+    hh->handle(r.I0, r.I1, 0.5, view, holes, Ds);
+    EXPECT_EQ(hh->getLastBorderWidth(), 26);
+    EXPECT_EQ(countNonZero(Ds < 0), 0);
+    Mat dd;
+    absdiff(Ds, r.Dt, dd);
+    const double dispOk = (double)countNonZero((dd <= 1) & holesBefore) / countNonZero(holesBefore);
+    const double nrmse = computeNRMSE(view, r.It), nrmseHoles = computeNRMSE(view, r.It, holesBefore);
+    std::cout << "[ measured ] NRMSE before " << before << " after " << nrmse << " on holes " << nrmseHoles
+              << " disparity within 1 px " << dispOk << std::endl;
+    // measured: after 0.84 (the sub-pixel shifts of the splat on landed pixels dominate), on holes
+    // 0.50, disparity within 1 px 0.959 (the misses: a 2-px strip of background between the two
+    // boxes that neither camera sees, filled with the nearer box's disparity)
+    EXPECT_LT(nrmse, 1.0);
+    EXPECT_LT(nrmseHoles, 0.8);
+    EXPECT_GT(dispOk, 0.94);
+}
+
+// A hand-made row: no depth gap (|2 - 4| <= 2), the colour average around the run is 100;
+// the candidates differ, the one matching 100 wins; the source image is chosen the same way.
+TEST(HoleHandling, ColourMatchChoosesDisparityAndSource)
+{
+    const int W = 40;
+    Mat I0(1, W, CV_8U, Scalar(100)), I1(1, W, CV_8U, Scalar(0));
+    I0.at<uchar>(0, 19) = 200;
+    Mat view(1, W, CV_8U, Scalar(100)), D(1, W, CV_32F, Scalar(2.f)), holes(1, W, CV_8U, Scalar(0));
+    D.colRange(20, W).setTo(4.f);
+    holes.colRange(18, 20).setTo(255);
+    Ptr<HoleHandler> hh = HoleHandler::create(0); // no border bands
+    hh->handle(I0, I1, 0.5, view, holes, D);
+    // x = 18: (dL = 2, left) samples I0(19) = 200, (dR = 4, left) samples I0(20) = 100
+    EXPECT_EQ(D.at<float>(0, 18), 4.f);
+    EXPECT_EQ(view.at<uchar>(0, 18), 100);
+    // x = 19: (dL, left) samples I0(20) = 100: first candidate on ties
+    EXPECT_EQ(D.at<float>(0, 19), 2.f);
+    EXPECT_EQ(view.at<uchar>(0, 19), 100);
+    // right image matching instead
+    Mat view2(1, W, CV_8U, Scalar(0)), D2(1, W, CV_32F, Scalar(3.f));
+    hh->handle(I0, I1, 0.5, view2, holes, D2);
+    EXPECT_EQ(view2.at<uchar>(0, 18), 0);
+    EXPECT_EQ(view2.at<uchar>(0, 19), 0);
+    // with a depth gap the background side decides: dL = 2 < dR = 8 -> left image, d = 2
+    Mat view3(1, W, CV_8U, Scalar(0)), D3(1, W, CV_32F, Scalar(2.f));
+    D3.colRange(20, W).setTo(8.f);
+    hh->handle(I0, I1, 0.5, view3, holes, D3);
+    EXPECT_EQ(D3.at<float>(0, 18), 2.f);
+    EXPECT_EQ(view3.at<uchar>(0, 18), 200); // I0(18 + 1)
+    EXPECT_EQ(view3.at<uchar>(0, 19), 100); // I0(19 + 1)
+    // dL = 8 > dR = 2 -> right image at x - (1-s) d = x - 1
+    Mat view4(1, W, CV_8U, Scalar(100)), D4(1, W, CV_32F, Scalar(8.f));
+    D4.colRange(20, W).setTo(2.f);
+    I1.at<uchar>(0, 17) = 77;
+    hh->handle(I0, I1, 0.5, view4, holes, D4);
+    EXPECT_EQ(D4.at<float>(0, 18), 2.f);
+    EXPECT_EQ(view4.at<uchar>(0, 18), 77);
+    EXPECT_EQ(view4.at<uchar>(0, 19), 0);
+}
+
+TEST(HoleHandling, BorderWidthAutoAndOverride)
+{
+    const Scene sc = bigScene();
+    Rendered r(sc, 0.5);
+    Mat view, holes, Ds;
+    InverseWarper::create()->warp(r.I0, r.I1, r.Dt, 0.5, view, holes, Ds);
+    const Mat v0 = view.clone(), d0 = Ds.clone();
+    // auto: ceil of the largest confident disparity
+    Ptr<HoleHandler> hh = HoleHandler::create();
+    EXPECT_EQ(hh->getBorderWidth(), -1);
+    Mat va = v0.clone(), da = d0.clone();
+    hh->handle(r.I0, r.I1, 0.5, va, holes, da);
+    EXPECT_EQ(hh->getLastBorderWidth(), 24);
+    Mat dFrac = d0.clone();
+    dFrac.at<float>(80, 150) = 24.3f; // a confident pixel
+    ASSERT_EQ(holes.at<uchar>(80, 150), 0);
+    Mat vf = v0.clone();
+    hh->handle(r.I0, r.I1, 0.5, vf, holes, dFrac);
+    EXPECT_EQ(hh->getLastBorderWidth(), 25);
+    // override: Bw = W puts the whole view in the two bands; the occlusion left of the box is
+    // then in the left band and padded from the centre side (the box, d = 24), not d = 8.
+    hh->setBorderWidth(sc.size.width);
+    Mat vo = v0.clone(), dOver = d0.clone();
+    hh->handle(r.I0, r.I1, 0.5, vo, holes, dOver);
+    EXPECT_EQ(hh->getLastBorderWidth(), sc.size.width);
+    const Mat occLeft = holes & completeRows(holes, visibleInBoth(sc, 0.5) == 0, Range(70, 90));
+    ASSERT_GT(countNonZero(occLeft), 100);
+    EXPECT_EQ(countNonZero((da != 8) & occLeft), 0);
+    EXPECT_EQ(countNonZero((dOver != 24) & occLeft), 0);
+    // Bw = 0: no bands; the border holes are centre runs (one-sided where they touch the border)
+    hh->setBorderWidth(0);
+    Mat vz = v0.clone(), dz = d0.clone();
+    hh->handle(r.I0, r.I1, 0.5, vz, holes, dz);
+    EXPECT_EQ(hh->getLastBorderWidth(), 0);
+    EXPECT_EQ(countNonZero(dz < 0), 0);
+    EXPECT_LT(computeNRMSE(vz, r.It), 0.3);
+}
+
+// Work only at holes: a view without holes comes back bit-exactly, whatever it holds.
+TEST(HoleHandling, NoHolesLeavesViewUntouched)
+{
+    const Scene sc = bigScene();
+    Rendered r(sc, 0.5);
+    Mat view(sc.size, CV_8UC3);
+    randu(view, 0, 256);
+    Mat D(sc.size, CV_32F);
+    randu(D, 0, 30);
+    const Mat v0 = view.clone(), d0 = D.clone();
+    Mat holes(sc.size, CV_8U, Scalar(0));
+    HoleHandler::create()->handle(r.I0, r.I1, 0.5, view, holes, D);
+    EXPECT_EQ(norm(view, v0, NORM_INF), 0.0);
+    EXPECT_EQ(std::memcmp(D.data, d0.data, D.total() * sizeof(float)), 0);
+    // float grey views too
+    Mat g0, g1;
+    cvtColor(r.I0, g0, COLOR_BGR2GRAY);
+    cvtColor(r.I1, g1, COLOR_BGR2GRAY);
+    g0.convertTo(g0, CV_32F);
+    g1.convertTo(g1, CV_32F);
+    Mat gv = g0.clone(), gd = d0.clone();
+    HoleHandler::create()->handle(g0, g1, 0.5, gv, holes, gd);
+    EXPECT_EQ(norm(gv, g0, NORM_INF), 0.0);
+}
+
+TEST(HoleHandling, GreyAndFloatImages)
+{
+    const Scene sc = bigScene(1);
+    Rendered r(sc, 0.5);
+    Mat I0f, I1f;
+    r.I0.convertTo(I0f, CV_32F);
+    r.I1.convertTo(I1f, CV_32F);
+    Mat view, holes, Ds;
+    ForwardWarper::create()->warp(I0f, I1f, r.D0, 0.5, view, holes, Ds);
+    HoleHandler::create()->handle(I0f, I1f, 0.5, view, holes, Ds);
+    Mat truth;
+    r.It.convertTo(truth, CV_32F);
+    EXPECT_EQ(norm(view, truth, NORM_INF), 0.0);
+}
+
+// cv::StereoSGBM (CV_16S x16, invalid = negative) -> ForwardWarper -> HoleHandler.
+TEST(HoleHandling, StereoSGBMThroughForwardWarping)
+{
+    const Scene sc = stereoview_test::layeredScene();
+    Rendered r(sc, 0.5);
+    Ptr<StereoSGBM> sgbm = StereoSGBM::create(0, 32, 5, 8 * 3 * 25, 32 * 3 * 25, 1, 0, 10, 0, 0);
+    Mat d16;
+    sgbm->compute(r.I0, r.I1, d16);
+    ASSERT_EQ(d16.type(), CV_16SC1);
+    ASSERT_GT(countNonZero(d16 < 0), 0); // SGBM leaves invalid pixels (left border at least)
+    Mat D;
+    d16.convertTo(D, CV_32F, 1.0 / 16);
+    const double bad = computeBadPixelRate(d16, r.D0);
+    Mat view, holes, Ds;
+    ForwardWarper::create()->warp(r.I0, r.I1, d16, 0.5, view, holes, Ds);
+    const int nHoles = countNonZero(holes);
+    Ptr<HoleHandler> hh = HoleHandler::create();
+    hh->handle(r.I0, r.I1, 0.5, view, holes, Ds);
+    EXPECT_EQ(countNonZero(Ds < 0), 0);
+    const double nrmse = computeNRMSE(view, r.It);
+    std::cout << "[ measured ] SGBM bad " << bad << " holes " << nHoles << " Bw " << hh->getLastBorderWidth()
+              << " NRMSE " << nrmse << std::endl;
+    EXPECT_GE(hh->getLastBorderWidth(), 26);
+    EXPECT_LE(hh->getLastBorderWidth(), 32);
+    EXPECT_LT(nrmse, 1.5);
+}
+
+TEST(HoleHandling, RejectsBadInputs)
+{
+    const Scene sc = stereoview_test::frontoParallelScene(3, Size(64, 32));
+    Rendered r(sc, 0.5);
+    Mat view, holes, Ds;
+    ForwardWarper::create()->warp(r.I0, r.I1, r.D0, 0.5, view, holes, Ds);
+    Ptr<HoleHandler> hh = HoleHandler::create();
+    auto call = [&](InputArray I0, InputArray I1, double s, Mat v, InputArray h, Mat d) { hh->handle(I0, I1, s, v, h, d); };
+    EXPECT_THROW(call(Mat(), r.I1, 0.5, view.clone(), holes, Ds.clone()), cv::Exception);
+    EXPECT_THROW(call(r.I0, r.I1, -1, view.clone(), holes, Ds.clone()), cv::Exception);
+    EXPECT_THROW(call(r.I0, r.I1, std::nan(""), view.clone(), holes, Ds.clone()), cv::Exception);
+    EXPECT_THROW(call(r.I0, r.I1, 0.5, Mat(), holes, Ds.clone()), cv::Exception);
+    EXPECT_THROW(call(r.I0, r.I1, 0.5, view(Rect(0, 0, 32, 32)).clone(), holes, Ds.clone()), cv::Exception);
+    Mat vf;
+    view.convertTo(vf, CV_32F);
+    EXPECT_THROW(call(r.I0, r.I1, 0.5, vf, holes, Ds.clone()), cv::Exception);
+    EXPECT_THROW(call(r.I0, r.I1, 0.5, view.clone(), holes(Rect(0, 0, 32, 32)), Ds.clone()), cv::Exception);
+    Mat h16;
+    holes.convertTo(h16, CV_16U);
+    EXPECT_THROW(call(r.I0, r.I1, 0.5, view.clone(), h16, Ds.clone()), cv::Exception);
+    EXPECT_THROW(call(r.I0, r.I1, 0.5, view.clone(), Mat(), Ds.clone()), cv::Exception);
+    EXPECT_THROW(call(r.I0, r.I1, 0.5, view.clone(), holes, Mat()), cv::Exception);
+    Mat d16;
+    Ds.convertTo(d16, CV_16S, 16);
+    EXPECT_THROW(call(r.I0, r.I1, 0.5, view.clone(), holes, d16), cv::Exception);
+    Mat bad = Ds.clone();
+    bad.at<float>(4, 4) = std::nanf("");
+    EXPECT_THROW(call(r.I0, r.I1, 0.5, view.clone(), holes, bad), cv::Exception);
+    bad = Ds.clone();
+    bad.at<float>(4, 4) = -7.f;
+    EXPECT_THROW(call(r.I0, r.I1, 0.5, view.clone(), holes, bad), cv::Exception);
+    bad = Ds.clone();
+    bad.at<float>(4, 4) = 1000.f;
+    EXPECT_THROW(call(r.I0, r.I1, 0.5, view.clone(), holes, bad), cv::Exception);
+    EXPECT_THROW(HoleHandler::create(-1, 0.0), cv::Exception);
+    EXPECT_THROW(hh->setGapThreshold(-2), cv::Exception);
+    EXPECT_THROW(hh->setGapThreshold(std::nan("")), cv::Exception);
+    try
+    {
+        call(r.I0, r.I1, 0.5, view.clone(), holes(Rect(0, 0, 32, 32)), Ds.clone());
+        FAIL() << "no exception";
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_NE(std::string(e.what()).find("holeMask"), std::string::npos) << e.what();
+    }
+}
+
+TEST(HoleHandling, WriteReadRoundTrip)
+{
+    Ptr<HoleHandler> hh = HoleHandler::create(37, 3.5);
+    EXPECT_EQ(hh->getDefaultName(), "StereoView.HoleHandler");
+    FileStorage fs("hh.yml", FileStorage::WRITE | FileStorage::MEMORY);
+    hh->write(fs);
+    const std::string text = fs.releaseAndGetString();
+    Ptr<HoleHandler> back = HoleHandler::create();
+    FileStorage in(text, FileStorage::READ | FileStorage::MEMORY);
+    back->read(in.root());
+    EXPECT_EQ(back->getBorderWidth(), 37);
+    EXPECT_EQ(back->getGapThreshold(), 3.5);
+}
