@@ -22,6 +22,10 @@ cv::Mat readGray(const std::string& path);
 so a failure never leaves a partial file over an existing one. */
 void writeImage(const std::string& path, const cv::Mat& image);
 
+/** Checks before any work that `path` can be written: a writer exists for its extension and
+its directory exists. Throws cv::Exception naming the path otherwise. */
+void checkWritable(const std::string& path);
+
 //! True when the path names a float format (.exr, .pfm).
 bool isFloatFormat(const std::string& path);
 

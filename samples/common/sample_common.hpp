@@ -307,8 +307,8 @@ inline Scene loadScene(const std::string& dirIn, bool verbose = true)
     }
     else
     {
-        CV_Error_(cv::Error::StsBadArg, ("'%s' is not a recognised scene directory; expected the files of one of:\n%s",
-                                         dirIn.c_str(), sceneLayoutsHelp().c_str()));
+        throw std::runtime_error("'" + dirIn + "' is not a recognised scene directory; expected the files of one of:\n" +
+                                 sceneLayoutsHelp());
     }
 
     sc.left = readInputImage(sc.leftPath, "left view");
@@ -400,9 +400,25 @@ inline std::string numberedPath(const std::string& path, int index)
 //! Message of an exception for the user (cv::Exception's err without file/line noise).
 inline std::string errorText(const std::exception& e)
 {
-    if (auto ce = dynamic_cast<const cv::Exception*>(&e))
-        return ce->err.empty() ? std::string(ce->what()) : ce->err;
-    return e.what();
+    auto ce = dynamic_cast<const cv::Exception*>(&e);
+    if (!ce)
+        return e.what();
+    if (ce->err.empty())
+        return ce->what();
+    // OpenCV prefixes every line of a multi-line message with "> ": undo that.
+    std::istringstream in(ce->err);
+    std::string line, out;
+    while (std::getline(in, line))
+    {
+        if (line.compare(0, 2, "> ") == 0)
+            line = line.substr(2);
+        else if (line == ">")
+            line.clear();
+        out += (out.empty() ? "" : "\n") + line;
+    }
+    while (!out.empty() && (out.back() == '\n' || out.back() == ' '))
+        out.pop_back();
+    return out;
 }
 
 //! Runs a sample's main body with the shared error policy: usage errors -> 2, others -> 1.

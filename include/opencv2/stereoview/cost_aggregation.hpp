@@ -51,7 +51,9 @@ public:
 };
 
 /** @brief Shiftable window (SH): SQ followed by a separable min filter of radius `shiftRadius`,
-i.e. the best of all `windowSize` windows whose centre lies within the shift range. */
+i.e. the best of all `windowSize` windows whose centre lies within the shift range (eqs. 9-10).
+Near the border both the box (renormalised) and the min run over the part inside the image.
+`shiftRadius` >= 0; 0 gives SQ. */
 class CV_EXPORTS_W ShiftableWindowAggregator : public CostAggregator
 {
 public:
@@ -62,25 +64,37 @@ public:
 
 /** @brief Boundary-guided aggregation (BO), the real-time variant of Gong and Yang.
 
-Once per image: 3x3 Gaussian, symmetric neighbourhood filter iterated `smoothingIterations`
-times, horizontal and vertical gradients, non-maximum suppression and a threshold give a
-boundary map. Aggregation iterates k = (windowSize-1)/4 times a 5-tap separable kernel
-chosen per pixel: wl = (0,0,1,2,2)/5 when an edge lies left of the centre (within the two
-taps), wr = (2,2,1,0,0)/5 when one lies right, wf = (1,1,1,1,1)/5 when none or both; the
-vertical pass likewise with up/down. The paper gives no edge threshold: `edgeThreshold` is
-the minimum gradient magnitude (grey levels per pixel, central differences on the smoothed
-luma) of a boundary pixel after non-maximum suppression. */
+Once per image (setGuideImage()): luma, 3x3 Gaussian, a 3x3 symmetric nearest-neighbour
+filter iterated `smoothingIterations` times, horizontal and vertical gradients (central
+differences), non-maximum suppression along the gradient direction and a threshold give a
+boundary map (getBoundaryMap()). Aggregation iterates k = (windowSize-1)/4 times a 5-tap
+separable kernel chosen per pixel, horizontal pass then vertical pass: wl = (0,0,1,2,2)/5
+(taps at offsets -2..+2) when an edge lies left of the centre, wr = (2,2,1,0,0)/5 when one
+lies right, wf = (1,1,1,1,1)/5 when none or both; the vertical pass likewise with up/down.
+"An edge lies left" means a boundary pixel at x-1 or x-2 (the taps wl drops); the centre's
+own flag is not used, so a one-pixel boundary line is excluded by the kernels on both sides
+of it and only the line itself mixes them. Taps outside the image are dropped and the kernel
+renormalised. The kernel choice is computed once per guide image.
+
+The paper gives no edge threshold: `edgeThreshold` is the minimum gradient magnitude
+(grey levels per pixel, central differences on the smoothed luma) of a boundary pixel after
+non-maximum suppression. The default 16 corresponds to an intensity step of about 32 grey
+levels (the default TAD truncation): on Teddy it keeps the object outlines and drops most
+of the surface texture, and gave the lowest Teddy bad-pixel rate of the thresholds 0..30
+tried (the more textured Cones prefers higher ones). */
 class CV_EXPORTS_W BoundaryGuidedAggregator : public CostAggregator
 {
 public:
     CV_WRAP virtual double getEdgeThreshold() const = 0;
+    //! @param edgeThreshold finite, >= 0; recomputes the boundary map of the current guide.
     CV_WRAP virtual void setEdgeThreshold(double edgeThreshold) = 0;
     CV_WRAP virtual int getSmoothingIterations() const = 0;
+    //! @param iterations >= 0; recomputes the boundary map of the current guide.
     CV_WRAP virtual void setSmoothingIterations(int iterations) = 0;
-    //! Boundary map of the last guide image, `CV_8UC1`, 255 on boundaries.
+    //! Boundary map of the last guide image, `CV_8UC1`, 255 on boundaries (empty before one is set).
     CV_WRAP virtual void getBoundaryMap(OutputArray boundaryMap) const = 0;
-    //! @param windowSize 4k+1 (21 -> k = 5 iterations).
-    CV_WRAP static Ptr<BoundaryGuidedAggregator> create(int windowSize = 21, double edgeThreshold = 8.0,
+    //! @param windowSize 4k+1 (21 -> k = 5 iterations); other sizes raise an error.
+    CV_WRAP static Ptr<BoundaryGuidedAggregator> create(int windowSize = 21, double edgeThreshold = 16.0,
                                                         int smoothingIterations = 4);
 };
 
@@ -92,7 +106,15 @@ window radius: the paper does not give the unit of u; with `distanceInPixels = t
 weights are \f$\exp(-|u|/g)\f$ instead). From them: rectangles L, U, R, B (mean of two
 quadrants), full F, and
 \f$A = \min(\min(UL,UR,BL,BR) + 255a,\ \min(L,U,R,B) + 255b,\ F)\f$.
-One-sided exponential sums run as first-order recursive filters: O(1) per pixel. */
+One-sided exponential sums run as first-order recursive filters: O(1) per pixel.
+
+Each quadrant includes the centre row and column: UL covers offsets u, v in [-r, 0], BR
+u, v in [0, r] (r + 1 taps per direction), so L = (UL+BL)/2 etc. count the centre row twice,
+as the paper's eqs. 13-16 do. Near the border a quadrant is renormalised by its weight sum
+over the part inside the image. `falloff` g: finite, > 0; penalties a, b: finite, >= 0, in
+units of the cost normalised to [0, 1]. On the synthetic test scene and on Teddy the
+default |u|/r reading gives fewer bad pixels than `distanceInPixels` (Teddy, 60
+disparities, all pixels, > 1 px: 19.3 % vs 49.7 %). */
 class CV_EXPORTS_W TruncatedWindowsAggregator : public CostAggregator
 {
 public:
@@ -115,8 +137,12 @@ public:
 Horizontal weights \f$w_H(x,y,u) = \exp(-\Delta c/\gamma_s)\exp(-|u|/\gamma_p)\f$ with
 \f$\Delta c\f$ the Euclidean colour distance between I0(x,y) and I0(x+u,y) (the paper prints
 a sum of the two terms; we read it as Yoon and Kweon's product); vertical weights likewise,
-applied to the horizontally aggregated cost. Each pass is normalised by its weight sum.
-The weights depend only on the guide image and are computed once in setGuideImage(). */
+applied to the horizontally aggregated cost. Each pass is normalised by its weight sum
+over the taps inside the image. A grey guide uses \f$\Delta c = |I_0(x,y) - I_0(x+u,y)|\f$.
+The weights depend only on the guide image and are computed once in setGuideImage()
+(2 x windowSize floats per pixel, independent of the disparity range; changing a parameter
+recomputes them for the current guide). aggregate() throws when no guide image was set or
+when its size differs from the cost's. `gammaColor`, `gammaProximity`: finite, > 0. */
 class CV_EXPORTS_W AdaptiveWeightsAggregator : public CostAggregator
 {
 public:
