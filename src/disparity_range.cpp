@@ -46,15 +46,15 @@ int estimateDisparityRange(InputArray left, InputArray right)
                 good.push_back(p0[x]);
         }
     }
-    float p99 = 0.f;
+    float upper = 0.f; // the 99.5th percentile (99th missed Teddy's small nearest region by one)
     if (!good.empty())
     {
-        const size_t k = (size_t)(0.99 * (double)(good.size() - 1));
+        const size_t k = (size_t)(0.995 * (double)(good.size() - 1));
         std::nth_element(good.begin(), good.begin() + k, good.end());
-        p99 = good[k];
+        upper = good[k];
     }
     // Scale back with a margin of two coarse pixels; at least 16 disparities.
-    int S = (int)std::ceil((p99 + 2.f) * scale) + 1;
+    int S = (int)std::ceil((upper + 2.f) * scale) + 1;
     S = std::max(S, 16);
     return std::min(S, W - 1);
 }

@@ -170,3 +170,28 @@ TEST(DisparityEstimator, RejectsBadInput)
 }
 
 } // namespace
+
+namespace {
+// The estimate on real scenes: covers the true maximum (rounded) without more than ~25 % + 12
+// extra planes. Measured S: teddy 57 (needs 54), cones 65 (56), venus 29 (21), conesH 137 (112).
+TEST(DisparityRange, CoversMiddleburyRanges)
+{
+    struct C { const char* left; const char* right; const char* truth; double scale; };
+    const C cases[] = { { "teddy/im2.png", "teddy/im6.png", "teddy/disp2.pgm", 4 },
+                        { "cones/im2.png", "cones/im6.png", "cones/disp2.pgm", 4 },
+                        { "venus/view1.png", "venus/view5.png", "venus/disp1__.png", 8 },
+                        { "conesH/view1.png", "conesH/view5.png", "conesH/disp1.png", 2 } };
+    SKIP_WITHOUT_MIDDLEBURY(cases[0].left);
+    const std::string dir = stereoview_test::middleburyDir() + "/";
+    for (const C& c : cases)
+    {
+        cv::Mat L = stereoview_io::readImage(dir + c.left), R = stereoview_io::readImage(dir + c.right);
+        double maxTruth = 0;
+        cv::minMaxLoc(stereoview_io::readGray(dir + c.truth), nullptr, &maxTruth);
+        const int needed = (int)std::floor(maxTruth / c.scale + 0.5) + 1; // WTA must reach round(max)
+        const int S = cv::stereoview::estimateDisparityRange(L, R);
+        EXPECT_GE(S, needed) << c.left;
+        EXPECT_LE(S, 1.25 * needed + 12) << c.left;
+    }
+}
+} // namespace

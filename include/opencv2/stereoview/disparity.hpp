@@ -70,7 +70,7 @@ CV_EXPORTS_W void refineDisparityMedian(InputArray disparity, OutputArray refine
 
 A coarse pass: both images are reduced by 4 (cv::pyrDown twice; less for small images),
 a square-window WTA runs over the whole coarse width/2 range, and the range is
-the 99th percentile of the disparities of left-right-consistent coarse pixels, scaled back,
+the 99.5th percentile of the disparities of left-right-consistent coarse pixels, scaled back,
 plus a margin of two coarse pixels, at least 16 and less than the width.
 @return S, the number of disparities to search (0..S-1). */
 CV_EXPORTS_W int estimateDisparityRange(InputArray left, InputArray right);
