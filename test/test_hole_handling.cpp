@@ -226,6 +226,31 @@ TEST(HoleHandling, ColourMatchChoosesDisparityAndSource)
     EXPECT_EQ(view4.at<uchar>(0, 19), 0);
 }
 
+// At s = 0 / 1 the view is one of the cameras: every fill comes from that image, at x itself.
+TEST(HoleHandling, EndViewsFillFromTheirCamera)
+{
+    const Scene sc = stereoview_test::layeredScene();
+    Rendered r(sc, 0.5);
+    Mat noisy = r.D0.clone();
+    RNG rng(3);
+    for (int i = 0; i < 400; i++) // wrong disparities: photometric holes, gaps both ways
+        noisy.at<float>(rng.uniform(0, noisy.rows), rng.uniform(0, noisy.cols)) = (float)rng.uniform(0, 30);
+    Mat view, holes, Ds;
+    InverseWarper::create()->warp(r.I0, r.I1, noisy, 0.0, view, holes, Ds);
+    ASSERT_GT(countNonZero(holes), 100);
+    HoleHandler::create()->handle(r.I0, r.I1, 0.0, view, holes, Ds);
+    EXPECT_EQ(norm(view, r.I0, NORM_INF), 0.0);
+    InverseWarper::create()->warp(r.I0, r.I1, noisy, 1.0, view, holes, Ds);
+    HoleHandler::create()->handle(r.I0, r.I1, 1.0, view, holes, Ds);
+    EXPECT_EQ(norm(view, r.I1, NORM_INF), 0.0);
+    // forward from the left to s = 1: the holes take I1(x)
+    ForwardWarper::create()->warp(r.I0, r.I1, r.D0, 1.0, view, holes, Ds);
+    const Mat holesBefore = holes.clone();
+    ASSERT_GT(countNonZero(holes), 100);
+    HoleHandler::create()->handle(r.I0, r.I1, 1.0, view, holes, Ds);
+    EXPECT_EQ(norm(view, r.I1, NORM_INF, holesBefore), 0.0);
+}
+
 TEST(HoleHandling, BorderWidthAutoAndOverride)
 {
     const Scene sc = bigScene();

@@ -21,10 +21,31 @@ whose colour best matches the weighted colour average around the run are used. B
 bands pad the nearest confident disparity from the centre outwards and sample the left
 (left band) or right (right band) image.
 
+Choices where the paper is silent:
+- confident pixel: hole mask 0 and a valid disparity; pixels with an invalid disparity are
+  filled as holes too. A run is a maximal horizontal stretch of non-confident pixels.
+- dL, dR: the confident pixels among the three nearest on each side of the run (a-1, a-2, a-3
+  and b, b+1, b+2), weights 3, 2, 1 nearest first, renormalised.
+- no depth gap: per hole pixel, the candidates (dL, left), (dL, right), (dR, left), (dR, right)
+  are sampled; the one nearest (luma-weighted L1) to the reference colour wins, the first on
+  ties. The reference is the 3,2,1-weighted colour of the same confident pixels on each side,
+  interpolated by the position of the pixel in the run.
+- a centre run that touches the image border has one side: its disparity, colour from the
+  image on the side of that border (left border: left image). No confident pixel on the row:
+  disparity 0.
+- bands: left band x < ceil((1-s)*Bw), right band x >= W - ceil(s*Bw); band holes take the
+  disparity of the nearest confident pixel on the centre side of the run.
+- colour lookups: left at x + s*d, right at x - (1-s)*d, linear interpolation, replicated border.
+  At s = 0 (s = 1) the view is the left (right) camera: every lookup goes to that image.
+
 Bw: the paper sets it per scene by hand (20 or 50). By default (`borderWidth < 0`) it is
-derived from the disparity range the scene uses: the largest valid disparity of the
-projected disparity map, rounded up. Only hole pixels are visited: the cost grows with the
-number of holes, not the image size. */
+derived from the disparity range the scene uses: the largest disparity of the confident
+pixels of the projected disparity map, rounded up: the left-border pixels that the right
+camera cannot see span at most (1-s)*dmax, the right-border pixels that the left camera
+cannot see at most s*dmax.
+Only hole pixels are written: after one read-only scan of the mask and disparity rows (runs,
+validation, Bw) the cost grows with the number of holes, and a view without holes is left
+bit-exactly unchanged. */
 class CV_EXPORTS_W HoleHandler : public Algorithm
 {
 public:
@@ -33,7 +54,8 @@ public:
     @param s view position in [0, 1].
     @param view the warped view, same size and type as the inputs; holes are overwritten.
     @param holeMask `CV_8UC1`, non-zero at holes.
-    @param viewDisparity `CV_32FC1` projected disparity, holes get the inferred disparity. */
+    @param viewDisparity `CV_32FC1` projected disparity (finite, >= 0 and below the width, or
+    #INVALID_DISPARITY), holes get the inferred disparity. */
     CV_WRAP virtual void handle(InputArray left, InputArray right, double s, InputOutputArray view,
                                 InputArray holeMask, InputOutputArray viewDisparity) const = 0;
 

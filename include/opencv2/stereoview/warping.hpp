@@ -35,7 +35,14 @@ public:
 From the left view with D0: view pixel x takes I0(x + dm) where round(s*D0(x + dm)) == dm;
 when several land on x the larger disparity wins. From the right view with D1 (the mirror
 case): x takes I1(x - dm) where round((1-s)*D1(x - dm)) == dm. Pixels that nothing lands on
-are holes. Pixels with an invalid disparity do not splat. */
+are holes (view pixel 0, viewDisparity #INVALID_DISPARITY). Pixels with an invalid disparity
+do not splat. round(v) = floor(v + 0.5).
+
+Implemented as a scatter with a z-buffer on the disparity (O(W) per row) instead of the
+paper's per-pixel search over dm < s*S (O(W*s*S)); the result is the same, and the splat has
+no search limit. The pixels are copied, not resampled: s = 0 (FROM_LEFT) gives I0 back and
+s = 1 (FROM_RIGHT) gives I1 back, bit-exactly. The disparity must have the image size, be
+finite, >= 0 or invalid, and below the image width. */
 class CV_EXPORTS_W ForwardWarper : public Warper
 {
 public:
@@ -48,8 +55,13 @@ public:
 /** @brief Inverse warping (3.4.2) with photometric hole detection (eq. 20-21).
 
 Takes the view-dependent disparity Ds; `Is = (1-s) I0(x + s d) + s I1(x - (1-s) d)` with linear
-resampling, and a pixel is a hole where `g . |I0(x + s d) - I1(x - (1-s) d)| > colorThreshold`
-(l = 20) or where Ds is invalid. */
+resampling (replicated border), and a pixel is a hole where
+`g . |I0(x + s d) - I1(x - (1-s) d)| > colorThreshold` (l = 20; per-channel absolute
+differences, luma weights on R, G, B; plain absolute difference for grey images) or where Ds
+is invalid (view pixel 0 there). As in the paper, samples that fall outside the image are not
+holes by themselves: the replicated border normally fails the photometric test, and the hole
+handler's border bands cover them. s = 0 gives I0 and s = 1 gives I1 back exactly.
+`viewDisparity` is a copy of Ds (in pixels). */
 class CV_EXPORTS_W InverseWarper : public Warper
 {
 public:

@@ -1,0 +1,148 @@
+// This file is part of the stereoview module.
+// Forward warping (paper section 3.4.1): single-pixel splat in occlusion-compatible order.
+#include "precomp.hpp"
+
+#include <cstring>
+
+namespace cv {
+namespace stereoview {
+
+namespace {
+
+void checkSource(int source)
+{
+    if (source != ForwardWarper::FROM_LEFT && source != ForwardWarper::FROM_RIGHT)
+        CV_Error_(Error::StsOutOfRange, ("stereoview: source = %d; accepted: ForwardWarper::FROM_LEFT (0, with D0) "
+                                         "or ForwardWarper::FROM_RIGHT (1, with D1)", source));
+}
+
+/* The paper's kernel is a gather: view pixel x searches dm = 0 .. s*S-1 for the last dm with
+   round(s * D0(x + dm)) == dm, i.e. O(W * s * S) per row. We scatter instead: each source
+   pixel x0 goes to xs = x0 - round(s * D0(x0)) (round(v) = floor(v + 0.5)) and a z-buffer on
+   the disparity keeps the largest one, O(W) per row. Both give the same view: the pixels that
+   can land on xs are exactly the x0 = xs + dm with round(s * D0(x0)) = dm, distinct x0 have
+   distinct dm, and a larger dm implies a larger disparity, so "the last dm" of the paper's
+   loop is "the largest disparity" of the z-buffer (no ties are possible). The paper's search
+   limit dm < s*S only drops disparities outside the search range; the splat takes every
+   valid one. The right-view case is the mirror: xs = x1 + round((1 - s) * D1(x1)). */
+void warpRow(const uchar* src, const float* disp, int W, size_t esz, double s, bool fromLeft,
+             float* zbuf, int* from, uchar* dst, uchar* hole, float* dispOut)
+{
+    for (int x = 0; x < W; x++)
+    {
+        zbuf[x] = INVALID_DISPARITY;
+        from[x] = -1;
+    }
+    const double k = fromLeft ? s : 1.0 - s;
+    for (int x = 0; x < W; x++)
+    {
+        const float d = disp[x];
+        if (!(d >= 0.f))
+            continue; // invalid: does not splat
+        const int dm = (int)std::floor(k * d + 0.5);
+        const int xs = fromLeft ? x - dm : x + dm;
+        if ((unsigned)xs < (unsigned)W && d > zbuf[xs])
+        {
+            zbuf[xs] = d;
+            from[xs] = x;
+        }
+    }
+    for (int x = 0; x < W; x++)
+        hole[x] = from[x] >= 0 ? 0 : 255;
+    if (dispOut)
+        std::memcpy(dispOut, zbuf, W * sizeof(float));
+    // pixel copies, specialised for the common pixel sizes (8UC1, 8UC3, 32FC1, 32FC3)
+    auto copyPixels = [&](auto tag) {
+        using P = decltype(tag);
+        const P* s = (const P*)src;
+        P* d = (P*)dst;
+        const int n = (int)(esz / sizeof(P));
+        for (int x = 0; x < W; x++)
+        {
+            const int x0 = from[x];
+            for (int k = 0; k < n; k++)
+                d[x * n + k] = x0 >= 0 ? s[x0 * n + k] : P(0);
+        }
+    };
+    if (esz % sizeof(float) == 0)
+        copyPixels(uint32_t());
+    else
+        copyPixels(uchar());
+}
+
+class ForwardWarperImpl CV_FINAL : public ForwardWarper
+{
+public:
+    explicit ForwardWarperImpl(int source) : source_(source) { checkSource(source); }
+
+    void warp(InputArray left, InputArray right, InputArray disparity, double s, OutputArray _view,
+              OutputArray _holeMask, OutputArray _viewDisparity) const CV_OVERRIDE
+    {
+        detail::checkImagePair(left, right);
+        detail::checkViewPosition(s);
+        const bool fromLeft = source_ == FROM_LEFT;
+        const Size size = left.size();
+        Mat D;
+        // Values must be finite, >= 0 or INVALID_DISPARITY, and below the image width.
+        detail::toDisparity32F(disparity, D, fromLeft ? "disparity (D0, left view)" : "disparity (D1, right view)",
+                               size, (float)size.width);
+        Mat src = fromLeft ? left.getMat() : right.getMat();
+
+        _view.create(size, src.type());
+        _holeMask.create(size, CV_8UC1);
+        Mat view = _view.getMat(), holeMask = _holeMask.getMat();
+        Mat viewDisparity;
+        if (_viewDisparity.needed())
+        {
+            _viewDisparity.create(size, CV_32FC1);
+            viewDisparity = _viewDisparity.getMat();
+        }
+        if (view.data == src.data)
+            src = src.clone(); // the output aliases the source: keep a copy to read from
+
+        const int W = size.width;
+        const size_t esz = src.elemSize();
+        parallel_for_(Range(0, size.height), [&](const Range& r) {
+            std::vector<float> zbuf(W);
+            std::vector<int> from(W);
+            for (int y = r.start; y < r.end; y++)
+                warpRow(src.ptr<uchar>(y), D.ptr<float>(y), W, esz, s, fromLeft, zbuf.data(), from.data(),
+                        view.ptr<uchar>(y), holeMask.ptr<uchar>(y),
+                        viewDisparity.empty() ? nullptr : viewDisparity.ptr<float>(y));
+        });
+    }
+
+    int getSource() const CV_OVERRIDE { return source_; }
+    void setSource(int source) CV_OVERRIDE
+    {
+        checkSource(source);
+        source_ = source;
+    }
+
+    void write(FileStorage& fs) const CV_OVERRIDE
+    {
+        writeFormat(fs);
+        fs << "name" << getDefaultName() << "source" << source_;
+    }
+    void read(const FileNode& fn) CV_OVERRIDE
+    {
+        if ((String)fn["name"] != getDefaultName())
+            CV_Error_(Error::StsBadArg, ("stereoview: the node holds '%s', not %s",
+                                         ((String)fn["name"]).c_str(), getDefaultName().c_str()));
+        if (!fn["source"].empty())
+            setSource((int)fn["source"]);
+    }
+    String getDefaultName() const CV_OVERRIDE { return "StereoView.ForwardWarper"; }
+
+private:
+    int source_;
+};
+
+} // namespace
+
+Ptr<ForwardWarper> ForwardWarper::create(int source)
+{
+    return makePtr<ForwardWarperImpl>(source);
+}
+
+}} // namespace cv::stereoview

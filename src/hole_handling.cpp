@@ -1,0 +1,437 @@
+// This file is part of the stereoview module.
+// Unified hole handling (paper section 3.4.3), shared by the forward and inverse paths.
+//
+// Our reading of the points the paper leaves open:
+// - Confident pixel: hole mask 0 and a valid disparity (>= 0). Pixels with an invalid disparity
+//   are filled like holes even where the mask is 0 (they cannot be trusted either).
+// - A run is a maximal horizontal sequence [a, b) of non-confident pixels on a row.
+// - "Three depth values on each side": the three pixels a-1, a-2, a-3 (left) and b, b+1, b+2
+//   (right) that are inside the image; the confident ones among them are averaged with
+//   weights 3, 2, 1 (nearest first), renormalised (a-1 and b are confident by construction, so
+//   a side exists iff the run does not touch the image border on that side). Looking at
+//   exactly three pixels keeps the work per run O(1).
+// - Gap test |dL - dR| > gapThreshold (d = 2): occlusion, background = min(dL, dR); colour
+//   from the left image when dL is the background, from the right image otherwise.
+// - No gap: four candidates (dL, left), (dL, right), (dR, left), (dR, right) are sampled per hole
+//   pixel x; the one closest (g-weighted L1 over channels) to the reference colour wins (first
+//   one on ties). Reference colour: the 3,2,1-weighted colour averages cL, cR of the view's
+//   confident pixels on each side (the same pixels as the disparities), interpolated by the
+//   position in the run: ref(x) = ((b - x) cL + (x - a + 1) cR) / (b - a + 1).
+// - Runs in the centre that touch one image border have one side only: that side's disparity,
+//   colour from the image on the side of the border they touch (left border -> left image, as
+//   in the left band). A row without any confident pixel gets disparity 0.
+// - Border bands: left band x < ceil((1-s) Bw), right band x >= W - ceil(s Bw) (the right band
+//   is clipped so the bands do not overlap). Band holes take the disparity of the nearest
+//   confident pixel towards the centre (the right end b of the run for the left band, the left
+//   end a-1 for the right band; the other side if that one is missing), left band colour from
+//   the left image, right band from the right image.
+// - Bw: the paper sets it per scene by hand (20 / 50 at quarter size). Default here
+//   (borderWidth < 0): ceil of the largest confident disparity of the view, the widest band a
+//   disparity of the scene can leave unseen by one camera ((1-s) d on the left, s d on the
+//   right). borderWidth >= 0 overrides it.
+// - Colour lookups: left at x0 = x + s d, right at x1 = x - (1 - s) d, linear interpolation,
+//   replicated border. At s = 0 (s = 1) the view is the left (right) camera, which sees every
+//   pixel of it: all lookups go to that image (at x itself), so the end views are exact.
+// Cost: one read-only scan of mask and disparity per row (validation, runs, Bw), then work
+// only at hole pixels (O(1) each).
+#include "precomp.hpp"
+
+#include <cstdint>
+#include <cstring>
+
+
+namespace cv {
+namespace stereoview {
+
+namespace {
+
+void checkGapThreshold(double gap)
+{
+    if (!(gap > 0.0) || !(gap < DBL_MAX))
+        CV_Error_(Error::StsOutOfRange, ("stereoview: gapThreshold = %g must be finite and > 0 (pixels, paper: 2)", gap));
+}
+
+//! A run [a, b) of non-confident pixels with the statistics of its two sides.
+struct Run
+{
+    int a, b;
+    bool hasL, hasR;
+    float dL, dR;     // 3,2,1-weighted disparities
+    float nL, nR;     // nearest confident disparities D(a-1), D(b)
+    float cL[3], cR[3]; // 3,2,1-weighted colours of the view
+};
+
+struct RowInfo
+{
+    std::vector<Run> runs;
+    float maxConfident = -1.f;
+    int badX = -1; // first invalid disparity value on the row
+};
+
+inline bool confident(const uchar* H, const float* D, int x) { return H[x] == 0 && D[x] >= 0.f; }
+
+template <typename T>
+void sideStats(const uchar* H, const float* D, const T* V, int cn, int W, int first, int step, float& d,
+               float* colour)
+{
+    static const float w[3] = { 3.f, 2.f, 1.f };
+    float sw = 0.f, sd = 0.f, sc[3] = { 0.f, 0.f, 0.f };
+    for (int k = 0; k < 3; k++)
+    {
+        const int x = first + k * step;
+        if (x < 0 || x >= W || !confident(H, D, x))
+            continue;
+        sw += w[k];
+        sd += w[k] * D[x];
+        for (int c = 0; c < cn; c++)
+            sc[c] += w[k] * (float)V[x * cn + c];
+    }
+    // first is confident by construction, so sw >= 3
+    d = sd / sw;
+    for (int c = 0; c < cn; c++)
+        colour[c] = sc[c] / sw;
+}
+
+//! True when one of the n (4, 8 or 16) mask bytes at p is non-zero (unaligned-safe).
+inline bool anyNonZero(const uchar* p, int n)
+{
+    uint64_t a = 0, b = 0;
+    if (n <= 8)
+        std::memcpy(&a, p, n);
+    else
+    {
+        std::memcpy(&a, p, 8);
+        std::memcpy(&b, p + 8, n - 8);
+    }
+    return (a | b) != 0;
+}
+
+template <typename T>
+void scanRow(const uchar* H, const float* D, const T* V, int cn, int W, RowInfo& info)
+{
+    info.runs.clear();
+    info.maxConfident = -1.f;
+    info.badX = -1;
+    const float Wf = (float)W;
+    int x = 0;
+#if CV_SIMD
+    const int VL = v_float32::nlanes;
+    const v_float32 vzero = vx_setzero_f32(), vW = vx_setall_f32(Wf);
+    v_float32 vmax = vx_setall_f32(-1.f);
+#endif
+    while (x < W)
+    {
+#if CV_SIMD
+        // fast skip over confident pixels (valid disparity, no hole), VL at a time
+        for (; x <= W - VL; x += VL)
+        {
+            const v_float32 d = vx_load(D + x);
+            if (anyNonZero(H + x, VL) || !v_check_all((d >= vzero) & (d < vW)))
+                break;
+            vmax = v_max(vmax, d);
+        }
+#endif
+        // confident stretch
+        for (; x < W; x++)
+        {
+            const float d = D[x];
+            if (!(d < Wf) || (!(d >= 0.f) && d != INVALID_DISPARITY))
+            {
+                info.badX = x;
+                return;
+            }
+            if (H[x] != 0 || d < 0.f)
+                break;
+            info.maxConfident = std::max(info.maxConfident, d);
+        }
+        if (x >= W)
+            break;
+        Run r;
+        r.a = x;
+        for (; x < W; x++)
+        {
+            const float d = D[x];
+            if (!(d < Wf) || (!(d >= 0.f) && d != INVALID_DISPARITY))
+            {
+                info.badX = x;
+                return;
+            }
+            if (H[x] == 0 && d >= 0.f)
+                break;
+        }
+        r.b = x;
+        r.hasL = r.a > 0;
+        r.hasR = r.b < W;
+        r.dL = r.dR = r.nL = r.nR = 0.f;
+        for (int c = 0; c < 3; c++)
+            r.cL[c] = r.cR[c] = 0.f;
+        if (r.hasL)
+        {
+            r.nL = D[r.a - 1];
+            sideStats(H, D, V, cn, W, r.a - 1, -1, r.dL, r.cL);
+        }
+        if (r.hasR)
+        {
+            r.nR = D[r.b];
+            sideStats(H, D, V, cn, W, r.b, +1, r.dR, r.cR);
+        }
+        info.runs.push_back(r);
+    }
+#if CV_SIMD
+    info.maxConfident = std::max(info.maxConfident, v_reduce_max(vmax));
+#endif
+}
+
+template <typename T>
+inline void sampleLinear(const T* row, int W, int cn, float p, float* out)
+{
+    const float fl = std::floor(p), f = p - fl;
+    const int i = (int)fl;
+    const int a = std::min(std::max(i, 0), W - 1), b = std::min(std::max(i + 1, 0), W - 1);
+    for (int c = 0; c < cn; c++)
+    {
+        const float va = (float)row[a * cn + c], vb = (float)row[b * cn + c];
+        out[c] = va + f * (vb - va);
+    }
+}
+
+struct FillParams
+{
+    float s, gap;
+    int W, cn, leftBand, rightBandStart;
+    int srcBegin, srcEnd; // colour sources considered: 0 = left, 1 = right
+    const float* g;
+};
+
+template <typename T>
+void fillRow(const FillParams& p, const std::vector<Run>& runs, const T* I0, const T* I1, T* V, float* D)
+{
+    const int W = p.W, cn = p.cn;
+    const float s = p.s, s1 = 1.f - p.s;
+    float col[3];
+    for (const Run& r : runs)
+    {
+        // Centre decision for the whole run (the colour match is per pixel).
+        enum { OCCLUSION, MATCH, ONE_SIDED } centreMode;
+        float centreD = 0.f;
+        bool centreLeft = true;
+        if (r.hasL && r.hasR)
+        {
+            if (std::abs(r.dL - r.dR) > p.gap)
+            {
+                centreMode = OCCLUSION;
+                centreLeft = r.dL < r.dR; // the left side is the background: occluded from the right
+                centreD = std::min(r.dL, r.dR);
+            }
+            else
+                centreMode = MATCH;
+        }
+        else
+        {
+            centreMode = ONE_SIDED;
+            centreD = r.hasL ? r.dL : (r.hasR ? r.dR : 0.f);
+            centreLeft = !r.hasL && (r.hasR || s <= 0.5f); // touches the left border: left image
+        }
+        const float padLeftBand = r.hasR ? r.nR : (r.hasL ? r.nL : 0.f);
+        const float padRightBand = r.hasL ? r.nL : (r.hasR ? r.nR : 0.f);
+        const float len = (float)(r.b - r.a + 1);
+
+        for (int x = r.a; x < r.b; x++)
+        {
+            float d;
+            bool fromLeft;
+            const float xf = (float)x;
+            if (x < p.leftBand)
+            {
+                d = padLeftBand;
+                fromLeft = true;
+            }
+            else if (x >= p.rightBandStart)
+            {
+                d = padRightBand;
+                fromLeft = false;
+            }
+            else if (centreMode != MATCH)
+            {
+                d = centreD;
+                fromLeft = centreLeft;
+            }
+            else
+            {
+                const float wl = (float)(r.b - x) / len, wr = (float)(x - r.a + 1) / len;
+                float ref[3];
+                for (int c = 0; c < cn; c++)
+                    ref[c] = wl * r.cL[c] + wr * r.cR[c];
+                const float cand[2] = { r.dL, r.dR };
+                float best = FLT_MAX;
+                d = r.dL;
+                fromLeft = true;
+                for (int k = 0; k < 2; k++)
+                    for (int src = p.srcBegin; src < p.srcEnd; src++)
+                    {
+                        const float dk = cand[k];
+                        if (src == 0)
+                            sampleLinear(I0, W, cn, xf + s * dk, col);
+                        else
+                            sampleLinear(I1, W, cn, xf - s1 * dk, col);
+                        float dist = 0.f;
+                        for (int c = 0; c < cn; c++)
+                            dist += p.g[c] * std::abs(col[c] - ref[c]);
+                        if (dist < best)
+                        {
+                            best = dist;
+                            d = dk;
+                            fromLeft = src == 0;
+                        }
+                    }
+            }
+            if (p.srcEnd - p.srcBegin == 1)
+                fromLeft = p.srcBegin == 0; // s = 0 or 1: the view is one of the cameras
+            if (fromLeft)
+                sampleLinear(I0, W, cn, xf + s * d, col);
+            else
+                sampleLinear(I1, W, cn, xf - s1 * d, col);
+            for (int c = 0; c < cn; c++)
+                V[x * cn + c] = saturate_cast<T>(col[c]);
+            D[x] = d;
+        }
+    }
+}
+
+class HoleHandlerImpl CV_FINAL : public HoleHandler
+{
+public:
+    HoleHandlerImpl(int borderWidth, double gapThreshold)
+        : borderWidth_(borderWidth), gapThreshold_(gapThreshold), lastBorderWidth_(0)
+    {
+        checkGapThreshold(gapThreshold);
+    }
+
+    void handle(InputArray left, InputArray right, double s, InputOutputArray _view, InputArray _holeMask,
+                InputOutputArray _viewDisparity) const CV_OVERRIDE
+    {
+        detail::checkImagePair(left, right);
+        detail::checkViewPosition(s);
+        const Size size = left.size();
+        const int type = left.type();
+        if (_view.empty())
+            CV_Error(Error::StsBadArg, "stereoview: view is empty; pass the warped view to fill");
+        if (_view.size() != size || _view.type() != type)
+            CV_Error_(Error::StsUnmatchedFormats, ("stereoview: view is %dx%d %s; it must have the size and type of the inputs (%dx%d %s)",
+                                                   _view.cols(), _view.rows(), typeToString(_view.type()).c_str(),
+                                                   size.width, size.height, typeToString(type).c_str()));
+        if (_holeMask.empty() || _holeMask.type() != CV_8UC1 || _holeMask.size() != size)
+            CV_Error_(Error::StsBadArg, ("stereoview: holeMask must be CV_8UC1 of the image size %dx%d (non-zero = hole), got %dx%d %s",
+                                         size.width, size.height, _holeMask.cols(), _holeMask.rows(),
+                                         typeToString(_holeMask.type()).c_str()));
+        if (_viewDisparity.empty() || _viewDisparity.type() != CV_32FC1 || _viewDisparity.size() != size)
+            CV_Error_(Error::StsBadArg, ("stereoview: viewDisparity must be CV_32FC1 of the image size %dx%d (pixels, %g = invalid), got %dx%d %s",
+                                         size.width, size.height, INVALID_DISPARITY, _viewDisparity.cols(),
+                                         _viewDisparity.rows(), typeToString(_viewDisparity.type()).c_str()));
+        if (_view.isUMat() || _viewDisparity.isUMat())
+        {
+            // CPU path: work on Mat copies and write them back.
+            Mat v = _view.getMat().clone(), d = _viewDisparity.getMat().clone();
+            handle(left, right, s, v, _holeMask, d);
+            v.copyTo(_view);
+            d.copyTo(_viewDisparity);
+            return;
+        }
+        Mat I0 = left.getMat(), I1 = right.getMat(), V = _view.getMat(), H = _holeMask.getMat(),
+            D = _viewDisparity.getMat();
+        if (V.data == I0.data) I0 = I0.clone();
+        if (V.data == I1.data) I1 = I1.clone();
+        if (CV_MAT_DEPTH(type) == CV_8U)
+            run<uchar>(I0, I1, V, H, D, s);
+        else
+            run<float>(I0, I1, V, H, D, s);
+    }
+
+    int getBorderWidth() const CV_OVERRIDE { return borderWidth_; }
+    void setBorderWidth(int borderWidth) CV_OVERRIDE { borderWidth_ = borderWidth; }
+    double getGapThreshold() const CV_OVERRIDE { return gapThreshold_; }
+    void setGapThreshold(double gapThreshold) CV_OVERRIDE
+    {
+        checkGapThreshold(gapThreshold);
+        gapThreshold_ = gapThreshold;
+    }
+    int getLastBorderWidth() const CV_OVERRIDE { return lastBorderWidth_; }
+
+    void write(FileStorage& fs) const CV_OVERRIDE
+    {
+        writeFormat(fs);
+        fs << "name" << getDefaultName() << "borderWidth" << borderWidth_ << "gapThreshold" << gapThreshold_;
+    }
+    void read(const FileNode& fn) CV_OVERRIDE
+    {
+        if ((String)fn["name"] != getDefaultName())
+            CV_Error_(Error::StsBadArg, ("stereoview: the node holds '%s', not %s",
+                                         ((String)fn["name"]).c_str(), getDefaultName().c_str()));
+        if (!fn["borderWidth"].empty())
+            setBorderWidth((int)fn["borderWidth"]);
+        if (!fn["gapThreshold"].empty())
+            setGapThreshold((double)fn["gapThreshold"]);
+    }
+    String getDefaultName() const CV_OVERRIDE { return "StereoView.HoleHandler"; }
+
+private:
+    template <typename T>
+    void run(const Mat& I0, const Mat& I1, Mat& V, const Mat& H, Mat& D, double s) const
+    {
+        const int rows = V.rows, W = V.cols, cn = V.channels();
+        std::vector<RowInfo> info(rows);
+        // Pass 1 (read only): validation, runs with their side statistics, largest disparity.
+        parallel_for_(Range(0, rows), [&](const Range& r) {
+            for (int y = r.start; y < r.end; y++)
+                scanRow(H.ptr<uchar>(y), D.ptr<float>(y), V.ptr<T>(y), cn, W, info[y]);
+        });
+        float maxD = -1.f;
+        for (int y = 0; y < rows; y++)
+        {
+            if (info[y].badX >= 0)
+                CV_Error_(Error::StsBadArg, ("stereoview: viewDisparity(%d, %d) = %g; disparities must be finite, >= 0 and "
+                                             "below the width %d, or %g (invalid)", info[y].badX, y,
+                                             D.at<float>(y, info[y].badX), W, INVALID_DISPARITY));
+            maxD = std::max(maxD, info[y].maxConfident);
+        }
+        const int bw = borderWidth_ >= 0 ? borderWidth_ : (maxD > 0.f ? (int)std::ceil(maxD) : 0);
+        lastBorderWidth_ = bw;
+
+        FillParams p;
+        p.s = (float)s;
+        p.gap = (float)gapThreshold_;
+        p.W = W;
+        p.cn = cn;
+        const double eps = 1e-9;
+        p.leftBand = std::min(W, (int)std::ceil((1.0 - s) * bw - eps));
+        const int rightBand = std::min(W - p.leftBand, (int)std::ceil(s * bw - eps));
+        p.rightBandStart = W - rightBand;
+        static const float gray[1] = { 1.f };
+        static const float luma[3] = { detail::kLumaB, detail::kLumaG, detail::kLumaR };
+        p.g = cn == 1 ? gray : luma;
+        // At s = 0 (s = 1) the view is the left (right) camera, which sees all of it: every
+        // lookup goes to that image, at x itself, whatever the inferred disparity.
+        p.srcBegin = s == 1.0 ? 1 : 0;
+        p.srcEnd = s == 0.0 ? 1 : 2;
+
+        // Pass 2: fill only the runs (cost proportional to the number of holes).
+        parallel_for_(Range(0, rows), [&](const Range& r) {
+            for (int y = r.start; y < r.end; y++)
+                if (!info[y].runs.empty())
+                    fillRow<T>(p, info[y].runs, I0.ptr<T>(y), I1.ptr<T>(y), V.ptr<T>(y), D.ptr<float>(y));
+        });
+    }
+
+    int borderWidth_;
+    double gapThreshold_;
+    mutable int lastBorderWidth_;
+};
+
+} // namespace
+
+Ptr<HoleHandler> HoleHandler::create(int borderWidth, double gapThreshold)
+{
+    return makePtr<HoleHandlerImpl>(borderWidth, gapThreshold);
+}
+
+}} // namespace cv::stereoview
