@@ -29,9 +29,10 @@ struct RowArgs
      x0 = x + s*d (left sample), x1 = x - (1-s)*d (right sample), linear interpolation with
      replicated border, Is = (1-s)*I0(x0) + s*I1(x1)   (eq. 20; exact at s = 0 and s = 1),
      hole where g . |I0(x0) - I1(x1)| > l or d is invalid (eq. 21).
-   Invalid pixels are written as 0 (like the forward warper's holes). The hole test does not add
-   an "out of image" condition: border pixels whose sample is replicated are caught by the
-   photometric test as in the paper, and the hole handler's border bands cover them. */
+   Invalid pixels are written as 0 (like the forward warper's holes). A sample outside the image
+   (x0 > W-1 or x1 < 0) is also a hole: that camera does not see the point, and the replicated
+   border colour would pass the photometric test by chance (the paper is silent here; measured
+   on Teddy, inverse NRMSE all 2.57-2.70 without this rule, 1.33-1.58 with it). */
 inline void pixelScalar(const RowArgs& a, const float* D, int x, uchar* hole)
 {
     const float d = D[x];
@@ -54,7 +55,8 @@ inline void pixelScalar(const RowArgs& a, const float* D, int x, uchar* hole)
         a.out[c][x] = valid ? (1.f - a.s) * v0 + a.s * v1 : 0.f;
         diff += a.g[c] * std::abs(v0 - v1);
     }
-    hole[x] = (!valid || diff > a.l) ? 255 : 0;
+    const bool outside = p0 > (float)Wm1 || p1 < 0.f;
+    hole[x] = (!valid || outside || diff > a.l) ? 255 : 0;
 }
 
 void inverseRow(const RowArgs& a, const float* D, uchar* hole)
@@ -93,8 +95,9 @@ void inverseRow(const RowArgs& a, const float* D, uchar* hole)
             v_store(a.out[c] + x, v_select(valid, vs1 * v0 + vs * v1, vzero));
             diff = v_fma(vg[c], v_absdiff(v0, v1), diff);
         }
-        // hole = !valid || diff > l  <=>  !(valid && diff <= l)
-        const v_float32 ok = valid & (diff <= vl);
+        // hole = !valid || outside || diff > l  <=>  !(valid && inside && diff <= l)
+        const v_float32 inside = (p0 <= vx_setall_f32((float)(a.W - 1))) & (p1 >= vzero);
+        const v_float32 ok = valid & inside & (diff <= vl);
         v_store(maskBuf, v_reinterpret_as_s32(ok));
         for (int i = 0; i < VL; i++)
             hole[x + i] = (uchar)~maskBuf[i]; // ok lanes are all ones -> 0, the others -> 255

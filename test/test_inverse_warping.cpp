@@ -106,7 +106,16 @@ TEST(InverseWarping, TrueViewDisparityGivesTrueViewAndOcclusions)
     Mat Dti = Dt.clone();
     Dti(Rect(5, 5, 4, 4)).setTo(INVALID_DISPARITY);
     InverseWarper::create(1e9)->warp(I0, I1, Dti, 0.5, view, hInf, Ds);
-    EXPECT_EQ(countNonZero(hInf), 16);
+    // a huge l leaves the invalid disparities and the samples outside an image
+    int outside = 0;
+    for (int y = 0; y < Dti.rows; y++)
+        for (int x = 0; x < Dti.cols; x++)
+        {
+            const float d = Dti.at<float>(y, x);
+            outside += d >= 0 && (x + 0.5 * d > Dti.cols - 1 || x - 0.5 * d < 0);
+        }
+    EXPECT_GT(outside, 0);
+    EXPECT_EQ(countNonZero(hInf), 16 + outside);
     EXPECT_EQ(countNonZero(hInf(Rect(5, 5, 4, 4))), 16);
     EXPECT_EQ(Ds.at<float>(6, 6), INVALID_DISPARITY);
 }
@@ -182,8 +191,9 @@ TEST(InverseWarping, MatchesScalarReference)
                         EXPECT_NEAR(view.ptr<float>(y)[x * cn + c], expect, 1e-3) << x << "," << y;
                         diff += g[c] * std::abs(v0 - v1);
                     }
-                    if (d < 0)
-                        EXPECT_EQ(holes.at<uchar>(y, x), 255);
+                    const bool outside = d >= 0 && (x + s * d > W - 1 || x - (1 - s) * d < 0);
+                    if (d < 0 || outside)
+                        EXPECT_EQ(holes.at<uchar>(y, x), 255) << x << "," << y;
                     else if (std::abs(diff - l) > 1e-3)
                         EXPECT_EQ(holes.at<uchar>(y, x), diff > l ? 255 : 0) << x << "," << y << " diff " << diff;
                 }

@@ -58,9 +58,10 @@ Takes the view-dependent disparity Ds; `Is = (1-s) I0(x + s d) + s I1(x - (1-s) 
 resampling (replicated border), and a pixel is a hole where
 `g . |I0(x + s d) - I1(x - (1-s) d)| > colorThreshold` (l = 20; per-channel absolute
 differences, luma weights on R, G, B; plain absolute difference for grey images) or where Ds
-is invalid (view pixel 0 there). As in the paper, samples that fall outside the image are not
-holes by themselves: the replicated border normally fails the photometric test, and the hole
-handler's border bands cover them. s = 0 gives I0 and s = 1 gives I1 back exactly.
+is invalid (view pixel 0 there), or where a sample falls outside its image (x + s d > W-1 or
+x - (1-s) d < 0: that camera does not see the point; the paper does not say, and without this
+rule the replicated border colour passes the photometric test by chance). s = 0 gives I0 and
+s = 1 gives I1 back exactly (after hole handling too).
 `viewDisparity` is a copy of Ds (in pixels). */
 class CV_EXPORTS_W InverseWarper : public Warper
 {

@@ -1,0 +1,85 @@
+// Inverse warping (paper 3.4.2, eq. 20) with photometric hole detection (eq. 21), as
+// inverse_warping.cpp: for view pixel x with disparity d = Ds(x), x0 = x + s d and
+// x1 = x - (1-s) d are sampled linearly with a replicated border,
+// Is = (1-s) I0(x0) + s I1(x1), hole where g . |I0(x0) - I1(x1)| > l or d is invalid
+// (invalid pixels are written as 0).
+//
+// Build options: -D CN=1|3 (the images come as pixels of to_pixels in matching_cost.cl:
+// float or float4 B,G,R,0), -D DST_T=uchar|float (view depth).
+
+#if CN == 3
+#define PIX float4
+#else
+#define PIX float
+#endif
+
+inline float lumaAbsDiff(PIX a, PIX b)
+{
+#if CN == 3
+    const float4 d = fabs(a - b);
+    float s = 0.114f * d.x;
+    s = fma(0.587f, d.y, s);
+    s = fma(0.299f, d.z, s);
+    return s;
+#else
+    return fabs(a - b);
+#endif
+}
+
+// Round half to even and saturate, like saturate_cast<uchar>(float) (cvRound); written out
+// because PoCL's convert_uchar_sat_rte is a scalar library call (not vectorised).
+#define TO_UCHAR(v) convert_uchar(clamp(rint(v), 0.f, 255.f))
+
+// Scalar code per work-item (channels unrolled, pixels read as floats): PoCL vectorises
+// across work-items only when the body has no vector types.
+__kernel void inverse_warp(__global const uchar* left, int left_step, int left_offset,
+                           __global const uchar* right, int right_step, int right_offset,
+                           __global const uchar* disp, int disp_step, int disp_offset,
+                           __global uchar* view, int view_step, int view_offset,
+                           __global uchar* hole, int hole_step, int hole_offset,
+                           int rows, int cols, float s, float l)
+{
+    const int x = get_global_id(0), y = get_global_id(1);
+    if (x >= cols || y >= rows)
+        return;
+#if CN == 3
+    const int PS = 4; // pixels are B, G, R, 0 floats
+#else
+    const int PS = 1;
+#endif
+    __global const float* L = (__global const float*)(left + left_offset + y * left_step);
+    __global const float* R = (__global const float*)(right + right_offset + y * right_step);
+    const float d = ((__global const float*)(disp + disp_offset + y * disp_step))[x];
+    const bool valid = d >= 0.f;
+    const float dd = valid ? d : 0.f;
+    const float xf = (float)x;
+    const float p0 = xf + s * dd, p1 = xf - (1.f - s) * dd;
+    const float fl0 = floor(p0), fl1 = floor(p1);
+    const float f0 = p0 - fl0, f1 = p1 - fl1;
+    const int i0 = (int)fl0, i1 = (int)fl1, Wm1 = cols - 1;
+    const int a0 = clamp(i0, 0, Wm1) * PS, b0 = clamp(i0 + 1, 0, Wm1) * PS;
+    const int a1 = clamp(i1, 0, Wm1) * PS, b1 = clamp(i1 + 1, 0, Wm1) * PS;
+    __global DST_T* dst = (__global DST_T*)(view + view_offset + y * view_step) + x * CN;
+    float diff = 0.f;
+#if CN == 3
+    const float g[3] = { 0.114f, 0.587f, 0.299f };
+#else
+    const float g[1] = { 1.f };
+#endif
+    #pragma unroll
+    for (int c = 0; c < CN; c++)
+    {
+        const float l0 = L[a0 + c], h0 = L[b0 + c], l1 = R[a1 + c], h1 = R[b1 + c];
+        const float v0 = l0 + f0 * (h0 - l0), v1 = l1 + f1 * (h1 - l1);
+        const float o = valid ? (1.f - s) * v0 + s * v1 : 0.f;
+        diff = fma(g[c], fabs(v0 - v1), diff);
+#ifdef DST_UCHAR
+        dst[c] = TO_UCHAR(o);
+#else
+        dst[c] = o;
+#endif
+    }
+    // a sample outside the image is not seen by that camera (as in the CPU path)
+    const bool outside = p0 > (float)Wm1 || p1 < 0.f;
+    hole[hole_offset + y * hole_step + x] = (!valid || outside || diff > l) ? 255 : 0;
+}
