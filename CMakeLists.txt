@@ -46,7 +46,9 @@ else()
 endif()
 
 if(STEREOVIEW_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # -fno-sanitize=alignment: OpenCV's universal intrinsics (inlined from its headers, e.g.
+  # v_load_expand_q) load through unaligned int pointers by design, which x86 allows.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=alignment -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -5,6 +5,7 @@
 #define OPENCV_STEREOVIEW_AGGREGATION_HPP
 
 #include "precomp.hpp"
+#include "ocl_chain.hpp"
 
 namespace cv {
 namespace stereoview {
@@ -21,6 +22,7 @@ public:
     void aggregate(InputArray cost, OutputArray aggregated) const CV_OVERRIDE
     {
         CV_INSTRUMENT_REGION();
+        CV_OCL_RUN(aggregated.isUMat(), ocl_aggregate(*this, cost, aggregated))
         aggregatePlane(*this, cost, aggregated);
     }
     int getWindowSize() const CV_OVERRIDE { return windowSize_; }

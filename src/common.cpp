@@ -78,9 +78,18 @@ void toPlanes(InputArray image, ImagePlanes& out)
         m.convertTo(out.planes[0], CV_32F);
         return;
     }
-    Mat f;
-    m.convertTo(f, CV_32F);
-    split(f, out.planes);
+    // Per-thread scratch: a fresh 8 MiB of planes per call costs more in page faults (~2 us per
+    // 4 KiB page on this VM) than the conversion itself; `out` keeps its planes when reused.
+    // Split first, then convert plane by plane: no W x H x 3 float temporary.
+    if (m.depth() == CV_32F)
+    {
+        split(m, out.planes);
+        return;
+    }
+    thread_local std::vector<Mat> bytes;
+    split(m, bytes);
+    for (int c = 0; c < cn; c++)
+        bytes[c].convertTo(out.planes[c], CV_32F);
 }
 
 void toLuma(InputArray image, Mat& luma)
@@ -129,11 +138,9 @@ void toDisparity32F(InputArray disparity, Mat& out, const char* name, Size expec
             for (int x = 0; x < out.cols; x++)
             {
                 const float v = p[x];
-                if (!(v >= 0.f) && v != INVALID_DISPARITY)
+                if ((!(v >= 0.f) && v != INVALID_DISPARITY) || std::isinf(v))
                     CV_Error_(Error::StsBadArg, ("stereoview: %s(%d, %d) = %g; disparities must be finite and >= 0, or %g (invalid)",
                                                  name, x, y, v, INVALID_DISPARITY));
-                if (!(v < FLT_MAX))
-                    CV_Error_(Error::StsBadArg, ("stereoview: %s(%d, %d) is infinite", name, x, y));
             }
         }
     }
@@ -150,9 +157,18 @@ void toDisparity32F(InputArray disparity, Mat& out, const char* name, Size expec
 int bandHeight(int rows, int radius)
 {
     // Bands trade recomputed margin rows (2R per band) against parallelism and cache
-    // footprint: aim for ~4 bands per thread, and a band of at least 2R+16 rows.
-    const int threads = std::max(1, getNumThreads());
-    int h = (rows + 4 * threads - 1) / (4 * threads);
+    // footprint. The layout must not depend on getNumThreads(): running sums and recursive
+    // filters restart at band starts, so another layout rounds differently, and results must
+    // be bit-identical for any thread count (test_determinism.cpp).
+    // Band count n ~ rows / (6R + 32), so that the margins cost at most ~1/3 of a band
+    // (the old rows/64 layout recomputed 38 % (SQ) to 67 % (TR, AW) extra rows at Teddy
+    // size: -10 % time for TR and AW, -6 % for SQ, measured single-threaded), at least 2
+    // and at most 64, rounded down to an even count (to a multiple of 4 from 8 on) so that
+    // 2 or 4 workers get equal shares.
+    int n = rows / (6 * radius + 32);
+    n = std::max(2, std::min(64, n));
+    n = n >= 8 ? n / 4 * 4 : n / 2 * 2;
+    int h = (rows + n - 1) / n;
     h = std::max(h, 2 * radius + 16);
     return std::max(1, std::min(h, rows));
 }
@@ -165,6 +181,8 @@ void aggregatePlane(const BandAggregation& agg, InputArray _cost, OutputArray _a
         CV_Error_(Error::StsUnsupportedFormat, ("stereoview: cost has type %s; accepted: CV_32FC1",
                                                 typeToString(_cost.type()).c_str()));
     Mat cost = _cost.getMat();
+    if (!checkRange(cost, true, nullptr, -FLT_MAX, FLT_MAX))
+        CV_Error(Error::StsBadArg, "stereoview: cost holds NaN or Inf values; accepted: finite costs (0..255)");
     agg.checkReady(cost.size());
     _aggregated.create(cost.size(), CV_32F);
     Mat aggregated = _aggregated.getMat();

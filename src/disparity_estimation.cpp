@@ -3,12 +3,18 @@
 // swept plane by plane with a running minimum; the cost volume is never held.
 #include "disparity_estimation.hpp"
 #include "disparity_selection.hpp"
+#include "ocl_chain.hpp"
 
 #include <atomic>
 
 namespace cv {
 namespace stereoview {
 namespace detail {
+
+// aggregation_square.cpp: the square-window sweep fused and vectorised over disparities
+// (bit-identical to the chain below); false when it does not apply (other aggregator, s).
+bool fusedSquareSweep(const CostAggregator& aggregator, const ImagePlanes& left, const ImagePlanes& right,
+                      double s, int S, int truncation, Mat& disparity);
 
 void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double s, int S, int truncation,
                       const CostAggregator& aggregator, Mat& disparity, FrontEndTimes* times)
@@ -35,21 +41,39 @@ void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double 
     }
 
     band->checkReady(Size(W, H));
+    {
+        const int64 tf = getTickCount();
+        if (fusedSquareSweep(aggregator, left, right, s, S, truncation, disparity))
+        {
+            if (times) // one fused pass: cost, aggregation and selection cannot be told apart
+                times->aggregation += (getTickCount() - tf) * tick;
+            return;
+        }
+    }
     const int R = band->supportRadius(), bh = bandHeight(H, R);
     const int nbands = (H + bh - 1) / bh;
     std::atomic<int64> tCost(0), tAgg(0), tSel(0);
     const int64 t0 = getTickCount();
     parallel_for_(Range(0, nbands), [&](const Range& r) {
-        BandScratch scratch;
+        // per worker thread, reused across calls (sized for the largest band, viewed per band)
+        thread_local BandScratch scratch;
+        thread_local Mat costAll, aggAll, bestAll;
+        const int maxRows = bh + 2 * R;
+        if (costAll.rows < maxRows || costAll.cols != W)
+            costAll.create(maxRows, W, CV_32F);
+        if (aggAll.rows < bh || aggAll.cols != W)
+            aggAll.create(bh, W, CV_32F);
+        if (bestAll.rows < bh || bestAll.cols != W)
+            bestAll.create(bh, W, CV_32F);
         Mat costBuf, aggBuf, bestCost;
         int64 cCost = 0, cAgg = 0, cSel = 0;
         for (int b = r.start; b < r.end; b++)
         {
             const int y0 = b * bh, y1 = std::min(H, y0 + bh);
             const int c0 = std::max(0, y0 - R), c1 = std::min(H, y1 + R);
-            costBuf.create(c1 - c0, W, CV_32F);
-            aggBuf.create(y1 - y0, W, CV_32F);
-            bestCost.create(y1 - y0, W, CV_32F);
+            costBuf = costAll.rowRange(0, c1 - c0);
+            aggBuf = aggAll.rowRange(0, y1 - y0);
+            bestCost = bestAll.rowRange(0, y1 - y0);
             bestCost.setTo(FLT_MAX);
             Mat bestDisp = disparity.rowRange(y0, y1);
             bestDisp.setTo(0);
@@ -97,10 +121,12 @@ void estimateFrontEnd(InputArray left, InputArray right, double s, int S, int tr
         aggregator.setGuideImage(left);
     if (times)
         times->aggregation = (getTickCount() - t) * tick;
-    ImagePlanes L, R;
+    // Float planes and the raw map are kept per thread between calls: re-allocating ~10 MiB
+    // per frame cost ~3 ms of page faults at Teddy size on this VM.
+    thread_local ImagePlanes L, R;
     toPlanes(left, L);
     toPlanes(right, R);
-    Mat raw;
+    thread_local Mat raw;
     sweepDisparities(L, R, s, S, truncation, aggregator, median ? raw : disparity, times);
     if (median)
     {
@@ -131,6 +157,8 @@ public:
         checkNumDisparities(numDisparities_, left.cols());
         const int S = numDisparities_ > 0 ? numDisparities_ : estimateDisparityRange(left, right);
         checkWindowSize(aggregator_->getWindowSize(), "aggregator windowSize", left.size());
+        lastNumDisparities_ = S;
+        CV_OCL_RUN(_disparity.isUMat(), ocl_estimateFrontEnd(left, right, s, S, truncation_, *aggregator_, median_, _disparity))
         Mat disparity;
         estimateFrontEnd(left, right, s, S, truncation_, *aggregator_, median_, disparity, nullptr);
         lastNumDisparities_ = S;

@@ -1,6 +1,10 @@
 // This file is part of the stereoview module.
 // Disparity selection: winner-takes-all over a running minimum (paper 3.3, the depth-test trick).
 #include "disparity_selection.hpp"
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
+#include "ocl_chain.hpp"
 
 namespace cv {
 namespace stereoview {
@@ -9,6 +13,18 @@ namespace detail {
 void wtaUpdateRow(const float* cost, float d, float* bestCost, float* bestDisp, int W)
 {
     int x = 0;
+#if defined(__AVX2__)
+    {
+        const __m256 vd = _mm256_set1_ps(d);
+        for (; x <= W - 8; x += 8)
+        {
+            const __m256 c = _mm256_loadu_ps(cost + x), b = _mm256_loadu_ps(bestCost + x);
+            const __m256 better = _mm256_cmp_ps(c, b, _CMP_LT_OQ); // strict: ties keep the smaller d
+            _mm256_storeu_ps(bestCost + x, _mm256_blendv_ps(b, c, better));
+            _mm256_storeu_ps(bestDisp + x, _mm256_blendv_ps(_mm256_loadu_ps(bestDisp + x), vd, better));
+        }
+    }
+#endif
 #if CV_SIMD
     const int VL = v_float32::nlanes;
     const v_float32 vd = vx_setall_f32(d);
@@ -42,6 +58,8 @@ void selectWinnerTakesAll(InputArray _cost, int disparity, InputOutputArray _bes
         CV_Error(Error::StsUnmatchedSizes, "stereoview: bestCost must be CV_32FC1 of the cost's size");
     if (_bestDisparity.type() != CV_32FC1 || _bestDisparity.size() != sz)
         CV_Error(Error::StsUnmatchedSizes, "stereoview: bestDisparity must be CV_32FC1 of the cost's size");
+    CV_OCL_RUN(_bestCost.isUMat() && _bestDisparity.isUMat(),
+               detail::ocl_selectWinnerTakesAll(_cost, disparity, _bestCost, _bestDisparity))
     Mat cost = _cost.getMat(), best = _bestCost.getMat(), disp = _bestDisparity.getMat();
     for (int y = 0; y < sz.height; y++)
         detail::wtaUpdateRow(cost.ptr<float>(y), (float)disparity, best.ptr<float>(y), disp.ptr<float>(y), sz.width);

@@ -1,6 +1,7 @@
 // This file is part of the stereoview module.
 // Forward warping (paper section 3.4.1): single-pixel splat in occlusion-compatible order.
 #include "precomp.hpp"
+#include "ocl_chain.hpp"
 
 #include <cstring>
 
@@ -86,6 +87,7 @@ public:
         // Values must be finite, >= 0 or INVALID_DISPARITY, and below the image width.
         detail::toDisparity32F(disparity, D, fromLeft ? "disparity (D0, left view)" : "disparity (D1, right view)",
                                size, (float)size.width);
+        CV_OCL_RUN(_view.isUMat(), detail::ocl_forwardWarp(left, right, disparity, s, source_, _view, _holeMask, _viewDisparity))
         Mat src = fromLeft ? left.getMat() : right.getMat();
 
         _view.create(size, src.type());

@@ -35,6 +35,7 @@
 // Cost: one read-only scan of mask and disparity per row (validation, runs, Bw), then work
 // only at hole pixels (O(1) each).
 #include "precomp.hpp"
+#include "ocl_chain.hpp"
 
 #include <cstdint>
 #include <cstring>
@@ -328,6 +329,9 @@ public:
             CV_Error_(Error::StsBadArg, ("stereoview: viewDisparity must be CV_32FC1 of the image size %dx%d (pixels, %g = invalid), got %dx%d %s",
                                          size.width, size.height, INVALID_DISPARITY, _viewDisparity.cols(),
                                          _viewDisparity.rows(), typeToString(_viewDisparity.type()).c_str()));
+        CV_OCL_RUN(_view.isUMat() && _viewDisparity.isUMat(),
+                   detail::ocl_handleHoles(left, right, s, _view, _holeMask, _viewDisparity, borderWidth_, gapThreshold_,
+                                           &lastBorderWidth_))
         if (_view.isUMat() || _viewDisparity.isUMat())
         {
             // CPU path: work on Mat copies and write them back.

@@ -1,6 +1,7 @@
 // This file is part of the stereoview module.
 // Inverse warping (paper section 3.4.2, eq. 20) with photometric hole detection (eq. 21).
 #include "precomp.hpp"
+#include "ocl_chain.hpp"
 
 #include <type_traits>
 
@@ -192,6 +193,7 @@ public:
         const int type = left.type(), cn = CV_MAT_CN(type), depth = CV_MAT_DEPTH(type);
         Mat D;
         detail::toDisparity32F(disparity, D, "disparity (Ds, on the view lattice)", size, (float)size.width);
+        CV_OCL_RUN(_view.isUMat(), detail::ocl_inverseWarp(left, right, disparity, s, colorThreshold_, _view, _holeMask, _viewDisparity))
         Mat I0 = left.getMat(), I1 = right.getMat();
 
         _view.create(size, type);

@@ -1,6 +1,10 @@
 // This file is part of the stereoview module.
 // Matching cost: truncated absolute difference, paper eq. 5-6.
 #include "precomp.hpp"
+#include "ocl_chain.hpp"
+#if defined(__AVX2__) && defined(__FMA__)
+#include <immintrin.h>
+#endif
 
 namespace cv {
 namespace stereoview {
@@ -27,7 +31,7 @@ inline float sampleClamped(const float* row, int W, int x, const Shift& sh)
     if (sh.f == 0.f)
         return row[x0];
     const int x1 = std::min(std::max(x + sh.i + 1, 0), W - 1);
-    return row[x0] + sh.f * (row[x1] - row[x0]);
+    return std::fma(sh.f, row[x1] - row[x0], row[x0]); // as the SIMD body: one rounding
 }
 
 } // namespace
@@ -53,20 +57,44 @@ void tadCostRow(const ImagePlanes& left, const ImagePlanes& right, int y, int d,
     const int xb = std::min(W, std::max(0, std::max(-shL.i, -shR.i)));
     const int xe = std::max(xb, std::min(W, std::min(W - shL.i - (shL.f > 0), W - shR.i - (shR.f > 0))));
 
+    // Scalar border part: the same operations as the SIMD body (explicit fma chain), so every
+    // pixel of a plane follows one formula whatever the vector width.
     auto scalarAt = [&](int x) {
         float sum = 0.f;
         for (int c = 0; c < cn; c++)
-            sum += g[c] * std::abs(sampleClamped(L[c], W, x, shL) - sampleClamped(R[c], W, x, shR));
+            sum = std::fma(g[c], std::abs(sampleClamped(L[c], W, x, shL) - sampleClamped(R[c], W, x, shR)), sum);
         return scale * std::min(sum, trunc);
     };
     for (int x = 0; x < xb; x++)
         cost[x] = scalarAt(x);
     int x = xb;
-#if CV_SIMD
+    const bool interpL = shL.f > 0, interpR = shR.f > 0;
+#if defined(__AVX2__) && defined(__FMA__)
+    {
+        const __m256 vscale = _mm256_set1_ps(scale), vtrunc = _mm256_set1_ps(trunc);
+        const __m256 vfL = _mm256_set1_ps(shL.f), vfR = _mm256_set1_ps(shR.f);
+        const __m256 absMask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
+        for (; x <= xe - 8; x += 8)
+        {
+            __m256 sum = _mm256_setzero_ps();
+            for (int c = 0; c < cn; c++)
+            {
+                const float* pl = L[c] + x + shL.i;
+                const float* pr = R[c] + x + shR.i;
+                __m256 a = _mm256_loadu_ps(pl), b = _mm256_loadu_ps(pr);
+                if (interpL)
+                    a = _mm256_fmadd_ps(vfL, _mm256_sub_ps(_mm256_loadu_ps(pl + 1), a), a);
+                if (interpR)
+                    b = _mm256_fmadd_ps(vfR, _mm256_sub_ps(_mm256_loadu_ps(pr + 1), b), b);
+                sum = _mm256_fmadd_ps(_mm256_set1_ps(g[c]), _mm256_and_ps(_mm256_sub_ps(a, b), absMask), sum);
+            }
+            _mm256_storeu_ps(cost + x, _mm256_mul_ps(vscale, _mm256_min_ps(sum, vtrunc)));
+        }
+    }
+#elif CV_SIMD
     const int VL = v_float32::nlanes;
     const v_float32 vscale = vx_setall_f32(scale), vtrunc = vx_setall_f32(trunc);
     const v_float32 vfL = vx_setall_f32(shL.f), vfR = vx_setall_f32(shR.f);
-    const bool interpL = shL.f > 0, interpR = shR.f > 0;
     for (; x <= xe - VL; x += VL)
     {
         v_float32 sum = vx_setzero_f32();
@@ -84,6 +112,7 @@ void tadCostRow(const ImagePlanes& left, const ImagePlanes& right, int y, int d,
         v_store(cost + x, vscale * v_min(sum, vtrunc));
     }
 #endif
+    (void)interpL; (void)interpR;
     for (; x < W; x++)
         cost[x] = scalarAt(x);
 }
@@ -108,15 +137,18 @@ public:
         if (disparity < 0 || disparity >= left.cols())
             CV_Error_(Error::StsOutOfRange, ("stereoview: disparity = %d is outside 0..width-1 = %d",
                                              disparity, left.cols() - 1));
-        detail::ImagePlanes L, R;
+        CV_OCL_RUN(_cost.isUMat(), detail::ocl_tadCost(left, right, disparity, s, truncation_, _cost))
+        thread_local detail::ImagePlanes L, R; // reused between calls (page faults, see toPlanes)
         detail::toPlanes(left, L);
         detail::toPlanes(right, R);
         _cost.create(left.size(), CV_32F);
         Mat cost = _cost.getMat();
         const int t = truncation_;
+        // a lambda names the executing thread's thread_local: hand the workers references
+        const detail::ImagePlanes &Lp = L, &Rp = R;
         parallel_for_(Range(0, cost.rows), [&](const Range& r) {
             for (int y = r.start; y < r.end; y++)
-                detail::tadCostRow(L, R, y, disparity, s, t, cost.ptr<float>(y));
+                detail::tadCostRow(Lp, Rp, y, disparity, s, t, cost.ptr<float>(y));
         });
     }
 

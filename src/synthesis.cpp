@@ -1,6 +1,7 @@
 // This file is part of the stereoview module.
 // The functional chain of the paper's Fig. 2 in one object, and the one-call synthesize().
 #include "disparity_estimation.hpp"
+#include "ocl_chain.hpp"
 
 namespace cv {
 namespace stereoview {
@@ -28,6 +29,7 @@ public:
         prepare(left, right);
         checkViewPosition(s);
         times_ = StageTimes();
+        CV_OCL_RUN(view.isUMat(), ocl_synthesize(*this, left, right, s, view, disparity, holeMask, times_))
         Mat d, v, h;
         if (mode_ == FORWARD_WARPING)
         {
@@ -56,7 +58,7 @@ public:
         if (positions.empty())
             CV_Error(Error::StsBadArg, "stereoview: positions is empty; give at least one view position s in [0, 1]");
         for (size_t i = 0; i < positions.size(); i++)
-            checkViewPosition(positions[i], "positions[i]");
+            checkViewPosition(positions[i], format("positions[%d]", (int)i).c_str());
         times_ = StageTimes();
         std::vector<Mat> out(positions.size());
         Mat d0;

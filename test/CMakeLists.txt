@@ -20,3 +20,12 @@ gtest_discover_tests(opencv_test_stereoview
 add_test(NAME install_consumer
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
           -DWORK_DIR=${CMAKE_BINARY_DIR}/consumer-test -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+
+# The samples reject zero-byte, truncated and corrupt images and unreadable paths cleanly.
+if(TARGET stereoview_synthesize)
+  set(_bad_files_args $<TARGET_FILE:stereoview_synthesize>)
+  if(TARGET stereoview_disparity)
+    list(APPEND _bad_files_args $<TARGET_FILE:stereoview_disparity>)
+  endif()
+  add_test(NAME samples_bad_files COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/samples_bad_files.sh ${_bad_files_args})
+endif()

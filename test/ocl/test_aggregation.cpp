@@ -38,7 +38,7 @@ TEST_P(OCL_Aggregation, UMatMatchesMat)
     EXPECT_LE(maxAbsDiff(uout.getMat(ACCESS_READ), ref), 0.0255);
 }
 
-INSTANTIATE_TEST_CASE_P(Stereoview, OCL_Aggregation, ::testing::Values("sq", "sh", "bo", "tr", "aw"));
+INSTANTIATE_TEST_CASE_P(OCL, OCL_Aggregation, ::testing::Values("sq", "sh", "bo", "tr", "aw"));
 
 TEST(OCL_Aggregation, SmallWindowsAndGrey)
 {

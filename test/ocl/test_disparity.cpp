@@ -15,6 +15,8 @@ struct FrontCase
     int channels;
     bool median;
 };
+inline void PrintTo(const FrontCase& c, std::ostream* os) { *os << c.aggregator << "_s" << c.s << "_" << c.channels << "ch" << (c.median ? "_median" : ""); }
+
 
 class OCL_Disparity : public ::testing::TestWithParam<FrontCase> {};
 
@@ -40,7 +42,7 @@ TEST_P(OCL_Disparity, UMatMatchesMat)
     EXPECT_EQ(est->getLastNumDisparities(), 32);
 }
 
-INSTANTIATE_TEST_CASE_P(Stereoview, OCL_Disparity,
+INSTANTIATE_TEST_CASE_P(OCL, OCL_Disparity,
                         ::testing::Values(FrontCase{ "sq", 0.0, 3, true }, FrontCase{ "sq", 0.5, 3, true },
                                           FrontCase{ "sh", 0.0, 3, true }, FrontCase{ "sh", 0.5, 3, true },
                                           FrontCase{ "bo", 0.0, 3, true }, FrontCase{ "bo", 0.5, 3, true },

@@ -17,6 +17,8 @@ struct HoleCase
     bool forward;
     int borderWidth;
 };
+inline void PrintTo(const HoleCase& c, std::ostream* os) { *os << c.channels << "ch_" << (c.depth == CV_8U ? "8U" : "32F") << "_s" << c.s << (c.forward ? "_forward" : "_inverse") << "_bw" << c.borderWidth; }
+
 
 class OCL_HoleHandling : public ::testing::TestWithParam<HoleCase> {};
 
@@ -56,7 +58,7 @@ TEST_P(OCL_HoleHandling, UMatMatchesMat)
     EXPECT_LT(differingFraction(ud.getMat(ACCESS_READ), cd, 1e-4), 0.005);
 }
 
-INSTANTIATE_TEST_CASE_P(Stereoview, OCL_HoleHandling,
+INSTANTIATE_TEST_CASE_P(OCL, OCL_HoleHandling,
                         ::testing::Values(HoleCase{ 3, CV_8U, 0.5, true, -1 }, HoleCase{ 3, CV_8U, 0.3, true, 12 },
                                           HoleCase{ 1, CV_8U, 0.5, false, -1 }, HoleCase{ 3, CV_32F, 0.5, false, -1 },
                                           HoleCase{ 3, CV_8U, 0.8, false, 0 }));

@@ -14,6 +14,8 @@ struct CostCase
     double s;
     int d;
 };
+inline void PrintTo(const CostCase& c, std::ostream* os) { *os << c.channels << "ch_" << (c.depth == CV_8U ? "8U" : "32F") << "_s" << c.s << "_d" << c.d; }
+
 
 class OCL_MatchingCost : public ::testing::TestWithParam<CostCase> {};
 
@@ -38,7 +40,7 @@ TEST_P(OCL_MatchingCost, UMatMatchesMat)
     EXPECT_LE(maxAbsDiff(ucost.getMat(ACCESS_READ), ref), 1e-3);
 }
 
-INSTANTIATE_TEST_CASE_P(Stereoview, OCL_MatchingCost,
+INSTANTIATE_TEST_CASE_P(OCL, OCL_MatchingCost,
                         ::testing::Values(CostCase{ 3, CV_8U, 0.0, 0 }, CostCase{ 3, CV_8U, 0.0, 13 },
                                           CostCase{ 3, CV_8U, 0.5, 7 }, CostCase{ 3, CV_8U, 0.3, 20 },
                                           CostCase{ 1, CV_8U, 0.5, 9 }, CostCase{ 3, CV_32F, 0.5, 11 },

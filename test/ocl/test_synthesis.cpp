@@ -13,6 +13,8 @@ struct SynthCase
     const char* aggregator;
     int mode;
 };
+inline void PrintTo(const SynthCase& c, std::ostream* os) { *os << c.aggregator << (c.mode == cv::stereoview::FORWARD_WARPING ? "_forward" : "_inverse"); }
+
 
 class OCL_Synthesis : public ::testing::TestWithParam<SynthCase> {};
 
@@ -39,7 +41,7 @@ TEST_P(OCL_Synthesis, UMatMatchesMat)
     EXPECT_GE(t.total, t.cost + t.aggregation + t.selection + t.warping);
 }
 
-INSTANTIATE_TEST_CASE_P(Stereoview, OCL_Synthesis,
+INSTANTIATE_TEST_CASE_P(OCL, OCL_Synthesis,
                         ::testing::Values(SynthCase{ "sq", FORWARD_WARPING }, SynthCase{ "sq", INVERSE_WARPING },
                                           SynthCase{ "sh", FORWARD_WARPING }, SynthCase{ "sh", INVERSE_WARPING },
                                           SynthCase{ "bo", FORWARD_WARPING }, SynthCase{ "bo", INVERSE_WARPING },

@@ -15,6 +15,8 @@ struct WarpCase
     int depth;
     double s;
 };
+inline void PrintTo(const WarpCase& c, std::ostream* os) { *os << c.channels << "ch_" << (c.depth == CV_8U ? "8U" : "32F") << "_s" << c.s; }
+
 
 class OCL_Warping : public ::testing::TestWithParam<WarpCase> {};
 
@@ -74,7 +76,7 @@ TEST_P(OCL_Warping, InverseWithHoleDetection)
     EXPECT_EQ(maxAbsDiff(uvd.getMat(ACCESS_READ), vd), 0.0);
 }
 
-INSTANTIATE_TEST_CASE_P(Stereoview, OCL_Warping,
+INSTANTIATE_TEST_CASE_P(OCL, OCL_Warping,
                         ::testing::Values(WarpCase{ 3, CV_8U, 0.5 }, WarpCase{ 3, CV_8U, 0.3 }, WarpCase{ 1, CV_8U, 0.7 },
                                           WarpCase{ 3, CV_32F, 0.5 }, WarpCase{ 1, CV_32F, 1.0 }));
 
@@ -93,5 +95,50 @@ TEST(OCL_Warping, BadDisparityFallsBackToCpuError)
                  cv::Exception);
 }
 
+} // namespace
+} // namespace stereoview_test
+
+namespace stereoview_test {
+namespace {
+// The public entry points route UMat calls to the kernels (CV_OCL_RUN hooks) and give the
+// CPU result; with OpenCL switched off the same calls run the CPU code.
+TEST(OCL_Warping, PublicEntryPointsDispatchToKernels)
+{
+    using namespace cv;
+    using namespace cv::stereoview;
+    OCL_REQUIRE_DEVICE();
+    Pair pair(3);
+    const Mat& D = pair.trueLeftDisparity;
+    Mat v, h, vd, iv, ih, ivd;
+    ForwardWarper::create()->warp(pair.left, pair.right, D, 0.5, v, h, vd);
+    Mat dv = vd.clone(), fv = v.clone();
+    HoleHandler::create()->handle(pair.left, pair.right, 0.5, fv, h, dv);
+    InverseWarper::create()->warp(pair.left, pair.right, D, 0.3, iv, ih, ivd);
+
+    UMat uL = pair.left.getUMat(ACCESS_READ), uR = pair.right.getUMat(ACCESS_READ), uD = D.getUMat(ACCESS_READ);
+    UMat uv, uh, uvd, uiv, uih, uivd;
+    int64_t before = launches();
+    ForwardWarper::create()->warp(uL, uR, uD, 0.5, uv, uh, uvd);
+    EXPECT_GT(launches(), before);
+    EXPECT_EQ(maxAbsDiff(uv.getMat(ACCESS_READ), v), 0.0);
+    EXPECT_EQ(maxAbsDiff(uh.getMat(ACCESS_READ), h), 0.0);
+    before = launches();
+    HoleHandler::create()->handle(uL, uR, 0.5, uv, uh, uvd);
+    EXPECT_GT(launches(), before);
+    EXPECT_LT(differingFraction(uv.getMat(ACCESS_READ), fv, 1.0), 0.005);
+    before = launches();
+    InverseWarper::create()->warp(uL, uR, uD, 0.3, uiv, uih, uivd);
+    EXPECT_GT(launches(), before);
+    EXPECT_LE(maxAbsDiff(uiv.getMat(ACCESS_READ), iv), 1.0);
+    EXPECT_LT(differingFraction(uih.getMat(ACCESS_READ), ih), 0.005);
+
+    ocl::setUseOpenCL(false);
+    before = launches();
+    UMat cv_, ch_, cvd_;
+    ForwardWarper::create()->warp(uL, uR, uD, 0.5, cv_, ch_, cvd_);
+    ocl::setUseOpenCL(true);
+    EXPECT_EQ(launches(), before);
+    EXPECT_EQ(maxAbsDiff(cv_.getMat(ACCESS_READ), v), 0.0);
+}
 } // namespace
 } // namespace stereoview_test

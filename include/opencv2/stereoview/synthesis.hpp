@@ -33,8 +33,20 @@ struct CV_EXPORTS_W_SIMPLE StageTimes
 /** @brief The whole functional chain: front end + warping + hole handling, one object.
 
 Holds the aggregator, the mode and every parameter; reuse one instance across frames (its
-buffers and per-image data are kept). An instance must not be used from two threads at
-once; separate instances are independent.
+buffers and per-image data are kept).
+
+Threads and determinism:
+- An instance must not be used from two threads at once (synthesize() writes its timings,
+  the range it used and its aggregator's per-image data). Separate instances, each with its
+  own aggregator, may run concurrently and give the same results as run one after the other.
+- An aggregator that uses a guide image (BoundaryGuidedAggregator, AdaptiveWeightsAggregator)
+  must not be shared between instances used concurrently, nor with a DisparityEstimator:
+  every call stores the left view's edge map / weights in it. The unguided ones (SQ, SH, TR)
+  are only read during synthesis, but changing their parameters while another thread
+  synthesizes with them is a data race; give each thread its own aggregator when in doubt.
+- Results are bit-identical across repeated calls and for any cv::setNumThreads() value (the
+  row bands of the plane sweep do not depend on the thread count). Different CPUs (SIMD
+  widths) or the OpenCL path may differ in the last bits of the float arithmetic.
 */
 class CV_EXPORTS_W ViewSynthesizer : public Algorithm
 {

@@ -1,0 +1,786 @@
+// This file is part of the stereoview module.
+// Host side of the OpenCL device chain; see ocl_chain.hpp. Kernels: src/opencl/*.cl,
+// embedded at build time (cmake/cl2cpp.cmake) as cv::ocl::stereoview::<file>_oclsrc.
+#include "ocl_chain.hpp"
+#include "opencl_kernels_stereoview.hpp"
+
+#include <atomic>
+#include <map>
+#include <mutex>
+
+namespace cv {
+namespace stereoview {
+namespace detail {
+
+namespace {
+std::atomic<int64> g_launches(0);
+}
+
+int64 oclKernelLaunches()
+{
+    return g_launches.load();
+}
+
+namespace {
+
+/* Programs are built once per (source, options, context) and kept: cv::ocl::Context caches
+   them too, but keying by our own string avoids even its source hashing, and a failed build
+   is remembered (no retry per call). Kernels are created per call from the cached program
+   (clCreateKernel is cheap; a cv::ocl::Kernel object cannot be re-run while in flight). */
+ocl::Program getProgram(const ocl::ProgramSource& src, const String& opts)
+{
+    static std::mutex mtx;
+    static std::map<std::string, ocl::Program> cache;
+    const ocl::Context& ctx = ocl::Context::getDefault();
+    const std::string key = format("%p|%p|", (const void*)&src, ctx.ptr()) + opts;
+    std::lock_guard<std::mutex> lock(mtx);
+    auto it = cache.find(key);
+    if (it != cache.end())
+        return it->second;
+    String err;
+    ocl::Program prog(src, opts, err);
+    // A failed build leaves prog empty: remembered, and the CPU path takes over.
+    cache[key] = prog;
+    return prog;
+}
+
+//! The aggregator's source with disparity_selection.cl in front (-D FUSE_WTA programs).
+const ocl::ProgramSource& fusedWithWta(const ocl::ProgramSource& aggregatorSource)
+{
+    static std::mutex mtx;
+    static std::map<const ocl::ProgramSource*, ocl::ProgramSource> fused;
+    std::lock_guard<std::mutex> lock(mtx);
+    auto it = fused.find(&aggregatorSource);
+    if (it == fused.end())
+        it = fused.emplace(&aggregatorSource, ocl::ProgramSource(ocl::stereoview::disparity_selection_oclsrc.source() +
+                                                                 "\n" + aggregatorSource.source()))
+                 .first;
+    return it->second;
+}
+
+//! Where a fused last aggregation pass puts its WTA update (see wta_store()).
+struct WtaTarget
+{
+    UMat* best;
+    UMat* disp;
+    int d0, nvalid;
+    bool first;
+};
+
+struct Launch
+{
+    ocl::Kernel k;
+    int n = 0; // arguments set so far
+    Launch(const char* name, const ocl::ProgramSource& src, const String& opts)
+    {
+        ocl::Program p = getProgram(src, opts);
+        if (p.ptr())
+            k.create(name, p);
+    }
+    //! Final aggregation pass: fused with the WTA update when `wta` is given.
+    Launch(const char* name, const ocl::ProgramSource& src, const String& opts, const WtaTarget* wta)
+        : Launch(name, wta ? fusedWithWta(src) : src, wta ? opts + " -D FUSE_WTA" : opts)
+    {
+    }
+    bool ok() const { return !k.empty(); }
+    //! Appends arguments after those already set.
+    template <typename... A>
+    Launch& args(const A&... a)
+    {
+        if (ok())
+            (void)std::initializer_list<int>{ (n = k.set(n, a), 0)... };
+        return *this;
+    }
+    Launch& wta(const WtaTarget* w)
+    {
+        if (w)
+            args(ocl::KernelArg::ReadWriteNoSize(*w->best), ocl::KernelArg::ReadWriteNoSize(*w->disp), w->d0, w->nvalid,
+                 w->first ? 1 : 0);
+        return *this;
+    }
+    //! 2-D range cols x rows (or 1-D when rows == 0).
+    bool run(int cols, int rows)
+    {
+        if (!ok() || n < 0)
+            return false;
+        size_t g[2] = { (size_t)cols, (size_t)std::max(rows, 1) };
+        const bool r = k.run(rows > 0 ? 2 : 1, g, nullptr, false);
+        if (r)
+            g_launches++;
+        return r;
+    }
+};
+
+using KA = ocl::KernelArg;
+
+/* Device buffers of the chain's intermediates, kept per thread across calls by role. A
+   fresh buffer costs a page-faulting first touch (on PoCL in our VM about 1 ms per
+   450x375 plane, more than most kernels), so nothing inside the chain is allocated per call
+   once the sizes are stable. Never handed to the caller: outputs go to the caller's arrays. */
+UMat& scratchBuffer(const char* role)
+{
+    static thread_local std::map<std::string, UMat> buffers;
+    return buffers[role];
+}
+
+String typeOpt(int npack)
+{
+    return npack == 4 ? String("-D T=float4 -D NPACK=4") : String("-D T=float -D NPACK=1");
+}
+
+//! Interleaved image -> float (CN=1) or float4 B,G,R,0 (CN=3) pixels, once per image.
+bool toPixels(const UMat& src, UMat& dst)
+{
+    const int cn = src.channels(), depth = src.depth();
+    if (!((cn == 1 || cn == 3) && (depth == CV_8U || depth == CV_32F)))
+        return false;
+    dst.create(src.size(), cn == 3 ? CV_32FC4 : CV_32FC1);
+    const String opts = format("-D CN=%d -D SRC_T=%s -D NPACK=1", cn, depth == CV_8U ? "uchar" : "float");
+    Launch l("to_pixels", ocl::stereoview::matching_cost_oclsrc, opts);
+    return l.args(KA::ReadOnlyNoSize(src), KA::WriteOnly(dst)).run(src.cols, src.rows);
+}
+
+//! The (integer, fraction) split of a sample offset, in double like tadCostRow().
+inline void splitOffset(double offset, int& i, float& f)
+{
+    const double fl = std::floor(offset);
+    i = (int)fl;
+    f = (float)(offset - fl);
+}
+
+/** Cost of disparities d0 .. d0+npack-1 into `cost` (CV_32FC1 or CV_32FC4); lanes whose
+disparity is beyond the range are computed anyway (the WTA ignores them). */
+bool tadCostPacked(const UMat& L, const UMat& R, int cn, int d0, int npack, double s, int truncation, UMat& cost)
+{
+    cost.create(L.size(), npack == 4 ? CV_32FC4 : CV_32FC1);
+    Vec4i iL, iR;
+    Vec4f fL, fR;
+    for (int k = 0; k < 4; k++)
+    {
+        const int d = d0 + (k < npack ? k : 0);
+        splitOffset(s * d, iL[k], fL[k]);
+        splitOffset(-(1.0 - s) * d, iR[k], fR[k]);
+    }
+    const String opts = format("-D CN=%d -D SRC_T=float -D NPACK=%d", cn, npack);
+    Launch l("tad_cost", ocl::stereoview::matching_cost_oclsrc, opts);
+    return l.args(KA::ReadOnlyNoSize(L), KA::ReadOnlyNoSize(R), KA::WriteOnly(cost), iL, fL, iR, fR,
+                  255.f / truncation, (float)truncation)
+        .run(L.cols, L.rows);
+}
+
+//! One (kernel, options) pass src -> dst over the whole plane, dst of src's type.
+bool planePass(const char* name, const ocl::ProgramSource& src, const String& opts, const UMat& in, UMat& out,
+               const WtaTarget* wta = nullptr)
+{
+    if (wta)
+    {
+        // Fused: the plane is not written; `out` only carries the size arguments.
+        Launch l(name, src, opts, wta);
+        return l.args(KA::ReadOnlyNoSize(in), KA::WriteOnly(*wta->best)).wta(wta).run(in.cols, in.rows);
+    }
+    out.create(in.size(), in.type());
+    Launch l(name, src, opts);
+    return l.args(KA::ReadOnlyNoSize(in), KA::WriteOnly(out)).run(in.cols, in.rows);
+}
+
+/** Device form of one aggregator: parameters read through the public interface, per-image
+data (AW weights, BO kernel codes) computed once, scratch planes kept across planes. */
+class DeviceAggregator
+{
+public:
+    //! `guidePixels`: the guide image as to_pixels() output (AW); `guideChannels` its channels.
+    bool init(const CostAggregator& agg, Size size, int npack, const UMat& guidePixels, int guideChannels)
+    {
+        name_ = agg.getShortName();
+        npack_ = npack;
+        r_ = agg.getWindowSize() / 2;
+        const String t = typeOpt(npack);
+        if (name_ == "sq" || name_ == "sh")
+        {
+            optsBox_ = t + format(" -D R=%d", r_);
+            if (name_ == "sh")
+            {
+                const auto* sh = dynamic_cast<const ShiftableWindowAggregator*>(&agg);
+                if (!sh)
+                    return false;
+                shift_ = sh->getShiftRadius();
+                optsMin_ = t + format(" -D RT=%d", shift_);
+            }
+            return true;
+        }
+        if (name_ == "tr")
+        {
+            const auto* tr = dynamic_cast<const TruncatedWindowsAggregator*>(&agg);
+            if (!tr)
+                return false;
+            // Coefficients exactly as makeCoeffs() in aggregation_truncated.cpp.
+            const double falloff = tr->getFalloff();
+            const double q = r_ == 0 ? 0.0 : std::exp(tr->getDistanceInPixels() ? -1.0 / falloff : -1.0 / (falloff * r_));
+            double qr1 = std::pow(q, r_ + 1);
+            if (qr1 < 1e-30)
+                qr1 = 0.0;
+            q_ = (float)q;
+            nq_ = -(float)qr1;
+            Mat inv(1, r_ + 1, CV_32F);
+            double sum = 0.0, p = 1.0;
+            for (int n = 1; n <= r_ + 1; n++)
+            {
+                sum += p;
+                p *= q;
+                inv.at<float>(n - 1) = (float)(1.0 / sum);
+            }
+            inv.copyTo(invGeo_);
+            pa_ = (float)(255.0 * tr->getQuadrantPenalty());
+            pb_ = (float)(255.0 * tr->getRectanglePenalty());
+            optsTr_ = t + format(" -D R=%d", r_);
+            return true;
+        }
+        if (name_ == "aw")
+        {
+            const auto* aw = dynamic_cast<const AdaptiveWeightsAggregator*>(&agg);
+            if (!aw || guidePixels.empty() || guidePixels.size() != size)
+                return false;
+            const int K = 2 * r_ + 1;
+            Mat prox(1, K, CV_32F);
+            for (int k = 0; k < K; k++)
+                prox.at<float>(k) = (float)(std::abs(k - r_) / aw->getGammaProximity());
+            UMat& uprox = scratchBuffer("aw.prox");
+            prox.copyTo(uprox);
+            wH_.create(size.height * K, size.width, CV_32F);
+            wV_.create(size.height * K, size.width, CV_32F);
+            const String wopts = format("-D R=%d -D CN=%d -D PIX=%s", r_, guideChannels,
+                                        guideChannels == 3 ? "float4" : "float");
+            Launch l("aw_weights", ocl::stereoview::aggregation_adaptive_oclsrc, wopts);
+            optsAw_ = t + format(" -D R=%d", r_);
+            return l.args(KA::ReadOnlyNoSize(guidePixels), KA::WriteOnlyNoSize(wH_), KA::WriteOnlyNoSize(wV_),
+                          size.height, size.width, KA::PtrReadOnly(uprox), (float)(1.0 / aw->getGammaColor()))
+                .run(size.width, size.height);
+        }
+        if (name_ == "bo")
+        {
+            const auto* bo = dynamic_cast<const BoundaryGuidedAggregator*>(&agg);
+            if (!bo)
+                return false;
+            Mat bmap;
+            bo->getBoundaryMap(bmap); // once per image, from the CPU guide preparation
+            if (bmap.empty() || bmap.size() != size || bmap.type() != CV_8UC1)
+                return false;
+            UMat& ub = scratchBuffer("bo.boundary");
+            bmap.copyTo(ub);
+            iterations_ = (agg.getWindowSize() - 1) / 4;
+            optsBo_ = t;
+            if (iterations_ == 0)
+                return true;
+            codes_.create(size, CV_8UC2);
+            Launch l("bo_codes", ocl::stereoview::aggregation_boundary_oclsrc, t);
+            return l.args(KA::ReadOnlyNoSize(ub), KA::WriteOnly(codes_)).run(size.width, size.height);
+        }
+        return false;
+    }
+
+    //! Aggregates `cost` into `out`, or, with `wta`, straight into the running minimum.
+    bool run(const UMat& cost, UMat& out, const WtaTarget* wta = nullptr)
+    {
+        if (name_ == "sq" || name_ == "sh")
+        {
+            if (!planePass("box_vertical", ocl::stereoview::aggregation_square_oclsrc, optsBox_, cost, tmp1_))
+                return false;
+            if (name_ == "sq" || shift_ == 0)
+                return planePass("box_horizontal", ocl::stereoview::aggregation_square_oclsrc, optsBox_, tmp1_, out, wta);
+            return planePass("box_horizontal", ocl::stereoview::aggregation_square_oclsrc, optsBox_, tmp1_, tmp2_) &&
+                   planePass("min_horizontal", ocl::stereoview::aggregation_shiftable_oclsrc, optsMin_, tmp2_, tmp1_) &&
+                   planePass("min_vertical", ocl::stereoview::aggregation_shiftable_oclsrc, optsMin_, tmp1_, out, wta);
+        }
+        if (name_ == "tr")
+        {
+            tmp1_.create(cost.size(), cost.type());
+            tmp2_.create(cost.size(), cost.type());
+            tmp3_.create(cost.size(), cost.type());
+            tmp4_.create(cost.size(), cost.type());
+            if (!wta)
+                out.create(cost.size(), cost.type());
+            Launch h("tr_horizontal", ocl::stereoview::aggregation_truncated_oclsrc, optsTr_);
+            if (!h.args(KA::ReadOnlyNoSize(cost), KA::WriteOnlyNoSize(tmp1_), KA::WriteOnlyNoSize(tmp2_), cost.rows,
+                        cost.cols, KA::PtrReadOnly(invGeo_), q_, nq_)
+                     .run(cost.rows, 0))
+                return false;
+            Launch v("tr_vertical", ocl::stereoview::aggregation_truncated_oclsrc, optsTr_, wta);
+            return v.args(KA::ReadOnlyNoSize(tmp1_), KA::ReadOnlyNoSize(tmp2_), KA::WriteOnlyNoSize(tmp3_),
+                          KA::WriteOnlyNoSize(tmp4_), KA::WriteOnly(wta ? *wta->best : out), KA::PtrReadOnly(invGeo_),
+                          q_, nq_, pa_, pb_)
+                .wta(wta)
+                .run(cost.cols, 0);
+        }
+        if (name_ == "aw")
+        {
+            tmp1_.create(cost.size(), cost.type());
+            if (!wta)
+                out.create(cost.size(), cost.type());
+            Launch h("aw_horizontal", ocl::stereoview::aggregation_adaptive_oclsrc, optsAw_);
+            if (!h.args(KA::ReadOnlyNoSize(cost), KA::ReadOnlyNoSize(wH_), KA::WriteOnly(tmp1_)).run(cost.cols, cost.rows))
+                return false;
+            Launch v("aw_vertical", ocl::stereoview::aggregation_adaptive_oclsrc, optsAw_, wta);
+            return v.args(KA::ReadOnlyNoSize(tmp1_), KA::ReadOnlyNoSize(wV_), KA::WriteOnly(wta ? *wta->best : out))
+                .wta(wta)
+                .run(cost.cols, cost.rows);
+        }
+        if (name_ == "bo")
+        {
+            if (iterations_ == 0)
+            {
+                cost.copyTo(out);
+                return !wta; // the caller runs the separate WTA
+            }
+            tmp1_.create(cost.size(), cost.type());
+            tmp2_.create(cost.size(), cost.type());
+            for (int i = 1; i <= iterations_; i++)
+            {
+                const UMat& src = i == 1 ? cost : tmp2_;
+                const bool last = i == iterations_;
+                const WtaTarget* w = last ? wta : nullptr;
+                UMat& dst = last ? (wta ? *wta->best : out) : tmp2_;
+                if (!w)
+                    dst.create(cost.size(), cost.type());
+                Launch h("bo_horizontal", ocl::stereoview::aggregation_boundary_oclsrc, optsBo_);
+                if (!h.args(KA::ReadOnlyNoSize(src), KA::ReadOnlyNoSize(codes_), KA::WriteOnly(tmp1_))
+                         .run(cost.cols, cost.rows))
+                    return false;
+                Launch v("bo_vertical", ocl::stereoview::aggregation_boundary_oclsrc, optsBo_, w);
+                if (!v.args(KA::ReadOnlyNoSize(tmp1_), KA::ReadOnlyNoSize(codes_), KA::WriteOnly(dst))
+                         .wta(w)
+                         .run(cost.cols, cost.rows))
+                    return false;
+            }
+            return true;
+        }
+        return false;
+    }
+
+private:
+    String name_, optsBox_, optsMin_, optsTr_, optsAw_, optsBo_;
+    int npack_ = 1, r_ = 0, shift_ = 0, iterations_ = 0;
+    float q_ = 0, nq_ = 0, pa_ = 0, pb_ = 0;
+    UMat& invGeo_ = scratchBuffer("tr.invGeo");
+    UMat& wH_ = scratchBuffer("aw.wH");
+    UMat& wV_ = scratchBuffer("aw.wV");
+    UMat& codes_ = scratchBuffer("bo.codes");
+    UMat& tmp1_ = scratchBuffer("agg.tmp1");
+    UMat& tmp2_ = scratchBuffer("agg.tmp2");
+    UMat& tmp3_ = scratchBuffer("agg.tmp3");
+    UMat& tmp4_ = scratchBuffer("agg.tmp4");
+};
+
+bool wtaUpdate(const UMat& cost, int npack, int d0, int nvalid, bool first, UMat& best, UMat& disp)
+{
+    Launch l("wta_update", ocl::stereoview::disparity_selection_oclsrc, format("-D NPACK=%d", npack));
+    return l.args(KA::ReadOnlyNoSize(cost), KA::ReadWriteNoSize(best), KA::ReadWrite(disp), d0, nvalid, first ? 1 : 0)
+        .run(cost.cols, cost.rows);
+}
+
+bool median3(const UMat& src, UMat& dst)
+{
+    return planePass("median3x3", ocl::stereoview::disparity_selection_oclsrc, "-D NPACK=1", src, dst);
+}
+
+inline void finishIf(bool timed)
+{
+    if (timed)
+        ocl::finish();
+}
+
+//! Input images on the device, as given and as pixels.
+struct DeviceImages
+{
+    UMat left, right;
+    UMat& leftPix = scratchBuffer("pix.left");
+    UMat& rightPix = scratchBuffer("pix.right");
+    bool init(InputArray l, InputArray r)
+    {
+        left = l.getUMat();
+        right = r.getUMat();
+        return toPixels(left, leftPix) && toPixels(right, rightPix);
+    }
+};
+
+bool frontEndDevice(const DeviceImages& im, InputArray leftArg, double s, int S, int truncation,
+                    CostAggregator& aggregator, bool median, UMat& disparity, FrontEndTimes* times)
+{
+    const double tick = 1000.0 / getTickFrequency();
+    int64 t = getTickCount();
+    const Size size = im.left.size();
+    const int cn = im.left.channels();
+    // Per-image guide data, once per frame from I0: BO keeps its CPU boundary map (uploaded
+    // once); AW weights are computed on the device from the guide pixels.
+    if (aggregator.usesGuideImage() && aggregator.getShortName() != "aw")
+        aggregator.setGuideImage(leftArg);
+    // Four disparity planes per float4 (the paper's RGBA packing). Measured on PoCL: one plane
+    // per launch (scalar kernels, 4x the launches) is 1.7x slower; see doc/opencl.md.
+    const int P = 4;
+    DeviceAggregator dev;
+    if (!dev.init(aggregator, size, P, im.leftPix, cn))
+        return false;
+    finishIf(times);
+    if (times)
+        times->aggregation += (getTickCount() - t) * tick;
+
+    UMat& cost = scratchBuffer("sweep.cost");
+    UMat& agg = scratchBuffer("sweep.agg");
+    UMat& best = scratchBuffer("sweep.best");
+    UMat& raw = scratchBuffer("sweep.raw");
+    best.create(size, CV_32F);
+    raw.create(size, CV_32F);
+    // One group of four planes is timed stage by stage (synchronised); the others run
+    // asynchronously and the sweep's wall time is split by the sampled shares.
+    const int groups = (S + P - 1) / P, sampled = groups > 1 ? 1 : 0;
+    double share[3] = { 1, 1, 1 };
+    const int64 sweep0 = getTickCount();
+    for (int g = 0; g < groups; g++)
+    {
+        const int d0 = P * g;
+        const bool timed = times && g == sampled;
+        finishIf(timed);
+        int64 a = getTickCount();
+        if (!tadCostPacked(im.leftPix, im.rightPix, cn, d0, P, s, truncation, cost))
+            return false;
+        finishIf(timed);
+        int64 b = getTickCount();
+        const WtaTarget wta = { &best, &raw, d0, std::min(P, S - d0), g == 0 };
+        // Last aggregation pass fused with the WTA update; BO with k = 0 takes the separate one.
+        int64 c = b;
+        if (!dev.run(cost, agg, &wta))
+        {
+            if (!dev.run(cost, agg))
+                return false;
+            finishIf(timed);
+            c = getTickCount();
+            if (!wtaUpdate(agg, P, d0, wta.nvalid, wta.first, best, raw))
+                return false;
+        }
+        finishIf(timed);
+        int64 e = getTickCount();
+        if (timed)
+        {
+            share[0] = (double)(b - a);
+            share[1] = (double)((c == b ? e : c) - b);
+            share[2] = c == b ? 0.0 : (double)(e - c);
+        }
+    }
+    if (times)
+    {
+        ocl::finish();
+        const double wall = (getTickCount() - sweep0) * tick;
+        const double sum = share[0] + share[1] + share[2];
+        times->cost += wall * share[0] / sum;
+        times->aggregation += wall * share[1] / sum;
+        times->selection += wall * share[2] / sum;
+    }
+    t = getTickCount();
+    if (median)
+    {
+        if (!median3(raw, disparity))
+            return false;
+    }
+    else
+        raw.copyTo(disparity);
+    finishIf(times);
+    if (times)
+        times->refinement += (getTickCount() - t) * tick;
+    return true;
+}
+
+//! Device check of a user disparity map: CV_32FC1, finite, >= 0 or -1, below `width`.
+bool disparityLooksValid(const UMat& D, int width)
+{
+    if (D.type() != CV_32FC1)
+        return false;
+    UMat& nan = scratchBuffer("check.nan");
+    UMat& neg = scratchBuffer("check.neg");
+    UMat& bad = scratchBuffer("check.bad");
+    compare(D, D, nan, CMP_NE);
+    compare(D, Scalar(0), neg, CMP_LT);
+    compare(D, Scalar(INVALID_DISPARITY), bad, CMP_NE);
+    bitwise_and(neg, bad, neg);
+    compare(D, Scalar(width), bad, CMP_GE);
+    bitwise_or(bad, neg, bad);
+    bitwise_or(bad, nan, bad);
+    return countNonZero(bad) == 0;
+}
+
+bool forwardWarpDevice(const DeviceImages& im, const UMat& D, double s, int source, UMat& view, UMat& hole,
+                       UMat& vdisp)
+{
+    const bool fromLeft = source == ForwardWarper::FROM_LEFT;
+    const UMat& src = fromLeft ? im.left : im.right;
+    const Size size = src.size();
+    view.create(size, src.type());
+    hole.create(size, CV_8UC1);
+    vdisp.create(size, CV_32FC1);
+    UMat& from = scratchBuffer("forward.from");
+    from.create(size, CV_32SC1);
+    const bool fp64 = ocl::Device::getDefault().doubleFPConfig() > 0;
+    String opts = format("-D CN=%d -D SRC_T=%s -D FROM_LEFT=%d", src.channels(),
+                         src.depth() == CV_8U ? "uchar" : "float", fromLeft ? 1 : 0);
+    if (fp64)
+        opts += " -D USE_DOUBLE";
+    Launch l("forward_splat", ocl::stereoview::forward_warping_oclsrc, opts);
+    const double k = fromLeft ? s : 1.0 - s;
+    if (!l.ok())
+        return false;
+    if (fp64)
+        l.args(KA::ReadOnlyNoSize(src), KA::ReadOnlyNoSize(D), KA::WriteOnlyNoSize(view), KA::WriteOnlyNoSize(hole),
+               KA::WriteOnlyNoSize(vdisp), KA::WriteOnlyNoSize(from), size.height, size.width, k);
+    else
+        l.args(KA::ReadOnlyNoSize(src), KA::ReadOnlyNoSize(D), KA::WriteOnlyNoSize(view), KA::WriteOnlyNoSize(hole),
+               KA::WriteOnlyNoSize(vdisp), KA::WriteOnlyNoSize(from), size.height, size.width, (float)k);
+    return l.run(size.height, 0);
+}
+
+bool inverseWarpDevice(const DeviceImages& im, const UMat& D, double s, double l, UMat& view, UMat& hole)
+{
+    const Size size = im.left.size();
+    const int cn = im.left.channels(), depth = im.left.depth();
+    view.create(size, im.left.type());
+    hole.create(size, CV_8UC1);
+    String opts = format("-D CN=%d -D DST_T=%s", cn, depth == CV_8U ? "uchar -D DST_UCHAR" : "float");
+    Launch k("inverse_warp", ocl::stereoview::inverse_warping_oclsrc, opts);
+    return k.args(KA::ReadOnlyNoSize(im.leftPix), KA::ReadOnlyNoSize(im.rightPix), KA::ReadOnlyNoSize(D),
+                  KA::WriteOnlyNoSize(view), KA::WriteOnlyNoSize(hole), size.height, size.width, (float)s, (float)l)
+        .run(size.width, size.height);
+}
+
+bool handleHolesDevice(const UMat& left, const UMat& right, double s, UMat& view, const UMat& hole, UMat& vdisp,
+                       int borderWidth, double gap, bool validate, int* lastBorderWidth)
+{
+    const Size size = left.size();
+    const int rows = size.height, cols = size.width;
+    UMat& rowMax = scratchBuffer("holes.rowMax");
+    UMat& rowBad = scratchBuffer("holes.rowBad");
+    UMat& bwOut = scratchBuffer("holes.bw");
+    UMat& disp0 = scratchBuffer("holes.disp0");
+    rowMax.create(1, rows, CV_32F);
+    rowBad.create(1, rows, CV_32S);
+    bwOut.create(1, 1, CV_32S);
+    const bool fp64 = ocl::Device::getDefault().doubleFPConfig() > 0;
+    String opts = format("-D CN=%d -D T=%s", left.channels(), left.depth() == CV_8U ? "uchar -D T_UCHAR" : "float");
+    if (fp64)
+        opts += " -D USE_DOUBLE";
+    Launch scan("hole_scan", ocl::stereoview::hole_handling_oclsrc, opts);
+    if (!scan.args(KA::ReadOnlyNoSize(hole), KA::ReadOnlyNoSize(vdisp), KA::PtrWriteOnly(rowMax),
+                   KA::PtrWriteOnly(rowBad), rows, cols)
+             .run(rows, 0))
+        return false;
+    if (validate)
+    {
+        Mat bad = rowBad.getMat(ACCESS_READ);
+        for (int y = 0; y < rows; y++)
+            if (bad.at<int>(y) >= 0)
+                return false; // the CPU path raises the error with the position
+    }
+    vdisp.copyTo(disp0); // confidence is decided on the disparities before the fill
+    Launch fill("hole_fill", ocl::stereoview::hole_handling_oclsrc, opts);
+    if (!fill.ok())
+        return false;
+#define HOLE_FILL_ARGS(sv)                                                                                           \
+    fill.args(KA::ReadOnlyNoSize(left), KA::ReadOnlyNoSize(right), KA::ReadWriteNoSize(view), KA::ReadOnlyNoSize(hole), \
+              KA::ReadOnlyNoSize(disp0), KA::ReadWriteNoSize(vdisp), KA::PtrReadOnly(rowMax), KA::PtrWriteOnly(bwOut),  \
+              rows, cols, sv, (float)gap, borderWidth)
+    if (fp64)
+        HOLE_FILL_ARGS(s);
+    else
+        HOLE_FILL_ARGS((float)s);
+#undef HOLE_FILL_ARGS
+    if (!fill.run(rows, 0))
+        return false;
+    if (lastBorderWidth)
+        *lastBorderWidth = bwOut.getMat(ACCESS_READ).at<int>(0);
+    return true;
+}
+
+} // namespace
+
+bool ocl_tadCost(InputArray left, InputArray right, int disparity, double s, int truncation, OutputArray _cost)
+{
+    DeviceImages im;
+    if (!im.init(left, right))
+        return false;
+    _cost.create(left.size(), CV_32FC1);
+    UMat cost = _cost.getUMat();
+    return tadCostPacked(im.leftPix, im.rightPix, left.channels(), disparity, 1, s, truncation, cost);
+}
+
+bool ocl_aggregate(const CostAggregator& aggregator, InputArray _cost, OutputArray _aggregated)
+{
+    if (_cost.type() != CV_32FC1 || _cost.empty())
+        return false;
+    const BandAggregation* band = bandAggregation(&aggregator);
+    if (!band)
+        return false;
+    band->checkReady(_cost.size()); // same errors as the CPU path
+    // AW keeps its guide image in host memory only: its device weights need the guide, which
+    // the public aggregate() does not receive; that case stays on the CPU (the front end and
+    // the synthesizer compute AW weights on the device).
+    if (aggregator.getShortName() == "aw")
+        return false;
+    DeviceAggregator dev;
+    if (!dev.init(aggregator, _cost.size(), 1, UMat(), 0))
+        return false;
+    UMat cost = _cost.getUMat();
+    _aggregated.create(cost.size(), CV_32FC1);
+    UMat out = _aggregated.getUMat(); // in place is fine: every pass reads the cost before out is written
+    return dev.run(cost, out);
+}
+
+bool ocl_selectWinnerTakesAll(InputArray _cost, int disparity, InputOutputArray _best, InputOutputArray _disp)
+{
+    if (!_best.isUMat() || !_disp.isUMat())
+        return false;
+    UMat cost = _cost.getUMat(), best = _best.getUMat(), disp = _disp.getUMat();
+    return wtaUpdate(cost, 1, disparity, 1, false, best, disp);
+}
+
+bool ocl_refineDisparityMedian(InputArray _disparity, OutputArray _refined)
+{
+    UMat src = _disparity.getUMat();
+    _refined.create(src.size(), CV_32FC1);
+    UMat dst = _refined.getUMat();
+    if (dst.u == src.u)
+    {
+        UMat& copy = scratchBuffer("median.src"); // in place: the median reads neighbours
+        src.copyTo(copy);
+        return median3(copy, dst);
+    }
+    return median3(src, dst);
+}
+
+bool ocl_estimateFrontEnd(InputArray left, InputArray right, double s, int S, int truncation,
+                          CostAggregator& aggregator, bool median, OutputArray _disparity, FrontEndTimes* times)
+{
+    if (times)
+        *times = FrontEndTimes();
+    DeviceImages im;
+    if (!im.init(left, right))
+        return false;
+    _disparity.create(left.size(), CV_32FC1);
+    UMat disparity = _disparity.getUMat();
+    return frontEndDevice(im, left, s, S, truncation, aggregator, median, disparity, times);
+}
+
+bool ocl_forwardWarp(InputArray left, InputArray right, InputArray disparity, double s, int source,
+                     OutputArray _view, OutputArray _holeMask, OutputArray _viewDisparity)
+{
+    UMat D = disparity.getUMat();
+    if (!disparityLooksValid(D, left.cols()))
+        return false; // the CPU path raises the proper error (or converts CV_16S)
+    DeviceImages im;
+    im.left = left.getUMat();
+    im.right = right.getUMat();
+    const UMat& src = source == ForwardWarper::FROM_LEFT ? im.left : im.right;
+    _view.create(src.size(), src.type());
+    _holeMask.create(src.size(), CV_8UC1);
+    UMat view = _view.getUMat(), hole = _holeMask.getUMat();
+    if (view.u == src.u || view.u == D.u)
+        return false; // aliasing: the CPU path copies
+    UMat vdisp;
+    if (_viewDisparity.needed())
+    {
+        _viewDisparity.create(src.size(), CV_32FC1);
+        vdisp = _viewDisparity.getUMat();
+    }
+    else
+        vdisp = scratchBuffer("forward.vdisp");
+    return forwardWarpDevice(im, D, s, source, view, hole, vdisp);
+}
+
+bool ocl_inverseWarp(InputArray left, InputArray right, InputArray disparity, double s, double l,
+                     OutputArray _view, OutputArray _holeMask, OutputArray _viewDisparity)
+{
+    UMat D = disparity.getUMat();
+    if (!disparityLooksValid(D, left.cols()))
+        return false;
+    DeviceImages im;
+    if (!im.init(left, right))
+        return false;
+    _view.create(left.size(), left.type());
+    _holeMask.create(left.size(), CV_8UC1);
+    UMat view = _view.getUMat(), hole = _holeMask.getUMat();
+    if (view.u == im.left.u || view.u == im.right.u || view.u == D.u)
+        return false;
+    if (!inverseWarpDevice(im, D, s, l, view, hole))
+        return false;
+    if (_viewDisparity.needed())
+        D.copyTo(_viewDisparity);
+    return true;
+}
+
+bool ocl_handleHoles(InputArray left, InputArray right, double s, InputOutputArray _view, InputArray _holeMask,
+                     InputOutputArray _viewDisparity, int borderWidth, double gapThreshold, int* lastBorderWidth)
+{
+    if (!_view.isUMat() || !_viewDisparity.isUMat())
+        return false;
+    UMat I0 = left.getUMat(), I1 = right.getUMat(), H = _holeMask.getUMat();
+    UMat& V = _view.getUMatRef();
+    UMat& D = _viewDisparity.getUMatRef();
+    if (V.u == I0.u || V.u == I1.u)
+        return false; // aliasing: the CPU path clones
+    return handleHolesDevice(I0, I1, s, V, H, D, borderWidth, gapThreshold, true, lastBorderWidth);
+}
+
+bool ocl_synthesize(const ViewSynthesizer& vs, InputArray left, InputArray right, double s, OutputArray _view,
+                    OutputArray _disparity, OutputArray _holeMask, StageTimes& times)
+{
+    const double tick = 1000.0 / getTickFrequency();
+    const int64 t0 = getTickCount();
+    times = StageTimes();
+    DeviceImages im;
+    if (!im.init(left, right))
+        return false;
+    const bool forward = vs.getMode() == FORWARD_WARPING;
+    FrontEndTimes ft;
+    UMat& D = scratchBuffer("synth.D");
+    D.create(im.left.size(), CV_32FC1);
+    Ptr<CostAggregator> agg = vs.getAggregator();
+    if (!frontEndDevice(im, left, forward ? 0.0 : s, vs.getLastNumDisparities(), vs.getTruncation(), *agg,
+                        vs.getMedianFilter(), D, &ft))
+        return false;
+    times.cost = ft.cost;
+    times.aggregation = ft.aggregation;
+    times.selection = ft.selection;
+    times.refinement = ft.refinement;
+
+    int64 t = getTickCount();
+    _view.create(im.left.size(), im.left.type());
+    UMat view = _view.getUMat();
+    if (view.u == im.left.u || view.u == im.right.u)
+        return false; // the view aliases an input: the CPU path copies
+    UMat& hole = scratchBuffer("synth.hole");
+    UMat& vdisp = scratchBuffer("synth.vdisp");
+    if (forward)
+    {
+        if (!forwardWarpDevice(im, D, s, ForwardWarper::FROM_LEFT, view, hole, vdisp))
+            return false;
+    }
+    else
+    {
+        if (!inverseWarpDevice(im, D, s, vs.getColorThreshold(), view, hole))
+            return false;
+        D.copyTo(vdisp);
+    }
+    ocl::finish();
+    int64 t1 = getTickCount();
+    times.warping = (t1 - t) * tick;
+    if (_holeMask.needed())
+        hole.copyTo(_holeMask); // the holes before hole handling
+    if (!handleHolesDevice(im.left, im.right, s, view, hole, vdisp, vs.getBorderWidth(), vs.getGapThreshold(), false,
+                           nullptr))
+        return false;
+    ocl::finish();
+    times.holeHandling = (getTickCount() - t1) * tick;
+    if (_disparity.needed())
+        D.copyTo(_disparity);
+    times.total = (getTickCount() - t0) * tick;
+    return true;
+}
+
+
+} // namespace detail
+}} // namespace cv::stereoview

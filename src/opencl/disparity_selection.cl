@@ -1,0 +1,89 @@
+// Disparity selection (winner-takes-all over a running minimum, the paper's depth-test trick)
+// and refinement (3x3 median), as disparity_selection.cpp and disparity_refinement.cpp.
+//
+// Build options: -D NPACK=1|4 (disparity planes per cost pixel) for wta_update.
+
+// fmin/fmax are library calls that PoCL does not vectorise (10x slower on the median); the
+// select() form is vectorised and equal for the finite values handled here.
+#define MINV(a, b) select((a), (b), (b) < (a))
+#define MAXV(a, b) select((a), (b), (b) > (a))
+
+#if NPACK == 4
+#define CT float4
+#else
+#define CT float
+#endif
+
+#define ROWF(base, step, off, y) ((__global float*)((base) + (off) + (y) * (step)))
+
+// Lanes k < nvalid hold disparity d0 + k; a strictly smaller cost wins, so ties keep the
+// smaller (earlier) disparity. first != 0 initialises the running minimum. Also the epilogue
+// of the aggregators' last pass (-D FUSE_WTA: this file is prepended to theirs), which then
+// never writes the aggregated plane.
+inline void wta_store(CT c, int x, int y, __global uchar* best, int best_step, int best_offset,
+                      __global uchar* disp, int disp_step, int disp_offset, int d0, int nvalid, int first)
+{
+    __global float* pb = ROWF(best, best_step, best_offset, y) + x;
+    __global float* pd = ROWF(disp, disp_step, disp_offset, y) + x;
+    float b = first ? FLT_MAX : *pb, d = first ? 0.f : *pd;
+#if NPACK == 4
+    const float v[4] = { c.x, c.y, c.z, c.w };
+    #pragma unroll
+    for (int k = 0; k < 4; k++)
+        if (k < nvalid && v[k] < b)
+        {
+            b = v[k];
+            d = (float)(d0 + k);
+        }
+#else
+    if (c < b)
+    {
+        b = c;
+        d = (float)d0;
+    }
+#endif
+    *pb = b;
+    *pd = d;
+}
+
+#define WTA_ARGS , __global uchar* best, int best_step, int best_offset, \
+                 __global uchar* disp, int disp_step, int disp_offset, int d0, int nvalid, int first
+#define WTA_STORE(c, x, y) wta_store(c, x, y, best, best_step, best_offset, disp, disp_step, disp_offset, d0, nvalid, first)
+
+__kernel void wta_update(__global const uchar* cost, int cost_step, int cost_offset,
+                         __global uchar* best, int best_step, int best_offset,
+                         __global uchar* disp, int disp_step, int disp_offset, int rows, int cols,
+                         int d0, int nvalid, int first)
+{
+    const int x = get_global_id(0), y = get_global_id(1);
+    if (x >= cols || y >= rows)
+        return;
+    const CT c = ((__global const CT*)(cost + cost_offset + y * cost_step))[x];
+    wta_store(c, x, y, best, best_step, best_offset, disp, disp_step, disp_offset, d0, nvalid, first);
+}
+
+#define SORT2(a, b) { const float t_ = MINV(a, b); b = MAXV(a, b); a = t_; }
+
+// 3x3 median, border replicated (cv::medianBlur(src, dst, 3) on CV_32F): the median of
+// nine values is exact, so both paths agree bit for bit.
+__kernel void median3x3(__global const uchar* src, int src_step, int src_offset,
+                        __global uchar* dst, int dst_step, int dst_offset, int rows, int cols)
+{
+    const int x = get_global_id(0), y = get_global_id(1);
+    if (x >= cols || y >= rows)
+        return;
+    const int xm = max(x - 1, 0), xp = min(x + 1, cols - 1);
+    __global const float* r0 = ROWF(src, src_step, src_offset, max(y - 1, 0));
+    __global const float* r1 = ROWF(src, src_step, src_offset, y);
+    __global const float* r2 = ROWF(src, src_step, src_offset, min(y + 1, rows - 1));
+    float p0 = r0[xm], p1 = r0[x], p2 = r0[xp];
+    float p3 = r1[xm], p4 = r1[x], p5 = r1[xp];
+    float p6 = r2[xm], p7 = r2[x], p8 = r2[xp];
+    // The 19-exchange median network (Paeth / OpenCV's medianBlur_SortNet for m = 3).
+    SORT2(p1, p2); SORT2(p4, p5); SORT2(p7, p8); SORT2(p0, p1);
+    SORT2(p3, p4); SORT2(p6, p7); SORT2(p1, p2); SORT2(p4, p5);
+    SORT2(p7, p8); SORT2(p0, p3); SORT2(p5, p8); SORT2(p4, p7);
+    SORT2(p3, p6); SORT2(p1, p4); SORT2(p2, p5); SORT2(p4, p7);
+    SORT2(p4, p2); SORT2(p6, p4); SORT2(p4, p2);
+    ROWF(dst, dst_step, dst_offset, y)[x] = p4;
+}

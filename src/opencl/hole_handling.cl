@@ -1,0 +1,240 @@
+// Unified hole handling (paper 3.4.3), as hole_handling.cpp (see its header comment for the
+// reading of the points the paper leaves open). A run is a maximal horizontal sequence of
+// non-confident pixels (hole mask != 0 or invalid disparity); runs depend on their
+// neighbours along the row, so one work-item owns one row, scans it once and fills only the
+// run pixels (the work is proportional to the holes). Two kernels: hole_scan (largest
+// confident disparity per row, validity) and hole_fill (border width from the rows' maxima,
+// then the fill).
+//
+// Build options: -D CN=1|3, -D T=uchar|float (image depth), -D T_UCHAR when T is uchar,
+// -D USE_DOUBLE (band widths in double like the CPU path, when the device has fp64).
+
+// fmin/fmax are library calls that PoCL does not vectorise (10x slower on the median); the
+// select() form is vectorised and equal for the finite values handled here.
+#define MINV(a, b) select((a), (b), (b) < (a))
+#define MAXV(a, b) select((a), (b), (b) > (a))
+
+#ifdef USE_DOUBLE
+#pragma OPENCL EXTENSION cl_khr_fp64 : enable
+#define REAL double
+#else
+#define REAL float
+#endif
+
+#define INVALID_DISPARITY (-1.f)
+#define CONFIDENT(H, D, x) ((H)[x] == 0 && (D)[x] >= 0.f)
+
+// rowMax[y]: largest confident disparity of row y (-1 if none); rowBad[y]: first x whose
+// disparity is not finite, >= 0 and below the width, or INVALID_DISPARITY (-1 if none).
+__kernel void hole_scan(__global const uchar* hole, int hole_step, int hole_offset,
+                        __global const uchar* disp, int disp_step, int disp_offset,
+                        __global float* rowMax, __global int* rowBad, int rows, int cols)
+{
+    const int y = get_global_id(0);
+    if (y >= rows)
+        return;
+    __global const uchar* H = hole + hole_offset + y * hole_step;
+    __global const float* D = (__global const float*)(disp + disp_offset + y * disp_step);
+    const float Wf = (float)cols;
+    float m = -1.f;
+    int bad = -1;
+    for (int x = 0; x < cols; x++)
+    {
+        const float d = D[x];
+        if (!(d < Wf) || (!(d >= 0.f) && d != INVALID_DISPARITY))
+        {
+            bad = x;
+            break;
+        }
+        if (H[x] == 0 && d >= 0.f)
+            m = MAXV(m, d);
+    }
+    rowMax[y] = m;
+    rowBad[y] = bad;
+}
+
+inline void sampleLinear(__global const T* row, int cols, float p, float* out)
+{
+    const float fl = floor(p), f = p - fl;
+    const int i = (int)fl;
+    const int a = clamp(i, 0, cols - 1), b = clamp(i + 1, 0, cols - 1);
+    for (int c = 0; c < CN; c++)
+    {
+        const float va = (float)row[a * CN + c], vb = (float)row[b * CN + c];
+        out[c] = va + f * (vb - va);
+    }
+}
+
+// 3,2,1-weighted disparity and colour of the confident pixels first, first+step, first+2step.
+inline void sideStats(__global const uchar* H, __global const float* D, __global const T* V, int cols, int first,
+                      int step, float* d, float* colour)
+{
+    const float w[3] = { 3.f, 2.f, 1.f };
+    float sw = 0.f, sd = 0.f, sc[3] = { 0.f, 0.f, 0.f };
+    for (int k = 0; k < 3; k++)
+    {
+        const int x = first + k * step;
+        if (x < 0 || x >= cols || !CONFIDENT(H, D, x))
+            continue;
+        sw += w[k];
+        sd += w[k] * D[x];
+        for (int c = 0; c < CN; c++)
+            sc[c] += w[k] * (float)V[x * CN + c];
+    }
+    *d = sd / sw;
+    for (int c = 0; c < CN; c++)
+        colour[c] = sc[c] / sw;
+}
+
+inline T toT(float v)
+{
+#ifdef T_UCHAR
+    return convert_uchar(clamp(rint(v), 0.f, 255.f)); // = saturate_cast<uchar>(float)
+#else
+    return v;
+#endif
+}
+
+// disp0: the disparities before the fill (confidence is decided on them); dispOut may be the
+// same buffer as the caller's map (only run pixels are written). bwOut[0] = Bw used.
+__kernel void hole_fill(__global const uchar* left, int left_step, int left_offset,
+                        __global const uchar* right, int right_step, int right_offset,
+                        __global uchar* view, int view_step, int view_offset,
+                        __global const uchar* hole, int hole_step, int hole_offset,
+                        __global const uchar* disp0, int disp0_step, int disp0_offset,
+                        __global uchar* dispOut, int dispOut_step, int dispOut_offset,
+                        __global const float* rowMax, __global int* bwOut, int rows, int cols,
+                        REAL s, float gap, int borderWidth)
+{
+    const int y = get_global_id(0);
+    if (y >= rows)
+        return;
+    float maxD = -1.f;
+    for (int i = 0; i < rows; i++)
+        maxD = MAXV(maxD, rowMax[i]);
+    const int bw = borderWidth >= 0 ? borderWidth : (maxD > 0.f ? (int)ceil(maxD) : 0);
+    const REAL eps = (REAL)1e-9;
+    const int leftBand = min(cols, (int)ceil(((REAL)1 - s) * bw - eps));
+    const int rightBand = min(cols - leftBand, (int)ceil(s * bw - eps));
+    const int rightBandStart = cols - rightBand;
+    if (y == 0)
+        bwOut[0] = bw;
+
+    __global const uchar* H = hole + hole_offset + y * hole_step;
+    __global const float* D = (__global const float*)(disp0 + disp0_offset + y * disp0_step);
+    __global float* Do = (__global float*)(dispOut + dispOut_offset + y * dispOut_step);
+    __global T* V = (__global T*)(view + view_offset + y * view_step);
+    __global const T* I0 = (__global const T*)(left + left_offset + y * left_step);
+    __global const T* I1 = (__global const T*)(right + right_offset + y * right_step);
+    const float sf = (float)s, s1 = 1.f - sf;
+#if CN == 3
+    const float g[3] = { 0.114f, 0.587f, 0.299f };
+#else
+    const float g[1] = { 1.f };
+#endif
+    float col[3];
+    int x = 0;
+    while (x < cols)
+    {
+        while (x < cols && CONFIDENT(H, D, x))
+            x++;
+        if (x >= cols)
+            break;
+        const int a = x;
+        while (x < cols && !CONFIDENT(H, D, x))
+            x++;
+        const int b = x;
+        const bool hasL = a > 0, hasR = b < cols;
+        float dL = 0.f, dR = 0.f, nL = 0.f, nR = 0.f, cL[3] = { 0.f, 0.f, 0.f }, cR[3] = { 0.f, 0.f, 0.f };
+        if (hasL)
+        {
+            nL = D[a - 1];
+            sideStats(H, D, V, cols, a - 1, -1, &dL, cL);
+        }
+        if (hasR)
+        {
+            nR = D[b];
+            sideStats(H, D, V, cols, b, 1, &dR, cR);
+        }
+        // Centre decision for the whole run: 0 occlusion, 1 colour match, 2 one-sided.
+        int mode;
+        float centreD = 0.f;
+        bool centreLeft = true;
+        if (hasL && hasR)
+        {
+            if (fabs(dL - dR) > gap)
+            {
+                mode = 0;
+                centreLeft = dL < dR;
+                centreD = MINV(dL, dR);
+            }
+            else
+                mode = 1;
+        }
+        else
+        {
+            mode = 2;
+            centreD = hasL ? dL : (hasR ? dR : 0.f);
+            centreLeft = !hasL && (hasR || sf <= 0.5f);
+        }
+        const float padLeftBand = hasR ? nR : (hasL ? nL : 0.f);
+        const float padRightBand = hasL ? nL : (hasR ? nR : 0.f);
+        const float len = (float)(b - a + 1);
+        for (int xx = a; xx < b; xx++)
+        {
+            float d;
+            bool fromLeft;
+            const float xf = (float)xx;
+            if (xx < leftBand)
+            {
+                d = padLeftBand;
+                fromLeft = true;
+            }
+            else if (xx >= rightBandStart)
+            {
+                d = padRightBand;
+                fromLeft = false;
+            }
+            else if (mode != 1)
+            {
+                d = centreD;
+                fromLeft = centreLeft;
+            }
+            else
+            {
+                const float wl = (float)(b - xx) / len, wr = (float)(xx - a + 1) / len;
+                float ref[3];
+                for (int c = 0; c < CN; c++)
+                    ref[c] = wl * cL[c] + wr * cR[c];
+                float best = FLT_MAX;
+                d = dL;
+                fromLeft = true;
+                for (int k = 0; k < 2; k++)
+                    for (int src = 0; src < 2; src++)
+                    {
+                        const float dk = k == 0 ? dL : dR;
+                        if (src == 0)
+                            sampleLinear(I0, cols, xf + sf * dk, col);
+                        else
+                            sampleLinear(I1, cols, xf - s1 * dk, col);
+                        float dist = 0.f;
+                        for (int c = 0; c < CN; c++)
+                            dist += g[c] * fabs(col[c] - ref[c]);
+                        if (dist < best)
+                        {
+                            best = dist;
+                            d = dk;
+                            fromLeft = src == 0;
+                        }
+                    }
+            }
+            if (fromLeft)
+                sampleLinear(I0, cols, xf + sf * d, col);
+            else
+                sampleLinear(I1, cols, xf - s1 * d, col);
+            for (int c = 0; c < CN; c++)
+                V[xx * CN + c] = toT(col[c]);
+            Do[xx] = d;
+        }
+    }
+}
