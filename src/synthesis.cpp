@@ -26,26 +26,33 @@ public:
     {
         CV_INSTRUMENT_REGION();
         const int64 t0 = getTickCount();
-        prepare(left, right);
         checkViewPosition(s);
         times_ = StageTimes();
-        CV_OCL_RUN(view.isUMat(), ocl_synthesize(*this, left, right, s, view, disparity, holeMask, times_))
-        Mat d, v, h;
-        if (mode_ == FORWARD_WARPING)
+        prepare(left, right);
+        bool onDevice = false;
+        if (view.isUMat() && ocl::useOpenCL())
         {
-            frontEnd(left, right, 0.0, d);
-            renderView(left, right, s, d, v, h);
+            try
+            {
+                onDevice = ocl_synthesize(*this, left, right, s, view, disparity, holeMask, times_);
+            }
+            catch (const cv::Exception&) // a kernel that cannot build or run: the CPU path below
+            {
+                onDevice = false;
+            }
         }
-        else
+        if (!onDevice)
         {
-            frontEnd(left, right, s, d);
+            // Forward: D0 (s = 0) splatted to s; inverse: Ds estimated on the view's lattice.
+            Mat d, v, h;
+            frontEnd(left, right, mode_ == FORWARD_WARPING ? 0.0 : s, d);
             renderView(left, right, s, d, v, h);
+            v.copyTo(view);
+            if (disparity.needed())
+                d.copyTo(disparity);
+            if (holeMask.needed())
+                h.copyTo(holeMask);
         }
-        v.copyTo(view);
-        if (disparity.needed())
-            d.copyTo(disparity);
-        if (holeMask.needed())
-            h.copyTo(holeMask);
         times_.total = (getTickCount() - t0) * 1000.0 / getTickFrequency();
     }
 
@@ -54,12 +61,12 @@ public:
     {
         CV_INSTRUMENT_REGION();
         const int64 t0 = getTickCount();
-        prepare(left, right);
         if (positions.empty())
             CV_Error(Error::StsBadArg, "stereoview: positions is empty; give at least one view position s in [0, 1]");
         for (size_t i = 0; i < positions.size(); i++)
             checkViewPosition(positions[i], format("positions[%d]", (int)i).c_str());
         times_ = StageTimes();
+        prepare(left, right);
         std::vector<Mat> out(positions.size());
         Mat d0;
         if (mode_ == FORWARD_WARPING)
@@ -156,8 +163,10 @@ private:
         checkImagePair(left, right);
         checkNumDisparities(numDisparities_, left.cols());
         checkWindowSize(aggregator_->getWindowSize(), "aggregator windowSize", left.size());
+        const int64 t = getTickCount();
         S_ = numDisparities_ > 0 ? numDisparities_ : estimateDisparityRange(left, right);
         lastNumDisparities_ = S_;
+        times_.rangeEstimation = (getTickCount() - t) * 1000.0 / getTickFrequency();
     }
 
     void frontEnd(InputArray left, InputArray right, double s, Mat& d)

@@ -21,6 +21,7 @@ enum WarpingMode
 //! Wall-clock time of each stage of the last synthesis, in milliseconds.
 struct CV_EXPORTS_W_SIMPLE StageTimes
 {
+    CV_PROP_RW double rangeEstimation = 0; //!< disparity range estimate (numDisparities = 0 only)
     CV_PROP_RW double cost = 0;        //!< matching cost (summed over threads, scaled to wall time)
     CV_PROP_RW double aggregation = 0; //!< cost aggregation, incl. per-image guide preparation
     CV_PROP_RW double selection = 0;   //!< winner-takes-all
