@@ -1,0 +1,64 @@
+// Shared pieces of opencv_perf_stereoview: scenes, timing, counters, peak memory.
+#ifndef STEREOVIEW_PERF_COMMON_HPP
+#define STEREOVIEW_PERF_COMMON_HPP
+
+#include <benchmark/benchmark.h>
+#include <opencv2/stereoview.hpp>
+#include <opencv2/core.hpp>
+
+#include <chrono>
+#include <functional>
+#include <string>
+
+namespace stereoview_perf {
+
+//! A rectified input pair and the number of disparities to search.
+struct ScenePair
+{
+    std::string name;
+    cv::Mat left, right; // CV_8UC3, BGR
+    int numDisparities = 0;
+    double s = 0.5;      // the view synthesized (centre)
+    bool ok = false;
+    std::string error;
+};
+
+/** "teddy" (450x375, S = 60), "conesH" (900x750, S = 120), "synth1080" (1920x1080, S = 128,
+rendered), "synthWxHxS" (any size, rendered). Loaded once and cached. */
+const ScenePair& scene(const std::string& name);
+
+/** Extra resident memory one call needs, in MiB: VmHWM is reset to the current RSS by writing
+"5" to /proc/self/clear_refs, then fn() runs, then (VmHWM - VmRSS before) is returned.
+-1 when /proc does not allow it. Covers every thread of the process (they share the mm). */
+double peakExtraMiB(const std::function<void()>& fn);
+
+/** Runs the benchmark loop timing only `fn` (steady clock) and sets the counters:
+ms (wall time per call), fps, and Mevals_per_s = evals * fps / 1e6 when evals > 0
+(evals: disparity evaluations per call, W*H*S per estimated disparity map). */
+void timedLoop(benchmark::State& state, const std::function<void()>& fn, double evals);
+
+//! Registers a benchmark with the module's common settings (real time, milliseconds).
+benchmark::internal::Benchmark* reg(const std::string& name, std::function<void(benchmark::State&)> fn);
+
+/** Sets the peak-memory counter (MiB): the benchmark `name` is re-run in a child process
+(`/proc/self/exe --benchmark_filter=^name$ --stereoview_probe=FILE`), where `fn` is the first
+stereoview call of the process: the module keeps per-thread buffers between calls, which a
+probe in this process would not see. Returns true in the child (the caller must return). */
+bool setPeak(benchmark::State& state, const std::string& name, const std::function<void()>& fn);
+
+//! Skips with a message when the scene could not be loaded.
+inline bool sceneOk(benchmark::State& state, const ScenePair& sc)
+{
+    if (!sc.ok)
+    {
+        state.SkipWithError(("scene " + sc.name + ": " + sc.error).c_str());
+        return false;
+    }
+    return true;
+}
+
+void registerPipeline(); // perf_pipeline.cpp: Synthesize, Disparity, Stage, Peer
+void registerGrowth();   // perf_growth.cpp: Growth/*
+
+} // namespace stereoview_perf
+#endif

@@ -1,0 +1,254 @@
+// opencv_perf_stereoview: Google Benchmark driver, scenes, timing and memory helpers.
+// Benchmark names (paired by scripts/perf_report.py):
+//   Synthesize/<scene>/<aggregator>/<mode>   whole chain, one view at the scene's s
+//   Disparity/<scene>/<aggregator>           front end only (D0, s = 0)
+//   Stage/<stage>/<scene>[/<aggregator>]     one module (one plane for cost/aggregate/wta)
+//   Peer/StereoBM|SGBM_3WAY|SGBM/<scene>     OpenCV's calib3d matchers, same run
+//   Growth/...                               scaling experiments (perf_growth.cpp)
+// Counters: ms, fps, Mevals_per_s (W*H*S*fps/1e6), peak_MiB (extra resident memory of one
+// call on a fresh object, VmHWM after clear_refs; see peakExtraMiB()).
+#include "perf_common.hpp"
+#include "scene.hpp"
+#include "image_io.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <malloc.h>
+#include <unistd.h>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+namespace stereoview_perf {
+
+static std::string middleburyDir()
+{
+    const char* env = std::getenv("STEREOVIEW_DATA");
+    return env && *env ? std::string(env) : std::string(STEREOVIEW_DEFAULT_DATA);
+}
+static bool exists(const std::string& p) { return std::ifstream(p).good(); }
+
+//! A textured layered scene of any size with disparities up to 0.95*S (test/scene.hpp).
+static void renderSynthetic(cv::Size size, int S, ScenePair& sc)
+{
+    stereoview_test::Scene s;
+    s.size = size;
+    s.channels = 3;
+    const double W = size.width, H = size.height;
+    // slanted background 0.1S..0.3S, three fronto-parallel boxes up to 0.95S
+    s.layers.push_back({ cv::Rect2d(0, 0, 0, 0), 0.1 * S, 0.2 * S / W, 11u });
+    s.layers.push_back({ cv::Rect2d(0.15 * W, 0.15 * H, 0.3 * W, 0.4 * H), 0.55 * S, 0.0, 23u });
+    s.layers.push_back({ cv::Rect2d(0.5 * W, 0.4 * H, 0.3 * W, 0.45 * H), 0.8 * S, 0.0, 37u });
+    s.layers.push_back({ cv::Rect2d(0.3 * W, 0.6 * H, 0.15 * W, 0.25 * H), 0.95 * S, 0.0, 41u });
+    cv::Mat d;
+    s.render(0.0, sc.left, d);
+    s.render(1.0, sc.right, d);
+    sc.numDisparities = S;
+    sc.ok = true;
+}
+
+const ScenePair& scene(const std::string& name)
+{
+    static std::map<std::string, ScenePair> cache;
+    static std::mutex mtx;
+    std::lock_guard<std::mutex> lock(mtx);
+    auto it = cache.find(name);
+    if (it != cache.end())
+        return it->second;
+    ScenePair& sc = cache[name];
+    sc.name = name;
+    try
+    {
+        const std::string dir = middleburyDir();
+        if (name == "teddy")
+        {
+            std::string l = dir + "/teddy/im2.png", r = dir + "/teddy/im6.png";
+            if (!exists(l) || !exists(r))
+            {
+                l = std::string(STEREOVIEW_BUNDLED_DATA) + "/teddy/im2.png";
+                r = std::string(STEREOVIEW_BUNDLED_DATA) + "/teddy/im6.png";
+            }
+            sc.left = stereoview_io::readImage(l);
+            sc.right = stereoview_io::readImage(r);
+            sc.numDisparities = 60;
+            sc.ok = true;
+        }
+        else if (name == "conesH")
+        {
+            sc.left = stereoview_io::readImage(dir + "/conesH/view1.png");
+            sc.right = stereoview_io::readImage(dir + "/conesH/view5.png");
+            sc.numDisparities = 120;
+            sc.ok = true;
+        }
+        else if (name == "synth1080")
+            renderSynthetic(cv::Size(1920, 1080), 128, sc);
+        else if (name.compare(0, 5, "synth") == 0)
+        {
+            int w = 0, h = 0, S = 0;
+            if (std::sscanf(name.c_str() + 5, "%dx%dx%d", &w, &h, &S) != 3)
+                throw std::runtime_error("bad synthetic scene name (synthWxHxS)");
+            renderSynthetic(cv::Size(w, h), S, sc);
+        }
+        else
+            throw std::runtime_error("unknown scene");
+        if (sc.ok && sc.left.channels() == 1)
+        {
+            cv::Mat l, r;
+            cv::merge(std::vector<cv::Mat>{ sc.left, sc.left, sc.left }, l);
+            cv::merge(std::vector<cv::Mat>{ sc.right, sc.right, sc.right }, r);
+            sc.left = l;
+            sc.right = r;
+        }
+    }
+    catch (const std::exception& e)
+    {
+        sc.ok = false;
+        sc.error = e.what();
+    }
+    return sc;
+}
+
+static bool readStatusKiB(const char* key, long& value)
+{
+    std::ifstream f("/proc/self/status");
+    std::string line;
+    const size_t n = std::strlen(key);
+    while (std::getline(f, line))
+        if (line.compare(0, n, key) == 0 && line.size() > n && line[n] == ':')
+        {
+            value = std::atol(line.c_str() + n + 1);
+            return true;
+        }
+    return false;
+}
+
+double peakExtraMiB(const std::function<void()>& fn)
+{
+    long rss = 0, hwm = 0;
+    malloc_trim(0); // give freed heap pages back, so that a call cannot reuse resident ones unseen
+    {
+        std::ofstream clear("/proc/self/clear_refs");
+        if (!clear || !(clear << "5") || !clear.flush())
+        {
+            fn();
+            return -1.0;
+        }
+    }
+    if (!readStatusKiB("VmRSS", rss))
+    {
+        fn();
+        return -1.0;
+    }
+    fn();
+    if (!readStatusKiB("VmHWM", hwm))
+        return -1.0;
+    return std::max(0L, hwm - rss) / 1024.0;
+}
+
+void timedLoop(benchmark::State& state, const std::function<void()>& fn, double evals)
+{
+    double total = 0;
+    int64_t n = 0;
+    for (auto _ : state)
+    {
+        const auto t0 = std::chrono::steady_clock::now();
+        fn();
+        const auto t1 = std::chrono::steady_clock::now();
+        total += std::chrono::duration<double>(t1 - t0).count();
+        n++;
+    }
+    if (n == 0 || total <= 0)
+        return;
+    const double sec = total / n;
+    state.counters["ms"] = sec * 1e3;
+    state.counters["fps"] = 1.0 / sec;
+    if (evals > 0)
+        state.counters["Mevals_per_s"] = evals / sec / 1e6;
+}
+
+static std::string g_probeFile; // set in a probe child (--stereoview_probe=FILE)
+
+static std::string regexEscape(const std::string& s)
+{
+    std::string o;
+    for (char c : s)
+    {
+        if (std::strchr("\\^$.|?*+()[]{}", c))
+            o += '\\';
+        o += c;
+    }
+    return o;
+}
+
+bool setPeak(benchmark::State& state, const std::string& name, const std::function<void()>& fn)
+{
+    if (!g_probeFile.empty())
+    {
+        // Process-wide one-time costs are not the call's: OpenCL platform discovery (the first
+        // UMat-capable call loads PoCL), the TBB worker threads. A tiny pipeline run on a
+        // 64x48 pair pays them (its per-thread buffers are a few KiB).
+        {
+            cv::Mat l(48, 64, CV_8UC3), r;
+            cv::randu(l, 0, 255);
+            r = l.clone();
+            cv::Mat v;
+            cv::stereoview::ViewSynthesizer::create(cv::stereoview::createCostAggregator("sq"), cv::stereoview::INVERSE_WARPING, 8)
+                ->synthesize(l, r, 0.5, v);
+        }
+        const double v = peakExtraMiB(fn);
+        std::ofstream(g_probeFile) << v << "\n";
+        state.SkipWithError("memory probe");
+        return true;
+    }
+    char tmpl[] = "/tmp/stereoview_probe_XXXXXX";
+    const int fd = mkstemp(tmpl);
+    if (fd < 0)
+        return false;
+    close(fd);
+    char exe[4096];
+    const ssize_t len = readlink("/proc/self/exe", exe, sizeof(exe) - 1);
+    if (len <= 0)
+        return false;
+    exe[len] = 0;
+    const std::string cmd = std::string("'") + exe + "' '--benchmark_filter=^" + regexEscape(name) + "(/|$)' --stereoview_probe=" +
+                            tmpl + " >/dev/null 2>&1";
+    double v = -1;
+    if (std::system(cmd.c_str()) == 0)
+        std::ifstream(tmpl) >> v;
+    std::remove(tmpl);
+    state.counters["peak_MiB"] = v;
+    return false;
+}
+
+benchmark::internal::Benchmark* reg(const std::string& name, std::function<void(benchmark::State&)> fn)
+{
+    return benchmark::RegisterBenchmark(name.c_str(), fn)->UseRealTime()->Unit(benchmark::kMillisecond);
+}
+
+} // namespace stereoview_perf
+
+int main(int argc, char** argv)
+{
+    // A memory probe child (see setPeak) runs one benchmark's first call and exits.
+    for (int i = 1; i < argc; i++)
+        if (std::strncmp(argv[i], "--stereoview_probe=", 19) == 0)
+        {
+            stereoview_perf::g_probeFile = argv[i] + 19;
+            for (int j = i; j < argc - 1; j++)
+                argv[j] = argv[j + 1];
+            argc--;
+            break;
+        }
+    stereoview_perf::registerPipeline();
+    stereoview_perf::registerGrowth();
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv))
+        return 1;
+    benchmark::AddCustomContext("threads", std::to_string(cv::getNumThreads()));
+    benchmark::AddCustomContext("opencv", CV_VERSION);
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}
