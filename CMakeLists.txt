@@ -35,8 +35,18 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d)
 
+set(STEREOVIEW_SIMD_DEFINITIONS "")
 if(STEREOVIEW_CPU_BASELINE STREQUAL "AVX2")
   set(STEREOVIEW_CPU_FLAGS -mavx2 -mfma -mf16c -mpopcnt -msse4.2)
+  # Outside OpenCV's own build its headers enable only the 128-bit universal intrinsics
+  # (cv_cpu_dispatch.h's compatibility branch). Declaring the instruction sets we compile for
+  # selects intrin.hpp's 256-bit AVX2 backend: v_float32 has 8 lanes. Applied to every target
+  # of this project that includes the internal headers, so all agree on the vector types.
+  option(STEREOVIEW_SIMD256 "Use OpenCV's 256-bit universal intrinsics (AVX2 baseline only)" ON)
+  if(STEREOVIEW_SIMD256)
+    set(STEREOVIEW_SIMD_DEFINITIONS CV_AVX2=1 CV_AVX=1 CV_FMA3=1 CV_SSE4_1=1 CV_SSE4_2=1 CV_SSSE3=1 CV_SSE3=1
+        CV_POPCNT=1 CV_FP16=1)
+  endif()
 elseif(STEREOVIEW_CPU_BASELINE STREQUAL "SSE4_2")
   set(STEREOVIEW_CPU_FLAGS -msse4.2 -mpopcnt)
 elseif(STEREOVIEW_CPU_BASELINE STREQUAL "NATIVE")
@@ -44,6 +54,9 @@ elseif(STEREOVIEW_CPU_BASELINE STREQUAL "NATIVE")
 else()
   message(FATAL_ERROR "STEREOVIEW_CPU_BASELINE must be AVX2, SSE4_2 or NATIVE, not '${STEREOVIEW_CPU_BASELINE}'")
 endif()
+
+add_compile_options(${STEREOVIEW_CPU_FLAGS})
+add_compile_definitions(${STEREOVIEW_SIMD_DEFINITIONS})
 
 if(STEREOVIEW_SANITIZE)
   # -fno-sanitize=alignment: OpenCV's universal intrinsics (inlined from its headers, e.g.
@@ -73,7 +86,7 @@ target_include_directories(opencv_stereoview
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/opencv4>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_BINARY_DIR})
 target_link_libraries(opencv_stereoview PUBLIC opencv_core opencv_imgproc PRIVATE opencv_calib3d)
-target_compile_options(opencv_stereoview PRIVATE ${STEREOVIEW_CPU_FLAGS} -Wall -Wextra -Wno-unused-parameter)
+target_compile_options(opencv_stereoview PRIVATE -Wall -Wextra -Wno-unused-parameter)
 set_target_properties(opencv_stereoview PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 
 # --- install + exported CMake package -----------------------------------------------------
