@@ -16,6 +16,9 @@ namespace detail {
 bool fusedSquareSweep(const CostAggregator& aggregator, const ImagePlanes& left, const ImagePlanes& right,
                       double s, int S, int truncation, Mat& disparity);
 
+//! Upper bound of BandAggregation::planesPerPass() honoured by the sweep.
+const int kMaxPlanesPerPass = 4;
+
 void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double s, int S, int truncation,
                       const CostAggregator& aggregator, Mat& disparity, FrontEndTimes* times)
 {
@@ -54,39 +57,55 @@ void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double 
     const int nbands = (H + bh - 1) / bh;
     std::atomic<int64> tCost(0), tAgg(0), tSel(0);
     const int64 t0 = getTickCount();
+    // Planes aggregated per call (a fixed count, so the memory does not grow with S).
+    const int P = std::max(1, std::min(band->planesPerPass(), kMaxPlanesPerPass));
     parallel_for_(Range(0, nbands), [&](const Range& r) {
         // per worker thread, reused across calls (sized for the largest band, viewed per band)
         thread_local BandScratch scratch;
-        thread_local Mat costAll, aggAll, bestAll;
+        thread_local Mat costAll[kMaxPlanesPerPass], aggAll[kMaxPlanesPerPass], bestAll;
         const int maxRows = bh + 2 * R;
-        if (costAll.rows < maxRows || costAll.cols != W)
-            costAll.create(maxRows, W, CV_32F);
-        if (aggAll.rows < bh || aggAll.cols != W)
-            aggAll.create(bh, W, CV_32F);
+        for (int p = 0; p < P; p++)
+        {
+            if (costAll[p].rows < maxRows || costAll[p].cols != W)
+                costAll[p].create(maxRows, W, CV_32F);
+            if (aggAll[p].rows < bh || aggAll[p].cols != W)
+                aggAll[p].create(bh, W, CV_32F);
+        }
         if (bestAll.rows < bh || bestAll.cols != W)
             bestAll.create(bh, W, CV_32F);
-        Mat costBuf, aggBuf, bestCost;
+        Mat costBuf[kMaxPlanesPerPass], aggBuf[kMaxPlanesPerPass], bestCost;
         int64 cCost = 0, cAgg = 0, cSel = 0;
         for (int b = r.start; b < r.end; b++)
         {
             const int y0 = b * bh, y1 = std::min(H, y0 + bh);
             const int c0 = std::max(0, y0 - R), c1 = std::min(H, y1 + R);
-            costBuf = costAll.rowRange(0, c1 - c0);
-            aggBuf = aggAll.rowRange(0, y1 - y0);
+            for (int p = 0; p < P; p++)
+            {
+                costBuf[p] = costAll[p].rowRange(0, c1 - c0);
+                aggBuf[p] = aggAll[p].rowRange(0, y1 - y0);
+            }
             bestCost = bestAll.rowRange(0, y1 - y0);
             bestCost.setTo(FLT_MAX);
             Mat bestDisp = disparity.rowRange(y0, y1);
             bestDisp.setTo(0);
-            for (int d = 0; d < S; d++)
+            for (int d0 = 0; d0 < S; d0 += P)
             {
+                const int np = std::min(P, S - d0);
                 int64 a = getTickCount();
-                for (int y = c0; y < c1; y++)
-                    tadCostRow(left, right, y, d, s, truncation, costBuf.ptr<float>(y - c0));
+                for (int p = 0; p < np; p++)
+                    for (int y = c0; y < c1; y++)
+                        tadCostRow(left, right, y, d0 + p, s, truncation, costBuf[p].ptr<float>(y - c0));
                 int64 bt = getTickCount();
-                band->aggregateBand(costBuf, c0, y0, y1, aggBuf, scratch);
+                if (np == 1)
+                    band->aggregateBand(costBuf[0], c0, y0, y1, aggBuf[0], scratch);
+                else
+                    band->aggregateBands(costBuf, np, c0, y0, y1, aggBuf, scratch);
                 int64 c = getTickCount();
-                for (int y = 0; y < y1 - y0; y++)
-                    wtaUpdateRow(aggBuf.ptr<float>(y), (float)d, bestCost.ptr<float>(y), bestDisp.ptr<float>(y), W);
+                // Planes in increasing d, as the plain chain: the same ties.
+                for (int p = 0; p < np; p++)
+                    for (int y = 0; y < y1 - y0; y++)
+                        wtaUpdateRow(aggBuf[p].ptr<float>(y), (float)(d0 + p), bestCost.ptr<float>(y),
+                                     bestDisp.ptr<float>(y), W);
                 int64 e = getTickCount();
                 cCost += bt - a;
                 cAgg += c - bt;
@@ -161,7 +180,6 @@ public:
         CV_OCL_RUN(_disparity.isUMat(), ocl_estimateFrontEnd(left, right, s, S, truncation_, *aggregator_, median_, _disparity))
         Mat disparity;
         estimateFrontEnd(left, right, s, S, truncation_, *aggregator_, median_, disparity, nullptr);
-        lastNumDisparities_ = S;
         disparity.copyTo(_disparity);
     }
 
