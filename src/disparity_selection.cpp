@@ -51,6 +51,9 @@ void selectWinnerTakesAll(InputArray _cost, int disparity, InputOutputArray _bes
     CV_INSTRUMENT_REGION();
     if (_cost.empty() || _cost.type() != CV_32FC1)
         CV_Error(Error::StsBadArg, "stereoview: cost must be a non-empty CV_32FC1 plane");
+    // a NaN cost would never win and leave the pixel silently at an earlier disparity
+    if (!checkRange(_cost, true, nullptr, -FLT_MAX, FLT_MAX))
+        CV_Error(Error::StsBadArg, "stereoview: cost holds NaN or Inf; accepted: finite values");
     if (disparity < 0)
         CV_Error_(Error::StsOutOfRange, ("stereoview: disparity = %d must be >= 0", disparity));
     const Size sz = _cost.size();

@@ -620,3 +620,25 @@ TEST(Validation_UMat, sameChecksAsMat)
 
 } // namespace
 } // namespace stereoview_test
+
+namespace {
+// NaN must not pass silently through the public WTA and median.
+TEST(Validation_NaN, WinnerTakesAllAndMedianRejectNaN)
+{
+    cv::Mat cost(4, 4, CV_32F, cv::Scalar(1)), best(4, 4, CV_32F, cv::Scalar(FLT_MAX)), disp(4, 4, CV_32F, cv::Scalar(0));
+    cost.at<float>(2, 2) = std::numeric_limits<float>::quiet_NaN();
+    EXPECT_THROW(cv::stereoview::selectWinnerTakesAll(cost, 0, best, disp), cv::Exception);
+    cv::Mat d(5, 5, CV_32F, cv::Scalar(3)), out;
+    d.at<float>(1, 1) = std::numeric_limits<float>::quiet_NaN();
+    try
+    {
+        cv::stereoview::refineDisparityMedian(d, out);
+        ADD_FAILURE() << "no exception";
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_NE(e.err.find("disparity"), std::string::npos);
+        EXPECT_NE(e.err.find("NaN"), std::string::npos);
+    }
+}
+} // namespace
