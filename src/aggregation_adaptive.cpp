@@ -72,6 +72,9 @@ public:
     int supportRadius() const CV_OVERRIDE { return radius(); }
     void aggregateBand(const Mat& cost, int costRow0, int y0, int y1, Mat& out,
                        BandScratch& scratch) const CV_OVERRIDE;
+    int planesPerPass() const CV_OVERRIDE { return 8; }
+    void aggregateBands(const Mat* cost, int count, int costRow0, int y0, int y1, Mat* out,
+                        BandScratch& scratch) const CV_OVERRIDE;
 
     String getShortName() const CV_OVERRIDE { return "aw"; }
     String getDefaultName() const CV_OVERRIDE { return "StereoView.AdaptiveWeightsAggregator"; }
@@ -94,6 +97,8 @@ private:
             CV_Error_(Error::StsOutOfRange,
                       ("stereoview: AdaptiveWeightsAggregator %s = %g must be finite and > 0", name, v));
     }
+    template <int P>
+    void aggregateImpl(const Mat* cost, int costRow0, int y0, int y1, Mat* out, BandScratch& scratch) const;
     //! Recomputes the weights of the current guide (no-op without one).
     void updateWeights();
 
@@ -126,8 +131,10 @@ void AdaptiveWeightsAggregatorImpl::updateWeights()
     // Rows are independent: once per frame, in parallel (never inside aggregateBand()).
     parallel_for_(Range(0, H), [&](const Range& range) {
         // Per-thread buffers: the K tap rows of one image row, unblocked.
-        Mat taps(K, W, CV_32F);
-        std::vector<float> d2(W), sum(W), arg(W);
+        // Tap rows padded to Wp columns; the padding is zero from here on (weightRow writes [0, W)).
+        const int Wpad = paddedWidth(W);
+        Mat taps(K, Wpad, CV_32F, Scalar(0));
+        std::vector<float> d2(W), sum(Wpad), arg(W);
         // Colour distance of guide(x, y) to guide(x + dx, yb) for x in [xa, xb), into d2.
         auto distance = [&](int y, int yb, int dx, int xa, int xb) {
             std::fill(d2.begin() + xa, d2.begin() + xb, 0.f);
@@ -148,7 +155,16 @@ void AdaptiveWeightsAggregatorImpl::updateWeights()
             std::fill(w, w + W, 0.f);
             if (xa >= xb)
                 return;
-            for (int x = xa; x < xb; x++)
+            int x = xa;
+#if CV_SIMD
+            {
+                const int VL = v_float32::nlanes;
+                const v_float32 vg = vx_setall_f32(invGs), vp = vx_setall_f32(-prox);
+                for (; x <= xb - VL; x += VL) // -(sqrt * invGs) - prox, one rounding as the scalar fma
+                    v_store(arg.data() + x, v_fma(vx_setzero_f32() - v_sqrt(vx_load(d2.data() + x)), vg, vp));
+            }
+#endif
+            for (; x < xb; x++)
                 arg[x] = -std::sqrt(d2[x]) * invGs - prox;
             Mat in(1, xb - xa, CV_32F, arg.data() + xa), o(1, xb - xa, CV_32F, w + xa);
             exp(in, o);
@@ -165,17 +181,22 @@ void AdaptiveWeightsAggregatorImpl::updateWeights()
             // The centre tap has weight exp(0) = 1, so the sum is >= 1, never zero.
             for (int x = 0; x < W; x++)
                 sum[x] = 1.f / sum[x];
+            // Padding pixels x >= W: factor 0 (the tap rows are zero there too).
+            std::fill(sum.begin() + W, sum.end(), 0.f);
             float* o = dst.ptr<float>(y);
             for (int xb = 0; xb < nb; xb++)
                 for (int k = 0; k < K; k++)
                 {
-                    const float* p = taps.ptr<float>(k);
+                    const float* p = taps.ptr<float>(k) + xb * kBlock;
+                    const float* f = sum.data() + xb * kBlock;
                     float* q = o + ((size_t)xb * K + k) * kBlock;
-                    for (int j = 0; j < kBlock; j++)
-                    {
-                        const int x = xb * kBlock + j;
-                        q[j] = x < W ? p[x] * sum[x] : 0.f;
-                    }
+                    int j = 0;
+#if CV_SIMD
+                    for (; j < kBlock; j += v_float32::nlanes)
+                        v_store(q + j, vx_load(p + j) * vx_load(f + j));
+#endif
+                    for (; j < kBlock; j++)
+                        q[j] = p[j] * f[j];
                 }
         };
         for (int y = range.start; y < range.end; y++)
@@ -203,86 +224,141 @@ void AdaptiveWeightsAggregatorImpl::updateWeights()
     });
 }
 
-/** One block of kBlock outputs: o[j] = sum_{k<nk} w[k*kBlock + j] * src[k][j].
-`w` is the block's first used tap, sequential in memory. */
-inline void weightedBlock(float* o, const float* w, const float* const* src, int nk)
+/** One block of kBlock outputs of P planes at once (the weights are loaded once for all):
+o[p][j] = sum_{k<nk} w[k*kBlock + j] * src_p[k][j] with src_p[k] = base[p] + k*stride[p].
+`w` is the block's first used tap, sequential in memory. Each plane gets the same sequence
+of operations whatever P is. */
+template <int P>
+inline void weightedBlocks(float* const* o, const float* w, const float* const* base, const size_t* stride, int nk)
 {
 #if CV_SIMD
+    // One vector of the block at a time, so that P accumulators (P <= 8) and the weight stay
+    // in registers; the block's weights (2 KB at r = 16) are re-read from L1 for each vector.
     const int VL = v_float32::nlanes, NV = kBlock / v_float32::nlanes;
-    v_float32 acc[kBlock / v_float32::nlanes];
     for (int j = 0; j < NV; j++)
-        acc[j] = vx_setzero_f32();
-    for (int k = 0; k < nk; k++, w += kBlock)
     {
-        const float* sk = src[k];
-        for (int j = 0; j < NV; j++)
-            acc[j] = v_fma(vx_load(w + j * VL), vx_load(sk + j * VL), acc[j]);
+        v_float32 acc[P];
+        for (int p = 0; p < P; p++)
+            acc[p] = vx_setzero_f32();
+        const float* wj = w + j * VL;
+        for (int k = 0; k < nk; k++, wj += kBlock)
+        {
+            const v_float32 wk = vx_load(wj);
+            for (int p = 0; p < P; p++)
+                acc[p] = v_fma(wk, vx_load(base[p] + k * stride[p] + j * VL), acc[p]);
+        }
+        for (int p = 0; p < P; p++)
+            v_store(o[p] + j * VL, acc[p]);
     }
-    for (int j = 0; j < NV; j++)
-        v_store(o + j * VL, acc[j]);
 #else
-    float acc[kBlock] = {};
-    for (int k = 0; k < nk; k++, w += kBlock)
+    for (int p = 0; p < P; p++)
+    {
+        float acc[kBlock] = {};
+        const float* wp = w;
+        for (int k = 0; k < nk; k++, wp += kBlock)
+            for (int j = 0; j < kBlock; j++)
+                acc[j] += wp[j] * base[p][k * stride[p] + j];
         for (int j = 0; j < kBlock; j++)
-            acc[j] += w[j] * src[k][j];
-    for (int j = 0; j < kBlock; j++)
-        o[j] = acc[j];
+            o[p][j] = acc[j];
+    }
 #endif
 }
 
-void AdaptiveWeightsAggregatorImpl::aggregateBand(const Mat& cost, int costRow0, int y0, int y1, Mat& out,
+template <int P>
+void AdaptiveWeightsAggregatorImpl::aggregateImpl(const Mat* cost, int costRow0, int y0, int y1, Mat* out,
                                                   BandScratch& scratch) const
 {
-    const int W = cost.cols, n = cost.rows, r = radius(), K = 2 * r + 1;
+    const int W = cost[0].cols, n = cost[0].rows, r = radius(), K = 2 * r + 1;
     const int H = guide_.rows(), Wp = paddedWidth(W), nb = Wp / kBlock;
     CV_Assert(weightRadius_ == r && W == guide_.cols() && costRow0 >= 0 && costRow0 + n <= H);
-    Mat hagg = scratch.get(0, n, Wp);        // horizontally aggregated rows, padded width
-    Mat padded = scratch.get(1, 1, Wp + 2 * r); // one cost row with r zeros on each side
-    float* cpad = padded.ptr<float>();
-    AutoBuffer<const float*, 128> srcBuf(K); // on the stack for windows up to 127
-    const float** src = srcBuf.data();
+    // Per plane p: horizontally aggregated rows (padded width) in buffer 2p, one cost row
+    // with r zeros on each side in buffer 2p+1. Headers are copied after all get() calls.
+    for (int p = 0; p < P; p++)
+    {
+        scratch.get(2 * p, n, Wp);
+        scratch.get(2 * p + 1, 1, Wp + 2 * r);
+    }
+    Mat hagg[P];
+    float* cpad[P];
+    const float* base[P];
+    float* o[P];
+    for (int p = 0; p < P; p++)
+    {
+        hagg[p] = scratch.buffers[2 * p];
+        cpad[p] = scratch.buffers[2 * p + 1].ptr<float>();
+    }
+    size_t hstep[P], one[P];
+    for (int p = 0; p < P; p++)
+    {
+        hstep[p] = hagg[p].step1();
+        one[p] = 1;
+    }
 
     // 1. Horizontal pass over every cost row of the band. The zero padding stands for the
     // out-of-image taps (their weights are 0), so every block runs the same SIMD loop.
-    std::fill(cpad, cpad + Wp + 2 * r, 0.f);
+    for (int p = 0; p < P; p++)
+        std::fill(cpad[p], cpad[p] + Wp + 2 * r, 0.f);
     for (int i = 0; i < n; i++)
     {
         const int y = costRow0 + i;
-        std::copy(cost.ptr<float>(i), cost.ptr<float>(i) + W, cpad + r);
+        for (int p = 0; p < P; p++)
+            std::copy(cost[p].ptr<float>(i), cost[p].ptr<float>(i) + W, cpad[p] + r);
         const float* w = wH_.ptr<float>(y);
-        float* o = hagg.ptr<float>(i);
         for (int xb = 0; xb < nb; xb++)
         {
             const int x = xb * kBlock;
-            for (int k = 0; k < K; k++)
-                src[k] = cpad + x + k; // cost(x + k - r)
-            weightedBlock(o + x, w + (size_t)xb * K * kBlock, src, K);
+            for (int p = 0; p < P; p++)
+            {
+                base[p] = cpad[p] + x; // tap k reads cost(x + k - r)
+                o[p] = hagg[p].template ptr<float>(i) + x;
+            }
+            weightedBlocks<P>(o, w + (size_t)xb * K * kBlock, base, one, K);
         }
     }
 
     // 2. Vertical pass on the horizontally aggregated rows, taps clipped to the image (the
     // band holds every in-image row of the window).
-    float tail[kBlock];
+    float tail[P][kBlock];
     for (int y = y0; y < y1; y++)
     {
         const int ka = std::max(0, r - y), kb = std::min(K, H - y + r);
         const float* w = wV_.ptr<float>(y);
-        float* o = out.ptr<float>(y - y0);
         for (int xb = 0; xb < nb; xb++)
         {
             const int x = xb * kBlock;
-            for (int k = ka; k < kb; k++)
-                src[k - ka] = hagg.ptr<float>(y + k - r - costRow0) + x;
-            const float* wb = w + ((size_t)xb * K + ka) * kBlock;
-            if (x + kBlock <= W)
-                weightedBlock(o + x, wb, src, kb - ka);
-            else
+            const bool full = x + kBlock <= W;
+            for (int p = 0; p < P; p++)
             {
-                weightedBlock(tail, wb, src, kb - ka);
-                std::copy(tail, tail + (W - x), o + x);
+                base[p] = hagg[p].template ptr<float>(y + ka - r - costRow0) + x;
+                o[p] = full ? out[p].ptr<float>(y - y0) + x : tail[p];
             }
+            weightedBlocks<P>(o, w + ((size_t)xb * K + ka) * kBlock, base, hstep, kb - ka);
+            if (!full)
+                for (int p = 0; p < P; p++)
+                    std::copy(tail[p], tail[p] + (W - x), out[p].ptr<float>(y - y0) + x);
         }
     }
+}
+
+void AdaptiveWeightsAggregatorImpl::aggregateBand(const Mat& cost, int costRow0, int y0, int y1, Mat& out,
+                                                  BandScratch& scratch) const
+{
+    aggregateImpl<1>(&cost, costRow0, y0, y1, &out, scratch);
+}
+
+void AdaptiveWeightsAggregatorImpl::aggregateBands(const Mat* cost, int count, int costRow0, int y0, int y1,
+                                                   Mat* out, BandScratch& scratch) const
+{
+    // The weights are read once per group of planes (the pass is bound by reading them).
+    int p = 0;
+    for (; p + 8 <= count; p += 8)
+        aggregateImpl<8>(cost + p, costRow0, y0, y1, out + p, scratch);
+    for (; p + 4 <= count; p += 4)
+        aggregateImpl<4>(cost + p, costRow0, y0, y1, out + p, scratch);
+    for (; p + 2 <= count; p += 2)
+        aggregateImpl<2>(cost + p, costRow0, y0, y1, out + p, scratch);
+    for (; p < count; p++)
+        aggregateImpl<1>(cost + p, costRow0, y0, y1, out + p, scratch);
 }
 
 } // namespace

@@ -58,6 +58,59 @@ inline void minInPlace(float* out, const float* in, int W)
         out[x] = std::min(out[x], in[x]);
 }
 
+//! o[x] = min(a[x], b[x]) for x in [0, n).
+inline void minOf(float* o, const float* a, const float* b, int n)
+{
+    int x = 0;
+#if CV_SIMD
+    const int VL = v_float32::nlanes;
+    for (; x <= n - VL; x += VL)
+        v_store(o + x, v_min(vx_load(a + x), vx_load(b + x)));
+#endif
+    for (; x < n; x++)
+        o[x] = std::min(a[x], b[x]);
+}
+
+//! floor(log2(n)), n >= 1.
+inline int floorLog2(int n)
+{
+    int j = 0;
+    while ((2 << j) <= n)
+        j++;
+    return j;
+}
+
+/** Running min over [x - t, x + t] clipped to [0, n) by doubling (a sparse table): level j
+holds the min of 2^j consecutive values, and a window of length len is the min of two
+(overlapping) level-floor(log2 len) runs. The same set of values as the direct scan, so the
+same result, with floor(log2(2t+1)) + 1 min operations per value instead of 2t. `lv[j]`
+(j = 1..J) are rows of n floats; lv[0] is the input. */
+void minRowDoubling(const float* in, float* out, int n, int t, float* const* lv)
+{
+    const int J = floorLog2(2 * t + 1);
+    const float* prev = in;
+    for (int j = 1; j <= J; j++)
+    {
+        const int h = 1 << (j - 1);
+        if (n - h > 0)
+            minOf(lv[j], prev, prev + h, n - h * 2 + 1 > 0 ? n - h * 2 + 1 : 0);
+        prev = lv[j];
+    }
+    auto clipped = [&](int x) {
+        const int a = std::max(0, x - t), b = std::min(n - 1, x + t), j = floorLog2(b - a + 1);
+        const float* l = j == 0 ? in : lv[j];
+        return std::min(l[a], l[b - (1 << j) + 1]);
+    };
+    const int P = 1 << J, xb = std::min(n, t), xe = std::max(xb, n - t);
+    for (int x = 0; x < xb; x++)
+        out[x] = clipped(x);
+    // Interior: windows [x - t, x + t] = runs at x - t and x + t - P + 1 of level J.
+    if (xe > xb)
+        minOf(out + xb, lv[J] + xb - t, lv[J] + xb + t - P + 1, xe - xb);
+    for (int x = xe; x < n; x++)
+        out[x] = clipped(x);
+}
+
 class ShiftableWindowAggregatorImpl CV_FINAL : public AggregatorBase<ShiftableWindowAggregator>
 {
 public:
@@ -98,22 +151,41 @@ public:
             }
             return;
         }
-        // Eq. 9: horizontal min, in place row by row through one scratch row.
+        // Eq. 9: horizontal min, row by row (by doubling, levels in scratch rows; the output
+        // goes back into the box row, whose values are only read by level 1).
+        const int J = floorLog2(2 * t + 1), nr = b1 - b0;
+        Mat lvH = scratch.get(5, J + 1, W);
+        for (int j = 1; j <= J; j++)
+            scratch.get(5 + j, nr, W);
+        Mat lvV[32];
+        for (int j = 1; j <= J; j++)
+            lvV[j] = scratch.buffers[5 + j];
+        float* lh[32];
+        for (int j = 1; j <= J; j++)
+            lh[j] = lvH.ptr<float>(j);
         for (int y = b0; y < b1; y++)
         {
             float* b = box.ptr<float>(y - b0);
-            minRow(b, tmp, W, t);
+            minRowDoubling(b, tmp, W, t, lh);
             std::copy(tmp, tmp + W, b);
         }
-        // Eq. 10: vertical min over the in-image rows of [y - t, y + t].
+        // Eq. 10: vertical min over the in-image rows of [y - t, y + t], by doubling across
+        // rows: level j row i = min of box rows i .. i + 2^j - 1.
+        for (int j = 1; j <= J; j++)
+        {
+            const int h = 1 << (j - 1);
+            for (int i = 0; i + 2 * h - 1 < nr; i++)
+            {
+                const float* pa = j == 1 ? box.ptr<float>(i) : lvV[j - 1].ptr<float>(i);
+                const float* pb = j == 1 ? box.ptr<float>(i + h) : lvV[j - 1].ptr<float>(i + h);
+                minOf(lvV[j].ptr<float>(i), pa, pb, W);
+            }
+        }
         for (int y = y0; y < y1; y++)
         {
-            const int a = std::max(b0, y - t), b = std::min(b1 - 1, y + t);
-            float* o = out.ptr<float>(y - y0);
-            const float* r = box.ptr<float>(a - b0);
-            std::copy(r, r + W, o);
-            for (int yy = a + 1; yy <= b; yy++)
-                minInPlace(o, box.ptr<float>(yy - b0), W);
+            const int a = std::max(b0, y - t), b = std::min(b1 - 1, y + t), j = floorLog2(b - a + 1);
+            const Mat& l = j == 0 ? box : lvV[j];
+            minOf(out.ptr<float>(y - y0), l.ptr<float>(a - b0), l.ptr<float>(b - (1 << j) + 1 - b0), W);
         }
     }
 

@@ -112,6 +112,118 @@ void horizontalRows(const float* const* c, float* const* L, float* const* R, int
     }
 }
 
+#if CV_SIMD && CV_SIMD_64F
+/** Transposes a VL x VL block: d[j][i] = s[i][j] (s[i], d[j]: VL floats each). */
+inline void transposeSquare(const float* const* s, float* const* d)
+{
+#if CV_SIMD_WIDTH == 32
+    v_float32 a0 = vx_load(s[0]), a1 = vx_load(s[1]), a2 = vx_load(s[2]), a3 = vx_load(s[3]);
+    v_float32 a4 = vx_load(s[4]), a5 = vx_load(s[5]), a6 = vx_load(s[6]), a7 = vx_load(s[7]);
+    v_float32 t0, t1, t2, t3, u0, u1, u2, u3;
+    v_transpose4x4(a0, a1, a2, a3, t0, t1, t2, t3); // per 128-bit half
+    v_transpose4x4(a4, a5, a6, a7, u0, u1, u2, u3);
+    v_store(d[0], v_combine_low(t0, u0));
+    v_store(d[1], v_combine_low(t1, u1));
+    v_store(d[2], v_combine_low(t2, u2));
+    v_store(d[3], v_combine_low(t3, u3));
+    v_store(d[4], v_combine_high(t0, u0));
+    v_store(d[5], v_combine_high(t1, u1));
+    v_store(d[6], v_combine_high(t2, u2));
+    v_store(d[7], v_combine_high(t3, u3));
+#elif CV_SIMD_WIDTH == 16
+    v_float32 a0 = vx_load(s[0]), a1 = vx_load(s[1]), a2 = vx_load(s[2]), a3 = vx_load(s[3]), b0, b1, b2, b3;
+    v_transpose4x4(a0, a1, a2, a3, b0, b1, b2, b3);
+    v_store(d[0], b0);
+    v_store(d[1], b1);
+    v_store(d[2], b2);
+    v_store(d[3], b3);
+#else
+    const int VL = v_float32::nlanes;
+    for (int i = 0; i < VL; i++)
+        for (int j = 0; j < VL; j++)
+            d[j][i] = s[i][j];
+#endif
+}
+
+/** horizontalRows<VL> with the rows in SIMD lanes: the VL rows are transposed into
+column-major buffers (tc[x*VL + j] = c[j][x]), the 2 VL chains run as double vectors (the
+same arithmetic as the scalar chains: s = q*s + (c + nq*c_leaving)), and the results are
+transposed back. `buf` holds 3 W VL floats. */
+void horizontalRowsSimd(const float* const* c, float* const* L, float* const* R, int W, const TrCoeffs& k,
+                        const float* invL, const float* invR, float* buf)
+{
+    const int VL = v_float32::nlanes;
+    float* tc = buf;
+    float* tl = buf + (size_t)W * VL;
+    float* tr = buf + (size_t)2 * W * VL;
+    const float* sp[v_float32::nlanes];
+    float* dp[v_float32::nlanes];
+    int x = 0;
+    for (; x <= W - VL; x += VL)
+    {
+        for (int j = 0; j < VL; j++)
+        {
+            sp[j] = c[j] + x;
+            dp[j] = tc + (size_t)(x + j) * VL;
+        }
+        transposeSquare(sp, dp);
+    }
+    for (; x < W; x++)
+        for (int j = 0; j < VL; j++)
+            tc[(size_t)x * VL + j] = c[j][x];
+
+    const int r = k.r;
+    const v_float64 vq = vx_setall_f64(k.qd), vnq = vx_setall_f64(-k.qr1d);
+    v_float64 sl0 = vx_setzero_f64(), sl1 = vx_setzero_f64(), sr0 = vx_setzero_f64(), sr1 = vx_setzero_f64();
+    const int xs = std::min(W, r + 1);
+    for (x = 0; x < xs; x++)
+    {
+        const int xr = W - 1 - x;
+        const v_float32 a = vx_load(tc + (size_t)x * VL), b = vx_load(tc + (size_t)xr * VL);
+        sl0 = v_fma(vq, sl0, v_cvt_f64(a));
+        sl1 = v_fma(vq, sl1, v_cvt_f64_high(a));
+        sr0 = v_fma(vq, sr0, v_cvt_f64(b));
+        sr1 = v_fma(vq, sr1, v_cvt_f64_high(b));
+        v_store(tl + (size_t)x * VL, v_cvt_f32(sl0, sl1) * vx_setall_f32(invL[x]));
+        v_store(tr + (size_t)xr * VL, v_cvt_f32(sr0, sr1) * vx_setall_f32(invR[xr]));
+    }
+    for (; x < W; x++)
+    {
+        const int xr = W - 1 - x;
+        const v_float32 a = vx_load(tc + (size_t)x * VL), b = vx_load(tc + (size_t)xr * VL);
+        const v_float32 ap = vx_load(tc + (size_t)(x - r - 1) * VL), bp = vx_load(tc + (size_t)(xr + r + 1) * VL);
+        sl0 = v_fma(vq, sl0, v_fma(vnq, v_cvt_f64(ap), v_cvt_f64(a)));
+        sl1 = v_fma(vq, sl1, v_fma(vnq, v_cvt_f64_high(ap), v_cvt_f64_high(a)));
+        sr0 = v_fma(vq, sr0, v_fma(vnq, v_cvt_f64(bp), v_cvt_f64(b)));
+        sr1 = v_fma(vq, sr1, v_fma(vnq, v_cvt_f64_high(bp), v_cvt_f64_high(b)));
+        v_store(tl + (size_t)x * VL, v_cvt_f32(sl0, sl1) * vx_setall_f32(invL[x]));
+        v_store(tr + (size_t)xr * VL, v_cvt_f32(sr0, sr1) * vx_setall_f32(invR[xr]));
+    }
+
+    for (x = 0; x <= W - VL; x += VL)
+    {
+        for (int j = 0; j < VL; j++)
+        {
+            sp[j] = tl + (size_t)(x + j) * VL;
+            dp[j] = L[j] + x;
+        }
+        transposeSquare(sp, dp);
+        for (int j = 0; j < VL; j++)
+        {
+            sp[j] = tr + (size_t)(x + j) * VL;
+            dp[j] = R[j] + x;
+        }
+        transposeSquare(sp, dp);
+    }
+    for (; x < W; x++)
+        for (int j = 0; j < VL; j++)
+        {
+            L[j][x] = tl[(size_t)x * VL + j];
+            R[j][x] = tr[(size_t)x * VL + j];
+        }
+}
+#endif
+
 //! st = q*st + h - qr1*hsub (hsub may be null), for a pair of chains (left/right quadrants).
 inline void verticalStep(float* stA, float* stB, const float* hA, const float* hB, const float* subA,
                          const float* subB, int W, float q, float nq)
@@ -260,37 +372,44 @@ void TruncatedWindowsAggregatorImpl::aggregateBand(const Mat& cost, int costRow0
     const float q = k.q, nq = -k.qr1;
     const int i0 = y0 - costRow0, i1 = y1 - costRow0; // output rows, as rows of `cost`
 
-    // Buffers (copied headers: later get() calls may move the vector's Mats).
-    const bool freshKey = (int)scratch.buffers.size() <= 7 || scratch.buffers[7].empty();
-    Mat keyBuf = scratch.get(7, 1, 4, CV_64F);
-    if (freshKey)
-        keyBuf.setTo(0); // key[3] = 0: normalisers not computed yet
+    // Buffers (copied headers: later get() calls may move the vector's Mats). The scratch is
+    // shared by every aggregator run on this thread, so nothing is cached in it across calls.
     Mat norm = scratch.get(6, 2, W);   // rows: 1/WL(x), 1/WR(x)
     Mat state = scratch.get(5, 4, W);  // up L, up R, down L, down R
     Mat UR = scratch.get(4, m, W), UL = scratch.get(3, m, W);
     Mat HR = scratch.get(2, n, W), HL = scratch.get(1, n, W);
 
-    // Horizontal normalisers depend only on x, W and the coefficients: computed once and kept
-    // in the scratch across planes (and bands of the same width).
-    double* key = keyBuf.ptr<double>();
+    // Horizontal normalisers (W values per call, negligible against the W n work per plane).
     float* invL = norm.ptr<float>(0);
     float* invR = norm.ptr<float>(1);
-    if (key[0] != W || key[1] != r || key[2] != (double)q || key[3] != 1.0)
+    for (int x = 0; x < W; x++)
     {
-        for (int x = 0; x < W; x++)
-        {
-            invL[x] = (float)k.invGeo[std::min(r, x)];
-            invR[x] = (float)k.invGeo[std::min(r, W - 1 - x)];
-        }
-        key[0] = W;
-        key[1] = r;
-        key[2] = (double)q;
-        key[3] = 1.0;
+        invL[x] = (float)k.invGeo[std::min(r, x)];
+        invR[x] = (float)k.invGeo[std::min(r, W - 1 - x)];
     }
 
     // 1. Horizontal one-sided sums of every cost row, normalised in x; two rows interleaved.
     {
         int i = 0;
+#if CV_SIMD && CV_SIMD_64F
+        {
+            const int VL = v_float32::nlanes;
+            float* buf = scratch.get(8, 1, 3 * W * VL).ptr<float>();
+            const float* c[v_float32::nlanes];
+            float* l[v_float32::nlanes];
+            float* rr[v_float32::nlanes];
+            for (; i + VL <= n; i += VL)
+            {
+                for (int j = 0; j < VL; j++)
+                {
+                    c[j] = cost.ptr<float>(i + j);
+                    l[j] = HL.ptr<float>(i + j);
+                    rr[j] = HR.ptr<float>(i + j);
+                }
+                horizontalRowsSimd(c, l, rr, W, k, invL, invR, buf);
+            }
+        }
+#endif
         for (; i + 1 < n; i += 2)
         {
             const float* c[2] = { cost.ptr<float>(i), cost.ptr<float>(i + 1) };

@@ -17,7 +17,7 @@ bool fusedSquareSweep(const CostAggregator& aggregator, const ImagePlanes& left,
                       double s, int S, int truncation, Mat& disparity);
 
 //! Upper bound of BandAggregation::planesPerPass() honoured by the sweep.
-const int kMaxPlanesPerPass = 4;
+const int kMaxPlanesPerPass = 8;
 
 void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double s, int S, int truncation,
                       const CostAggregator& aggregator, Mat& disparity, FrontEndTimes* times)

@@ -93,6 +93,16 @@ public:
     columns). `cost` may be a view into a larger buffer. */
     virtual void aggregateBand(const Mat& cost, int costRow0, int y0, int y1, Mat& out,
                                BandScratch& scratch) const = 0;
+    //! Disparity planes the sweep hands to aggregateBands() at once (1: aggregateBand() only).
+    virtual int planesPerPass() const { return 1; }
+    /** aggregateBand() of `count` planes (count <= planesPerPass()) with the same band
+    geometry: must give the same floats as `count` calls of aggregateBand(). */
+    virtual void aggregateBands(const Mat* cost, int count, int costRow0, int y0, int y1, Mat* out,
+                                BandScratch& scratch) const
+    {
+        for (int p = 0; p < count; p++)
+            aggregateBand(cost[p], costRow0, y0, y1, out[p], scratch);
+    }
 };
 
 //! Runs a BandAggregation over a whole plane (the public CostAggregator::aggregate()).
