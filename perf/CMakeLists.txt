@@ -10,3 +10,7 @@ target_link_libraries(opencv_perf_stereoview PRIVATE opencv_stereoview stereovie
 target_compile_definitions(opencv_perf_stereoview PRIVATE
   STEREOVIEW_DEFAULT_DATA="${PROJECT_SOURCE_DIR}/../shared/data/middlebury"
   STEREOVIEW_BUNDLED_DATA="${PROJECT_SOURCE_DIR}/data")
+# The UMat (OpenCL) benchmarks: the CPU names with /ocl appended. They need an OpenCL device:
+# on a CPU-only machine run with OPENCV_OPENCL_DEVICE=:CPU: (PoCL).
+file(GLOB STEREOVIEW_PERF_OCL CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/opencl/*.cpp)
+target_sources(opencv_perf_stereoview PRIVATE ${STEREOVIEW_PERF_OCL})
