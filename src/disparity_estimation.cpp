@@ -158,14 +158,12 @@ void estimateFrontEnd(InputArray left, InputArray right, double s, int S, int tr
 
 namespace {
 
-class DisparityEstimatorImpl CV_FINAL : public DisparityEstimator
+class DisparityEstimatorImpl CV_FINAL : public FrontEndParams<DisparityEstimator>
 {
 public:
     DisparityEstimatorImpl(const Ptr<CostAggregator>& aggregator, int numDisparities, int truncation, bool median)
-        : aggregator_(aggregator ? aggregator : createCostAggregator("tr")), median_(median)
+        : FrontEndParams(aggregator, numDisparities, truncation, median)
     {
-        setNumDisparities(numDisparities);
-        setTruncation(truncation);
     }
 
     void compute(InputArray left, InputArray right, OutputArray _disparity, double s) CV_OVERRIDE
@@ -181,30 +179,6 @@ public:
         Mat disparity;
         estimateFrontEnd(left, right, s, S, truncation_, *aggregator_, median_, disparity, nullptr);
         disparity.copyTo(_disparity);
-    }
-
-    int getNumDisparities() const CV_OVERRIDE { return numDisparities_; }
-    void setNumDisparities(int n) CV_OVERRIDE
-    {
-        if (n < 0)
-            CV_Error_(Error::StsOutOfRange, ("stereoview: numDisparities = %d must be 0 (estimate) or positive", n));
-        numDisparities_ = n;
-    }
-    int getLastNumDisparities() const CV_OVERRIDE { return lastNumDisparities_; }
-    int getTruncation() const CV_OVERRIDE { return truncation_; }
-    void setTruncation(int t) CV_OVERRIDE
-    {
-        checkTruncation(t);
-        truncation_ = t;
-    }
-    bool getMedianFilter() const CV_OVERRIDE { return median_; }
-    void setMedianFilter(bool on) CV_OVERRIDE { median_ = on; }
-    Ptr<CostAggregator> getAggregator() const CV_OVERRIDE { return aggregator_; }
-    void setAggregator(const Ptr<CostAggregator>& a) CV_OVERRIDE
-    {
-        if (!a)
-            CV_Error(Error::StsNullPtr, "stereoview: aggregator must not be empty");
-        aggregator_ = a;
     }
 
     void write(FileStorage& fs) const CV_OVERRIDE
@@ -241,10 +215,6 @@ public:
     }
     String getDefaultName() const CV_OVERRIDE { return "StereoView.DisparityEstimator"; }
 
-private:
-    Ptr<CostAggregator> aggregator_;
-    int numDisparities_ = 0, truncation_ = 32, lastNumDisparities_ = 0;
-    bool median_ = true;
 };
 
 } // namespace

@@ -24,6 +24,50 @@ void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double 
 void estimateFrontEnd(InputArray left, InputArray right, double s, int numDisparities, int truncation,
                       CostAggregator& aggregator, bool median, Mat& disparity, FrontEndTimes* times);
 
+/** The front-end parameters DisparityEstimator and ViewSynthesizer share: aggregator, range,
+truncation, median, with their validating accessors (once for both). `Interface` is the
+public class. */
+template <class Interface>
+class FrontEndParams : public Interface
+{
+public:
+    FrontEndParams(const Ptr<CostAggregator>& aggregator, int numDisparities, int truncation, bool median)
+        : aggregator_(aggregator ? aggregator : createCostAggregator("tr")), median_(median)
+    {
+        setNumDisparities(numDisparities);
+        setTruncation(truncation);
+    }
+
+    int getNumDisparities() const CV_OVERRIDE { return numDisparities_; }
+    void setNumDisparities(int n) CV_OVERRIDE
+    {
+        if (n < 0)
+            CV_Error_(Error::StsOutOfRange, ("stereoview: numDisparities = %d must be 0 (estimate) or positive", n));
+        numDisparities_ = n;
+    }
+    int getLastNumDisparities() const CV_OVERRIDE { return lastNumDisparities_; }
+    int getTruncation() const CV_OVERRIDE { return truncation_; }
+    void setTruncation(int t) CV_OVERRIDE
+    {
+        checkTruncation(t);
+        truncation_ = t;
+    }
+    bool getMedianFilter() const CV_OVERRIDE { return median_; }
+    void setMedianFilter(bool on) CV_OVERRIDE { median_ = on; }
+    Ptr<CostAggregator> getAggregator() const CV_OVERRIDE { return aggregator_; }
+    void setAggregator(const Ptr<CostAggregator>& a) CV_OVERRIDE
+    {
+        if (!a)
+            CV_Error(Error::StsNullPtr, "stereoview: aggregator must not be empty");
+        aggregator_ = a;
+    }
+
+protected:
+    Ptr<CostAggregator> aggregator_;
+    int numDisparities_ = 0, truncation_ = 32, lastNumDisparities_ = 0;
+    bool median_ = true;
+};
+
 } // namespace detail
 }} // namespace cv::stereoview
 #endif

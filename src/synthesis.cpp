@@ -8,17 +8,15 @@ namespace stereoview {
 namespace detail {
 namespace {
 
-class ViewSynthesizerImpl CV_FINAL : public ViewSynthesizer
+class ViewSynthesizerImpl CV_FINAL : public FrontEndParams<ViewSynthesizer>
 {
 public:
     ViewSynthesizerImpl(const Ptr<CostAggregator>& aggregator, int mode, int numDisparities, int truncation,
                         bool median)
-        : aggregator_(aggregator ? aggregator : createCostAggregator("tr")), median_(median),
-          forward_(ForwardWarper::create()), inverse_(InverseWarper::create()), holes_(HoleHandler::create())
+        : FrontEndParams(aggregator, numDisparities, truncation, median), forward_(ForwardWarper::create()),
+          inverse_(InverseWarper::create()), holes_(HoleHandler::create())
     {
         setMode(mode);
-        setNumDisparities(numDisparities);
-        setTruncation(truncation);
     }
 
     void synthesize(InputArray left, InputArray right, double s, OutputArray view, OutputArray disparity,
@@ -98,29 +96,6 @@ public:
             CV_Error_(Error::StsOutOfRange, ("stereoview: mode = %d; accepted: FORWARD_WARPING (0), INVERSE_WARPING (1)", mode));
         mode_ = mode;
     }
-    Ptr<CostAggregator> getAggregator() const CV_OVERRIDE { return aggregator_; }
-    void setAggregator(const Ptr<CostAggregator>& a) CV_OVERRIDE
-    {
-        if (!a)
-            CV_Error(Error::StsNullPtr, "stereoview: aggregator must not be empty");
-        aggregator_ = a;
-    }
-    int getNumDisparities() const CV_OVERRIDE { return numDisparities_; }
-    void setNumDisparities(int n) CV_OVERRIDE
-    {
-        if (n < 0)
-            CV_Error_(Error::StsOutOfRange, ("stereoview: numDisparities = %d must be 0 (estimate) or positive", n));
-        numDisparities_ = n;
-    }
-    int getLastNumDisparities() const CV_OVERRIDE { return lastNumDisparities_; }
-    int getTruncation() const CV_OVERRIDE { return truncation_; }
-    void setTruncation(int t) CV_OVERRIDE
-    {
-        checkTruncation(t);
-        truncation_ = t;
-    }
-    bool getMedianFilter() const CV_OVERRIDE { return median_; }
-    void setMedianFilter(bool on) CV_OVERRIDE { median_ = on; }
     double getColorThreshold() const CV_OVERRIDE { return inverse_->getColorThreshold(); }
     void setColorThreshold(double l) CV_OVERRIDE { inverse_->setColorThreshold(l); }
     int getBorderWidth() const CV_OVERRIDE { return holes_->getBorderWidth(); }
@@ -195,9 +170,7 @@ private:
         times_.holeHandling += (getTickCount() - t1) * tick;
     }
 
-    Ptr<CostAggregator> aggregator_;
-    int mode_ = INVERSE_WARPING, numDisparities_ = 0, truncation_ = 32, lastNumDisparities_ = 0, S_ = 0;
-    bool median_ = true;
+    int mode_ = INVERSE_WARPING, S_ = 0;
     Ptr<ForwardWarper> forward_;
     Ptr<InverseWarper> inverse_;
     Ptr<HoleHandler> holes_;

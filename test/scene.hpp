@@ -106,6 +106,28 @@ struct Scene
             }
     }
 
+    /** 255 where the pixel of the view at s shows a scene point that the left (fromLeft) or
+    right input also shows: same layer (disparity within 0.5) at the rounded input position. */
+    cv::Mat visibleFromInput(double s, bool fromLeft) const
+    {
+        cv::Mat Is, Ds, Ii, Di;
+        render(s, Is, Ds);
+        render(fromLeft ? 0.0 : 1.0, Ii, Di);
+        cv::Mat vis(size, CV_8U, cv::Scalar(0));
+        for (int y = 0; y < size.height; y++)
+            for (int x = 0; x < size.width; x++)
+            {
+                const float d = Ds.at<float>(y, x);
+                if (d < 0)
+                    continue;
+                const double xi = fromLeft ? x + s * d : x - (1 - s) * d;
+                const int r = (int)std::floor(xi + 0.5);
+                if (r >= 0 && r < size.width && std::abs(Di.at<float>(y, r) - d) < 0.5f)
+                    vis.at<uchar>(y, x) = 255;
+            }
+        return vis;
+    }
+
     /** Left pixels visible in the right view too (mask 255): the right view at x0 - d shows
     the same layer point. */
     cv::Mat leftVisibleInRight() const

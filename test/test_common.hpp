@@ -47,5 +47,19 @@ inline double badRate(const cv::Mat& d, const cv::Mat& truth, const cv::Mat& mas
     return n ? (double)bad / n : 0.0;
 }
 
+//! Per-pixel maximum over channels of |a - b| (same type as the inputs, one channel).
+inline cv::Mat maxAbsDiffPerPixel(const cv::Mat& a, const cv::Mat& b)
+{
+    cv::Mat d;
+    cv::absdiff(a, b, d);
+    if (d.channels() > 1)
+    {
+        cv::Mat flat = d.reshape(1, d.rows * d.cols);
+        cv::reduce(flat, flat, 1, cv::REDUCE_MAX);
+        d = flat.reshape(1, a.rows);
+    }
+    return d;
+}
+
 } // namespace stereoview_test
 #endif

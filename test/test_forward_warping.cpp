@@ -7,27 +7,6 @@ using stereoview_test::Scene;
 
 namespace {
 
-/** 255 where the pixel of the view at s shows a scene point that the left (fromLeft) or right
-input also shows: same layer (disparity within 0.5) at the rounded input position. */
-Mat visibleFrom(const Scene& sc, double s, bool fromLeft)
-{
-    Mat Is, Ds, Ii, Di;
-    sc.render(s, Is, Ds);
-    sc.render(fromLeft ? 0.0 : 1.0, Ii, Di);
-    Mat vis(sc.size, CV_8U, Scalar(0));
-    for (int y = 0; y < sc.size.height; y++)
-        for (int x = 0; x < sc.size.width; x++)
-        {
-            const float d = Ds.at<float>(y, x);
-            if (d < 0)
-                continue;
-            const double xi = fromLeft ? x + s * d : x - (1 - s) * d;
-            const int r = (int)std::floor(xi + 0.5);
-            if (r >= 0 && r < sc.size.width && std::abs(Di.at<float>(y, r) - d) < 0.5f)
-                vis.at<uchar>(y, x) = 255;
-        }
-    return vis;
-}
 
 int countDiff(const Mat& a, const Mat& b, const Mat& mask = Mat())
 {
@@ -109,7 +88,7 @@ TEST(ForwardWarping, FrontoParallelCentreViewAndDisocclusionsAreExact)
             EXPECT_EQ(countDiff(view, It, landed), 0);
             EXPECT_EQ(countDiff(Ds, Dt, landed), 0);
             // Disoccluded = not visible from the source camera.
-            const Mat truthHoles = visibleFrom(sc, c.s, src == 0) == 0;
+            const Mat truthHoles = sc.visibleFromInput(c.s, src == 0) == 0;
             EXPECT_EQ(countDiff(holes, truthHoles), 0);
             EXPECT_GT(countNonZero(holes), 0);
             // Holes carry no disparity.
@@ -145,7 +124,7 @@ TEST(ForwardWarping, SlantedSceneMatchesTruthOnNonHoles)
     // Disocclusions are holes: no landing in invisible areas but at the sub-pixel box edges,
     // where the rounded-position truth and the splat can disagree by one pixel (measured: 58,
     // one per row of the right box's trailing edge).
-    const Mat invisible = visibleFrom(sc, 0.5, true) == 0;
+    const Mat invisible = sc.visibleFromInput(0.5, true) == 0;
     EXPECT_LE(countNonZero(invisible & landed), 65 + 58);
     // And the holes are few: disocclusions plus rounding cracks.
     EXPECT_LT(countNonZero(holes), countNonZero(invisible) + sc.size.height * 8);

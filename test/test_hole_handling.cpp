@@ -10,18 +10,6 @@ using stereoview_test::Scene;
 
 namespace {
 
-Mat maxAbsDiff(const Mat& a, const Mat& b)
-{
-    Mat d;
-    absdiff(a, b, d);
-    if (d.channels() > 1)
-    {
-        Mat flat = d.reshape(1, d.rows * d.cols);
-        reduce(flat, flat, 1, REDUCE_MAX);
-        d = flat.reshape(1, a.rows);
-    }
-    return d;
-}
 
 //! The large test scene: background d = 8, box d = 24, 320x160; at s = 0.5 all shifts are integers.
 Scene bigScene(int channels = 3) { return stereoview_test::frontoParallelScene(channels, Size(320, 160), 8, 24); }
@@ -109,8 +97,8 @@ TEST(HoleHandling, InversePathEveryBranchIsExact)
     hh->handle(r.I0, r.I1, s, view, holes, Ds);
     EXPECT_EQ(hh->getLastBorderWidth(), 24);
     EXPECT_EQ(countNonZero(Ds < 0), 0); // no holes remain: every disparity is valid
-    EXPECT_EQ(countNonZero(maxAbsDiff(view, before) & (holesBefore == 0)), 0); // non-holes untouched
-    const Mat wrong = maxAbsDiff(view, r.It) & holesBefore;
+    EXPECT_EQ(countNonZero(stereoview_test::maxAbsDiffPerPixel(view, before) & (holesBefore == 0)), 0); // non-holes untouched
+    const Mat wrong = stereoview_test::maxAbsDiffPerPixel(view, r.It) & holesBefore;
     EXPECT_EQ(countNonZero(wrong & band), 0);
     EXPECT_EQ(countNonZero(wrong & punched), 0);
     EXPECT_EQ(countNonZero(wrong & leftOcc), 0);
@@ -144,7 +132,7 @@ TEST(HoleHandling, ForwardPathDisocclusionsAndBorderAreExact)
         Ptr<HoleHandler> hh = HoleHandler::create();
         hh->handle(r.I0, r.I1, s, view, holes, Ds);
         EXPECT_EQ(countNonZero(Ds < 0), 0);
-        EXPECT_EQ(countNonZero(maxAbsDiff(view, r.It) & holesBefore), 0);
+        EXPECT_EQ(countNonZero(stereoview_test::maxAbsDiffPerPixel(view, r.It) & holesBefore), 0);
         EXPECT_EQ(countNonZero((Ds != r.Dt) & holesBefore), 0);
         EXPECT_EQ(computeNRMSE(view, r.It), 0.0);
     }

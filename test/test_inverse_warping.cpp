@@ -9,39 +9,7 @@ using stereoview_test::Scene;
 
 namespace {
 
-//! 255 where the view pixel at s shows a point that the left (fromLeft) / right input shows too.
-Mat visibleFromInput(const Scene& sc, double s, bool fromLeft)
-{
-    Mat Is, Ds, Ii, Di;
-    sc.render(s, Is, Ds);
-    sc.render(fromLeft ? 0.0 : 1.0, Ii, Di);
-    Mat vis(sc.size, CV_8U, Scalar(0));
-    for (int y = 0; y < sc.size.height; y++)
-        for (int x = 0; x < sc.size.width; x++)
-        {
-            const float d = Ds.at<float>(y, x);
-            if (d < 0)
-                continue;
-            const double xi = fromLeft ? x + s * d : x - (1 - s) * d;
-            const int r = (int)std::floor(xi + 0.5);
-            if (r >= 0 && r < sc.size.width && std::abs(Di.at<float>(y, r) - d) < 0.5f)
-                vis.at<uchar>(y, x) = 255;
-        }
-    return vis;
-}
 
-Mat maxAbsDiffPerPixel(const Mat& a, const Mat& b)
-{
-    Mat d;
-    absdiff(a, b, d);
-    if (d.channels() > 1)
-    {
-        Mat flat = d.reshape(1, d.rows * d.cols);
-        reduce(flat, flat, 1, REDUCE_MAX);
-        d = flat.reshape(1, a.rows);
-    }
-    return d;
-}
 
 } // namespace
 
@@ -55,10 +23,10 @@ TEST(InverseWarping, EndpointsGiveTheInputsBack)
     Mat view, holes, Ds;
     iw->warp(I0, I1, D0, 0.0, view, holes, Ds);
     ASSERT_EQ(view.type(), I0.type());
-    EXPECT_EQ(countNonZero(maxAbsDiffPerPixel(view, I0)), 0);
+    EXPECT_EQ(countNonZero(stereoview_test::maxAbsDiffPerPixel(view, I0)), 0);
     EXPECT_EQ(countNonZero(Ds != D0), 0);
     iw->warp(I0, I1, D1, 1.0, view, holes, Ds);
-    EXPECT_EQ(countNonZero(maxAbsDiffPerPixel(view, I1)), 0);
+    EXPECT_EQ(countNonZero(stereoview_test::maxAbsDiffPerPixel(view, I1)), 0);
     // Also for float images, with any disparity map
     Mat I0f, I1f;
     I0.convertTo(I0f, CV_32F, 0.73);
@@ -82,9 +50,9 @@ TEST(InverseWarping, TrueViewDisparityGivesTrueViewAndOcclusions)
     sc.render(0.5, It, Dt);
     Mat view, holes, Ds;
     InverseWarper::create(20.0)->warp(I0, I1, Dt, 0.5, view, holes, Ds);
-    const Mat both = visibleFromInput(sc, 0.5, true) & visibleFromInput(sc, 0.5, false);
+    const Mat both = sc.visibleFromInput(0.5, true) & sc.visibleFromInput(0.5, false);
     const Mat occluded = both == 0;
-    const Mat err = maxAbsDiffPerPixel(view, It);
+    const Mat err = stereoview_test::maxAbsDiffPerPixel(view, It);
     EXPECT_EQ(countNonZero(err & both), 0); // exact where both cameras see the point
     const double equalFraction = 1.0 - (double)countNonZero(err) / err.total();
     const int nOcc = countNonZero(occluded), nHoles = countNonZero(holes);
@@ -137,8 +105,8 @@ TEST(InverseWarping, SlantedSceneLinearResampling)
         sc.render(s, It, Dt);
         Mat view, holes;
         InverseWarper::create()->warp(I0, I1, Dt, s, view, holes);
-        const Mat both = visibleFromInput(sc, s, true) & visibleFromInput(sc, s, false);
-        const Mat err = maxAbsDiffPerPixel(view, It);
+        const Mat both = sc.visibleFromInput(s, true) & sc.visibleFromInput(s, false);
+        const Mat err = stereoview_test::maxAbsDiffPerPixel(view, It);
         const double nrmse = computeNRMSE(view, It, both);
         const double within4 = (double)countNonZero((err <= 4) & both) / countNonZero(both);
         const double falseHoles = (double)countNonZero(holes & both) / countNonZero(both);
