@@ -60,5 +60,32 @@ inline bool sceneOk(benchmark::State& state, const ScenePair& sc)
 void registerPipeline(); // perf_pipeline.cpp: Synthesize, Disparity, Stage, Peer
 void registerGrowth();   // perf_growth.cpp: Growth/*
 
+/** Times HoleHandler::handle() on a warped view: the handler works in place, so its inputs are
+restored from view0 / viewDisparity0 outside the timed call. Sets the ms and fps counters. */
+inline void timeHoleHandling(benchmark::State& st, const ScenePair& sc, const cv::Mat& view0,
+                             const cv::Mat& viewDisparity0, const cv::Mat& holes)
+{
+    cv::Ptr<cv::stereoview::HoleHandler> hh = cv::stereoview::HoleHandler::create();
+    cv::Mat view, vd;
+    double total = 0;
+    int64_t n = 0;
+    for (auto _ : st)
+    {
+        st.PauseTiming();
+        view0.copyTo(view);
+        viewDisparity0.copyTo(vd);
+        st.ResumeTiming();
+        const auto t0 = std::chrono::steady_clock::now();
+        hh->handle(sc.left, sc.right, sc.s, view, holes, vd);
+        total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        n++;
+    }
+    if (n)
+    {
+        st.counters["ms"] = total / n * 1e3;
+        st.counters["fps"] = n / total;
+    }
+}
+
 } // namespace stereoview_perf
 #endif

@@ -110,27 +110,8 @@ void registerGrowth()
                 const int y = rng.uniform(0, holes.rows), x = rng.uniform(0, holes.cols), len = rng.uniform(1, 9);
                 holes(Rect(x, y, std::min(len, holes.cols - x), 1)).setTo(255);
             }
-            Ptr<HoleHandler> hh = HoleHandler::create();
-            Mat view, vd;
-            double total = 0;
-            int64_t n = 0;
-            for (auto _ : st)
-            {
-                st.PauseTiming();
-                view0.copyTo(view);
-                vd0.copyTo(vd);
-                vd.setTo(INVALID_DISPARITY, holes);
-                st.ResumeTiming();
-                const auto t0 = std::chrono::steady_clock::now();
-                hh->handle(sc.left, sc.right, sc.s, view, holes, vd);
-                total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-                n++;
-            }
-            if (n)
-            {
-                st.counters["ms"] = total / n * 1e3;
-                st.counters["fps"] = n / total;
-            }
+            vd0.setTo(INVALID_DISPARITY, holes);
+            timeHoleHandling(st, sc, view0, vd0, holes);
             st.counters["holes"] = countNonZero(holes);
             st.counters["hole_fraction"] = (double)countNonZero(holes) / holes.total();
         }), "teddy");

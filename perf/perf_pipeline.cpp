@@ -203,27 +203,7 @@ void registerPipeline()
                     ForwardWarper::create()->warp(sc.left, sc.right, sceneD0(sc), sc.s, view0, holes, vd0);
                 else
                     InverseWarper::create()->warp(sc.left, sc.right, sceneDs(sc), sc.s, view0, holes, vd0);
-                Ptr<HoleHandler> hh = HoleHandler::create();
-                Mat view, vd;
-                // the handler works in place: restore its inputs outside the timed call
-                double total = 0;
-                int64_t n = 0;
-                for (auto _ : st)
-                {
-                    st.PauseTiming();
-                    view0.copyTo(view);
-                    vd0.copyTo(vd);
-                    st.ResumeTiming();
-                    const auto t0 = std::chrono::steady_clock::now();
-                    hh->handle(sc.left, sc.right, sc.s, view, holes, vd);
-                    total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-                    n++;
-                }
-                if (n)
-                {
-                    st.counters["ms"] = total / n * 1e3;
-                    st.counters["fps"] = n / total;
-                }
+                timeHoleHandling(st, sc, view0, vd0, holes);
                 st.counters["hole_fraction"] = (double)countNonZero(holes) / holes.total();
             }), scn);
         }

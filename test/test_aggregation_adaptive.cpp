@@ -256,20 +256,14 @@ TEST(AdaptiveWeights, GuideRequiredAndSizeChecked)
 TEST(AdaptiveWeights, WriteReadRoundTrip)
 {
     Ptr<AdaptiveWeightsAggregator> agg = AdaptiveWeightsAggregator::create(21, 12.5, 30.0);
-    cv::FileStorage fs("aw.yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
-    agg->write(fs);
-    cv::FileStorage in(fs.releaseAndGetString(), cv::FileStorage::READ | cv::FileStorage::MEMORY);
     Ptr<AdaptiveWeightsAggregator> back = AdaptiveWeightsAggregator::create();
-    back->read(in.root());
+    stereoview_test::readBack(*agg, *back);
     EXPECT_EQ(back->getWindowSize(), 21);
     EXPECT_DOUBLE_EQ(back->getGammaColor(), 12.5);
     EXPECT_DOUBLE_EQ(back->getGammaProximity(), 30.0);
     EXPECT_EQ(back->getShortName(), "aw");
     EXPECT_EQ(back->getDefaultName(), "StereoView.AdaptiveWeightsAggregator");
-    cv::FileStorage fs2("tr.yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
-    TruncatedWindowsAggregator::create()->write(fs2);
-    cv::FileStorage in2(fs2.releaseAndGetString(), cv::FileStorage::READ | cv::FileStorage::MEMORY);
-    EXPECT_THROW(back->read(in2.root()), cv::Exception);
+    EXPECT_THROW(stereoview_test::readBack(*TruncatedWindowsAggregator::create(), *back), cv::Exception);
 }
 
 TEST(AdaptiveWeights, Defaults)

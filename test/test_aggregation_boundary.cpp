@@ -258,11 +258,8 @@ TEST(BoundaryGuided, PersistsAndNames)
     bo->setWindowSize(13);
     bo->setEdgeThreshold(5.5);
     bo->setSmoothingIterations(2);
-    FileStorage fs(".yml", FileStorage::WRITE + FileStorage::MEMORY);
-    bo->write(fs);
-    FileStorage in(fs.releaseAndGetString(), FileStorage::READ + FileStorage::MEMORY);
     auto back = BoundaryGuidedAggregator::create();
-    back->read(in.root());
+    stereoview_test::readBack(*bo, *back);
     EXPECT_EQ(back->getWindowSize(), 13);
     EXPECT_EQ(back->getEdgeThreshold(), 5.5);
     EXPECT_EQ(back->getSmoothingIterations(), 2);

@@ -110,18 +110,12 @@ TEST(ShiftableWindow, PersistsAndNames)
 
     sh->setWindowSize(7);
     sh->setShiftRadius(3);
-    FileStorage fs(".yml", FileStorage::WRITE + FileStorage::MEMORY);
-    sh->write(fs);
-    FileStorage in(fs.releaseAndGetString(), FileStorage::READ + FileStorage::MEMORY);
     auto back = ShiftableWindowAggregator::create();
-    back->read(in.root());
+    stereoview_test::readBack(*sh, *back);
     EXPECT_EQ(back->getWindowSize(), 7);
     EXPECT_EQ(back->getShiftRadius(), 3);
     // A node of another aggregator is refused.
-    FileStorage fs2(".yml", FileStorage::WRITE + FileStorage::MEMORY);
-    SquareWindowAggregator::create()->write(fs2);
-    FileStorage in2(fs2.releaseAndGetString(), FileStorage::READ + FileStorage::MEMORY);
-    EXPECT_THROW(back->read(in2.root()), cv::Exception);
+    EXPECT_THROW(stereoview_test::readBack(*SquareWindowAggregator::create(), *back), cv::Exception);
 }
 
 TEST(ShiftableWindow, RejectsBadParameters)

@@ -62,11 +62,8 @@ TEST(SquareWindow, ConstantStaysConstantAndPersists)
     EXPECT_FALSE(sq->usesGuideImage());
 
     sq->setWindowSize(15);
-    FileStorage fs(".yml", FileStorage::WRITE + FileStorage::MEMORY);
-    sq->write(fs);
-    FileStorage in(fs.releaseAndGetString(), FileStorage::READ + FileStorage::MEMORY);
     auto back = SquareWindowAggregator::create();
-    back->read(in.root());
+    stereoview_test::readBack(*sq, *back);
     EXPECT_EQ(back->getWindowSize(), 15);
 }
 

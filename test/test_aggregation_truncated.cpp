@@ -165,12 +165,8 @@ TEST(TruncatedWindows, ConstantPlaneStaysConstant)
 TEST(TruncatedWindows, WriteReadRoundTrip)
 {
     Ptr<TruncatedWindowsAggregator> agg = TruncatedWindowsAggregator::create(21, 0.8, 0.05, 0.01, true);
-    cv::FileStorage fs("tr.yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
-    agg->write(fs);
-    const std::string text = fs.releaseAndGetString();
-    cv::FileStorage in(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
     Ptr<TruncatedWindowsAggregator> back = TruncatedWindowsAggregator::create();
-    back->read(in.root());
+    stereoview_test::readBack(*agg, *back);
     EXPECT_EQ(back->getWindowSize(), 21);
     EXPECT_DOUBLE_EQ(back->getFalloff(), 0.8);
     EXPECT_DOUBLE_EQ(back->getQuadrantPenalty(), 0.05);
@@ -179,10 +175,7 @@ TEST(TruncatedWindows, WriteReadRoundTrip)
     EXPECT_EQ(back->getShortName(), "tr");
     EXPECT_EQ(back->getDefaultName(), "StereoView.TruncatedWindowsAggregator");
     // Another aggregator's node is refused.
-    cv::FileStorage fs2("sq.yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
-    SquareWindowAggregator::create()->write(fs2);
-    cv::FileStorage in2(fs2.releaseAndGetString(), cv::FileStorage::READ | cv::FileStorage::MEMORY);
-    EXPECT_THROW(back->read(in2.root()), cv::Exception);
+    EXPECT_THROW(stereoview_test::readBack(*SquareWindowAggregator::create(), *back), cv::Exception);
 }
 
 TEST(TruncatedWindows, Defaults)

@@ -61,5 +61,14 @@ inline cv::Mat maxAbsDiffPerPixel(const cv::Mat& a, const cv::Mat& b)
     return d;
 }
 
+//! write() of `from` into an in-memory FileStorage, then read() of that node into `to`.
+inline void readBack(const cv::Algorithm& from, cv::Algorithm& to)
+{
+    cv::FileStorage out(".yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
+    from.write(out);
+    cv::FileStorage in(out.releaseAndGetString(), cv::FileStorage::READ | cv::FileStorage::MEMORY);
+    to.read(in.root());
+}
+
 } // namespace stereoview_test
 #endif

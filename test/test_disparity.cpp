@@ -117,11 +117,8 @@ TEST(DisparityEstimator, GreyAndColourAndPersistence)
     EXPECT_LT(stereoview_test::badRate(d, truth, sc.leftVisibleInRight()), 0.01);
     EXPECT_EQ(est->getLastNumDisparities(), 32);
 
-    FileStorage fs(".yml", FileStorage::WRITE + FileStorage::MEMORY);
-    est->write(fs);
-    FileStorage in(fs.releaseAndGetString(), FileStorage::READ + FileStorage::MEMORY);
     auto back = DisparityEstimator::create();
-    back->read(in.root());
+    stereoview_test::readBack(*est, *back);
     EXPECT_EQ(back->getNumDisparities(), 32);
     EXPECT_EQ(back->getTruncation(), 40);
     EXPECT_EQ(back->getAggregator()->getShortName(), "sq");

@@ -243,11 +243,7 @@ TEST(ForwardWarping, WriteReadRoundTrip)
 {
     Ptr<ForwardWarper> fw = ForwardWarper::create(ForwardWarper::FROM_RIGHT);
     EXPECT_EQ(fw->getDefaultName(), "StereoView.ForwardWarper");
-    FileStorage fs("fw.yml", FileStorage::WRITE | FileStorage::MEMORY);
-    fw->write(fs);
-    const std::string text = fs.releaseAndGetString();
     Ptr<ForwardWarper> back = ForwardWarper::create(ForwardWarper::FROM_LEFT);
-    FileStorage in(text, FileStorage::READ | FileStorage::MEMORY);
-    back->read(in.root());
+    stereoview_test::readBack(*fw, *back);
     EXPECT_EQ(back->getSource(), (int)ForwardWarper::FROM_RIGHT);
 }

@@ -396,12 +396,8 @@ TEST(HoleHandling, WriteReadRoundTrip)
 {
     Ptr<HoleHandler> hh = HoleHandler::create(37, 3.5);
     EXPECT_EQ(hh->getDefaultName(), "StereoView.HoleHandler");
-    FileStorage fs("hh.yml", FileStorage::WRITE | FileStorage::MEMORY);
-    hh->write(fs);
-    const std::string text = fs.releaseAndGetString();
     Ptr<HoleHandler> back = HoleHandler::create();
-    FileStorage in(text, FileStorage::READ | FileStorage::MEMORY);
-    back->read(in.root());
+    stereoview_test::readBack(*hh, *back);
     EXPECT_EQ(back->getBorderWidth(), 37);
     EXPECT_EQ(back->getGapThreshold(), 3.5);
 }

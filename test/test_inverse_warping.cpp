@@ -223,11 +223,7 @@ TEST(InverseWarping, WriteReadRoundTrip)
 {
     Ptr<InverseWarper> iw = InverseWarper::create(12.5);
     EXPECT_EQ(iw->getDefaultName(), "StereoView.InverseWarper");
-    FileStorage fs("iw.yml", FileStorage::WRITE | FileStorage::MEMORY);
-    iw->write(fs);
-    const std::string text = fs.releaseAndGetString();
     Ptr<InverseWarper> back = InverseWarper::create();
-    FileStorage in(text, FileStorage::READ | FileStorage::MEMORY);
-    back->read(in.root());
+    stereoview_test::readBack(*iw, *back);
     EXPECT_EQ(back->getColorThreshold(), 12.5);
 }

@@ -92,12 +92,8 @@ TEST(MatchingCost, FloatInputEqualsByteInput)
 TEST(MatchingCost, PersistsTruncation)
 {
     auto tad = TruncatedAbsoluteDifference::create(77);
-    FileStorage fs(".yml", FileStorage::WRITE + FileStorage::MEMORY);
-    tad->write(fs);
-    const String text = fs.releaseAndGetString();
-    FileStorage in(text, FileStorage::READ + FileStorage::MEMORY);
     auto back = TruncatedAbsoluteDifference::create();
-    back->read(in.root());
+    stereoview_test::readBack(*tad, *back);
     EXPECT_EQ(back->getTruncation(), 77);
 }
 

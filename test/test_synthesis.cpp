@@ -100,11 +100,8 @@ TEST(Synthesis, PersistsEveryParameter)
     a->setBorderWidth(30);
     a->setGapThreshold(3.0);
     a->getAggregator()->setWindowSize(21);
-    FileStorage fs(".yml", FileStorage::WRITE + FileStorage::MEMORY);
-    a->write(fs);
-    FileStorage in(fs.releaseAndGetString(), FileStorage::READ + FileStorage::MEMORY);
     Ptr<ViewSynthesizer> b = ViewSynthesizer::create();
-    b->read(in.root());
+    stereoview_test::readBack(*a, *b);
     EXPECT_EQ(b->getMode(), FORWARD_WARPING);
     EXPECT_EQ(b->getNumDisparities(), 48);
     EXPECT_EQ(b->getTruncation(), 64);
