@@ -11,7 +11,19 @@
 // disparity range), blocked [y][16-px block][tap][16 px] so that each pass streams them
 // sequentially. Out-of-image taps have weight 0. Per plane the cost is then 2 (2r+1)
 // multiply-adds per pixel (O(r)).
+//
+// OpenCL (aggregate() with a UMat output, CV_32FC1 cost, ocl::useOpenCL()): the weights are
+// also kept on the device, in this instance's own UMats ([y*K + k][x], aw_weights kernel),
+// made at the first UMat aggregate() after setGuideImage() or a parameter change, and each
+// plane runs aw_horizontal + aw_vertical. Where the guide came from:
+//  - a UMat guide (OpenCL in use): setGuideImage() keeps a device copy only; the CPU planes
+//    and weights are made from it at the first CPU use (checkReady(), i.e. a Mat aggregate()
+//    or the CPU plane sweep), so a UMat-only user never pays for the CPU weights;
+//  - a Mat guide: the CPU weights are made in setGuideImage() as always; a UMat aggregate()
+//    uploads the guide once (as float planes merged) and makes the device weights from it.
 #include "aggregation.hpp"
+
+#include <mutex>
 
 namespace cv {
 namespace stereoview {
@@ -54,19 +66,43 @@ public:
     {
         CV_INSTRUMENT_REGION();
         checkImage(image, "guide image");
+        std::lock_guard<std::mutex> lock(mutex_);
+        cpuWeightsValid_ = devWeightsValid_ = false;
+        if (image.isUMat() && ocl::useOpenCL())
+        {
+            // Kept on the device (a device-to-device copy: the guide as of this call); the
+            // CPU planes and weights follow at the first CPU use.
+            try
+            {
+                image.copyTo(devGuide_);
+                planesValid_ = false;
+                guideOnDevice_ = true;
+                guideSize_ = devGuide_.size();
+                hasGuide_ = true;
+                return;
+            }
+            catch (const cv::Exception&) // no device copy: the CPU preparation below
+            {
+            }
+        }
+        devGuide_.release();
+        guideOnDevice_ = false;
         toPlanes(image, guide_);
-        updateWeights();
+        planesValid_ = true;
+        guideSize_ = guide_.size();
+        hasGuide_ = true;
+        computeCpuWeights();
     }
     void checkReady(Size costSize) const CV_OVERRIDE
     {
-        AggregatorBase::checkReady(costSize);
-        if (guide_.planes.empty())
-            CV_Error(Error::StsError, "stereoview: AdaptiveWeightsAggregator has no guide image; call "
-                                      "setGuideImage() with the left view before aggregating");
-        if (guide_.size() != costSize)
-            CV_Error_(Error::StsUnmatchedSizes,
-                      ("stereoview: AdaptiveWeightsAggregator guide image is %dx%d but the cost plane is %dx%d",
-                       guide_.cols(), guide_.rows(), costSize.width, costSize.height));
+        checkGuide(costSize);
+        ensureCpuWeights(); // a UMat guide's CPU weights, at its first CPU use
+    }
+    void aggregate(InputArray cost, OutputArray aggregated) const CV_OVERRIDE
+    {
+        CV_INSTRUMENT_REGION();
+        CV_OCL_RUN(aggregated.isUMat() && cost.type() == CV_32FC1 && !cost.empty(), aggregateOnDevice(cost, aggregated))
+        aggregatePlane(*this, cost, aggregated);
     }
 
     int supportRadius() const CV_OVERRIDE { return radius(); }
@@ -99,17 +135,94 @@ private:
     }
     template <int P>
     void aggregateImpl(const Mat* cost, int costRow0, int y0, int y1, Mat* out, BandScratch& scratch) const;
-    //! Recomputes the weights of the current guide (no-op without one).
+    //! After a parameter change: the weights of the current guide are stale (CPU ones of a
+    //! Mat guide are recomputed now, the others at their next use).
     void updateWeights();
+    //! CPU weights of guide_ (no-op without planes); under mutex_.
+    void computeCpuWeights() const;
+    //! The errors of the CPU path: window size, no guide, guide size != cost size.
+    void checkGuide(Size costSize) const
+    {
+        AggregatorBase::checkReady(costSize);
+        if (!hasGuide_)
+            CV_Error(Error::StsError, "stereoview: AdaptiveWeightsAggregator has no guide image; call "
+                                      "setGuideImage() with the left view before aggregating");
+        if (guideSize_ != costSize)
+            CV_Error_(Error::StsUnmatchedSizes,
+                      ("stereoview: AdaptiveWeightsAggregator guide image is %dx%d but the cost plane is %dx%d",
+                       guideSize_.width, guideSize_.height, costSize.width, costSize.height));
+    }
+    //! Makes guide_ (from the device copy) and the CPU weights when they are stale.
+    void ensureCpuWeights() const
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (cpuWeightsValid_)
+            return;
+        if (!planesValid_)
+        {
+            toPlanes(devGuide_, guide_);
+            planesValid_ = true;
+        }
+        computeCpuWeights();
+    }
+    //! Device weights of the current guide (made when stale); false: take the CPU path.
+    bool ensureDeviceWeights(UMat& wH, UMat& wV) const
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (!devWeightsValid_)
+        {
+            if (devGuide_.empty())
+            {
+                if (!planesValid_)
+                    return false;
+                // Mat guide: uploaded once (its float planes, merged), kept until the next guide.
+                Mat merged;
+                merge(guide_.planes, merged);
+                merged.copyTo(devGuide_);
+            }
+            if (!ocl_awWeights(devGuide_, radius(), gs_, gp_, dwH_, dwV_))
+                return false;
+            // Another thread's queue may read them next: complete before they are handed out.
+            ocl::finish();
+            devWeightsValid_ = true;
+        }
+        wH = dwH_;
+        wV = dwV_;
+        return true;
+    }
+    //! aggregate() on the device: false (CPU path) when a kernel does not build or run.
+    bool aggregateOnDevice(InputArray _cost, OutputArray _aggregated) const
+    {
+        checkGuide(_cost.size()); // the CPU path raises the same error again
+        UMat wH, wV;
+        if (!ensureDeviceWeights(wH, wV))
+            return false;
+        UMat cost = _cost.getUMat();
+        _aggregated.create(cost.size(), CV_32FC1);
+        UMat out = _aggregated.getUMat();
+        return ocl_awAggregate(cost, wH, wV, radius(), out);
+    }
 
     double gs_ = 17.6, gp_ = 40.0;
-    ImagePlanes guide_;     // the guide as float planes, kept to recompute on parameter changes
-    int weightRadius_ = -1; // r the weights were computed with
+    /* Guide state. All of it is guarded by mutex_ where it changes lazily inside const
+       methods (checkReady(), aggregate()); the band passes only read guide_/wH_/wV_ after
+       checkReady() made them. */
+    mutable std::mutex mutex_;
+    bool hasGuide_ = false;
+    Size guideSize_;
+    bool guideOnDevice_ = false;          // given as a UMat: CPU planes and weights lazily
+    mutable bool planesValid_ = false;    // guide_ holds the current guide
+    mutable bool cpuWeightsValid_ = false;
+    mutable bool devWeightsValid_ = false;
+    mutable UMat devGuide_;               // the guide on the device (UMat guide, or uploaded Mat guide)
+    mutable UMat dwH_, dwV_;              // device weights, [y*K + k][x]; this instance's own buffers
+    mutable ImagePlanes guide_;     // the guide as float planes, kept to recompute on parameter changes
+    mutable int weightRadius_ = -1; // r the weights were computed with
     // Normalised weights, blocked so that the passes read them as one sequential stream:
     // row y holds, for each block of kBlock pixels xb, the K = 2r+1 taps k (u = k - r), each
     // as kBlock consecutive floats: wH_(y, (xb*K + k)*kBlock + j) is tap k of pixel
     // x = xb*kBlock + j. Padding pixels (x >= W) and out-of-image taps have weight 0.
-    Mat wH_, wV_;
+    mutable Mat wH_, wV_;
 };
 
 //! Pixels per weight block: a multiple of every SIMD width (4, 8, 16 floats).
@@ -119,7 +232,15 @@ inline int paddedWidth(int W) { return (W + kBlock - 1) / kBlock * kBlock; }
 
 void AdaptiveWeightsAggregatorImpl::updateWeights()
 {
-    if (guide_.planes.empty())
+    std::lock_guard<std::mutex> lock(mutex_);
+    cpuWeightsValid_ = devWeightsValid_ = false;
+    if (hasGuide_ && !guideOnDevice_)
+        computeCpuWeights(); // as before for a Mat guide: ready for the (parallel) band passes
+}
+
+void AdaptiveWeightsAggregatorImpl::computeCpuWeights() const
+{
+    if (!planesValid_ || guide_.planes.empty())
         return;
     const int H = guide_.rows(), W = guide_.cols(), cn = guide_.channels(), r = radius(), K = 2 * r + 1;
     const int Wp = paddedWidth(W), nb = Wp / kBlock;
@@ -222,6 +343,7 @@ void AdaptiveWeightsAggregatorImpl::updateWeights()
             normaliseAndStore(wV_, y);
         }
     });
+    cpuWeightsValid_ = true;
 }
 
 /** One block of kBlock outputs of P planes at once (the weights are loaded once for all):

@@ -123,9 +123,12 @@ UMat& scratchBuffer(const char* role)
     return buffers[role];
 }
 
+//! Disparity lanes per work-item in the front end's plane sweep (float8).
+constexpr int kPack = 8;
+
 String typeOpt(int npack)
 {
-    return npack == 4 ? String("-D T=float4 -D NPACK=4") : String("-D T=float -D NPACK=1");
+    return npack == 1 ? String("-D T=float -D NPACK=1") : format("-D T=float%d -D NPACK=%d", npack, npack);
 }
 
 //! Interleaved image -> float (CN=1) or float4 B,G,R,0 (CN=3) pixels, once per image.
@@ -148,24 +151,78 @@ inline void splitOffset(double offset, int& i, float& f)
     f = (float)(offset - fl);
 }
 
-/** Cost of disparities d0 .. d0+npack-1 into `cost` (CV_32FC1 or CV_32FC4); lanes whose
-disparity is beyond the range are computed anyway (the WTA ignores them). */
-bool tadCostPacked(const UMat& L, const UMat& R, int cn, int d0, int npack, double s, int truncation, UMat& cost)
+/** The sample lattice of s in {0, 0.5, 1} (tad_cost_lattice in matching_cost.cl): every sample
+x + s*d, x - (1-s)*d lies on a lattice of step 1/q. Built once per frame from the pixels. */
+struct CostLattice
 {
-    cost.create(L.size(), npack == 4 ? CV_32FC4 : CV_32FC1);
-    Vec4i iL, iR;
-    Vec4f fL, fR;
-    for (int k = 0; k < 4; k++)
+    int q = 0, la = 0, rb = 0, npack = 0;
+    UMat& left = scratchBuffer("lattice.left");
+    UMat& right = scratchBuffer("lattice.right");
+
+    //! False (nothing built) for other s: the cost then takes tad_cost_x4.
+    bool init(const UMat& leftPix, const UMat& rightPix, int cn, double s, int np)
     {
-        const int d = d0 + (k < npack ? k : 0);
-        splitOffset(s * d, iL[k], fL[k]);
-        splitOffset(-(1.0 - s) * d, iR[k], fR[k]);
+        if (s == 0.0) { q = 1; la = 0; rb = 1; }
+        else if (s == 1.0) { q = 1; la = 1; rb = 0; }
+        else if (s == 0.5) { q = 2; la = 1; rb = 1; }
+        else return false;
+        npack = np;
+        return build(leftPix, cn, false, left) && build(rightPix, cn, true, right);
+    }
+    String opts(int cn) const
+    {
+        return format("-D CN=%d -D SRC_T=float -D NPACK=%d -D LATTICE -D Q=%d -D LA=%d -D RB=%d", cn, npack, q, la, rb);
+    }
+
+private:
+    bool build(const UMat& pix, int cn, bool reversed, UMat& lat) const
+    {
+        const int lw = q * pix.cols + 2 * (npack + 1);
+        lat.create(pix.rows * cn, lw, CV_32FC1);
+        Launch l("build_lattice", ocl::stereoview::matching_cost_oclsrc, opts(cn));
+        return l.args(KA::ReadOnlyNoSize(pix), KA::WriteOnlyNoSize(lat), pix.rows, lw, pix.cols, reversed ? 1 : 0)
+            .run(lw, pix.rows);
+    }
+};
+
+/** Cost of disparities d0 .. d0+npack-1 into `cost` (CV_32FC(npack)); lanes whose disparity
+is beyond the range are computed anyway (the WTA ignores them). With a lattice (s = 0, 0.5, 1)
+one vector load per lane group and channel; otherwise four pixels per work-item. */
+bool tadCostPacked(const UMat& L, const UMat& R, int cn, int d0, int npack, double s, int truncation,
+                   const CostLattice* lattice, UMat& cost)
+{
+    cost.create(L.size(), CV_32FC(npack));
+    const float scale = 255.f / truncation, trunc = (float)truncation;
+    if (lattice)
+    {
+        Launch l("tad_cost_lattice", ocl::stereoview::matching_cost_oclsrc, lattice->opts(cn));
+        return l.args(KA::ReadOnlyNoSize(lattice->left), KA::ReadOnlyNoSize(lattice->right), KA::WriteOnly(cost), d0,
+                      scale, trunc)
+            .run(L.cols, L.rows);
+    }
+    Vec<int, 8> iL, iR;
+    Vec<float, 8> fL, fR;
+    for (int k = 0; k < npack; k++)
+    {
+        splitOffset(s * (d0 + k), iL[k], fL[k]);
+        splitOffset(-(1.0 - s) * (d0 + k), iR[k], fR[k]);
     }
     const String opts = format("-D CN=%d -D SRC_T=float -D NPACK=%d", cn, npack);
-    Launch l("tad_cost", ocl::stereoview::matching_cost_oclsrc, opts);
-    return l.args(KA::ReadOnlyNoSize(L), KA::ReadOnlyNoSize(R), KA::WriteOnly(cost), iL, fL, iR, fR,
-                  255.f / truncation, (float)truncation)
-        .run(L.cols, L.rows);
+    if (npack == 1)
+    {
+        Launch l("tad_cost", ocl::stereoview::matching_cost_oclsrc, opts);
+        return l.args(KA::ReadOnlyNoSize(L), KA::ReadOnlyNoSize(R), KA::WriteOnly(cost), Vec4i(iL[0], 0, 0, 0),
+                      Vec4f(fL[0], 0, 0, 0), Vec4i(iR[0], 0, 0, 0), Vec4f(fR[0], 0, 0, 0), scale, trunc)
+            .run(L.cols, L.rows);
+    }
+    Launch l("tad_cost_x4", ocl::stereoview::matching_cost_oclsrc, opts);
+    l.args(KA::ReadOnlyNoSize(L), KA::ReadOnlyNoSize(R), KA::WriteOnly(cost));
+    if (npack == 8)
+        l.args(iL, fL, iR, fR);
+    else
+        l.args(Vec4i(iL[0], iL[1], iL[2], iL[3]), Vec4f(fL[0], fL[1], fL[2], fL[3]), Vec4i(iR[0], iR[1], iR[2], iR[3]),
+               Vec4f(fR[0], fR[1], fR[2], fR[3]));
+    return l.args(scale, trunc).run((L.cols + 3) / 4, L.rows);
 }
 
 //! One (kernel, options) pass src -> dst over the whole plane, dst of src's type.
@@ -413,9 +470,9 @@ bool frontEndDevice(const DeviceImages& im, InputArray leftArg, double s, int S,
     // once); AW weights are computed on the device from the guide pixels.
     if (aggregator.usesGuideImage() && aggregator.getShortName() != "aw")
         aggregator.setGuideImage(leftArg);
-    // Four disparity planes per float4 (the paper's RGBA packing). Measured on PoCL: one plane
-    // per launch (scalar kernels, 4x the launches) is 1.7x slower; see doc/opencl.md.
-    const int P = 4;
+    // Eight disparity planes per float8 (the paper packed four into an RGBA texel). Measured on
+    // PoCL: 8 lanes per work-item fill AVX registers (see doc/opencl.md).
+    const int P = kPack;
     DeviceAggregator dev;
     if (!dev.init(aggregator, size, P, im.leftPix, cn))
         return false;
@@ -423,13 +480,15 @@ bool frontEndDevice(const DeviceImages& im, InputArray leftArg, double s, int S,
     if (times)
         times->aggregation += (getTickCount() - t) * tick;
 
+    CostLattice lattice;
+    const bool useLattice = lattice.init(im.leftPix, im.rightPix, cn, s, P);
     UMat& cost = scratchBuffer("sweep.cost");
     UMat& agg = scratchBuffer("sweep.agg");
     UMat& best = scratchBuffer("sweep.best");
     UMat& raw = scratchBuffer("sweep.raw");
     best.create(size, CV_32F);
     raw.create(size, CV_32F);
-    // One group of four planes is timed stage by stage (synchronised); the others run
+    // One group of planes is timed stage by stage (synchronised); the others run
     // asynchronously and the sweep's wall time is split by the sampled shares.
     const int groups = (S + P - 1) / P, sampled = groups > 1 ? 1 : 0;
     double share[3] = { 1, 1, 1 };
@@ -440,7 +499,7 @@ bool frontEndDevice(const DeviceImages& im, InputArray leftArg, double s, int S,
         const bool timed = times && g == sampled;
         finishIf(timed);
         int64 a = getTickCount();
-        if (!tadCostPacked(im.leftPix, im.rightPix, cn, d0, P, s, truncation, cost))
+        if (!tadCostPacked(im.leftPix, im.rightPix, cn, d0, P, s, truncation, useLattice ? &lattice : nullptr, cost))
             return false;
         finishIf(timed);
         int64 b = getTickCount();
@@ -605,7 +664,7 @@ bool ocl_tadCost(InputArray left, InputArray right, int disparity, double s, int
         return false;
     _cost.create(left.size(), CV_32FC1);
     UMat cost = _cost.getUMat();
-    return tadCostPacked(im.leftPix, im.rightPix, left.channels(), disparity, 1, s, truncation, cost);
+    return tadCostPacked(im.leftPix, im.rightPix, left.channels(), disparity, 1, s, truncation, nullptr, cost);
 }
 
 bool ocl_aggregate(const CostAggregator& aggregator, InputArray _cost, OutputArray _aggregated)
@@ -616,9 +675,8 @@ bool ocl_aggregate(const CostAggregator& aggregator, InputArray _cost, OutputArr
     if (!band)
         return false;
     band->checkReady(_cost.size()); // same errors as the CPU path
-    // AW keeps its guide image in host memory only: its device weights need the guide, which
-    // the public aggregate() does not receive; that case stays on the CPU (the front end and
-    // the synthesizer compute AW weights on the device).
+    // AW has its own hook (AdaptiveWeightsAggregator::aggregate, through ocl_awAggregate): its
+    // device weights belong to the instance, made from the guide it was given.
     if (aggregator.getShortName() == "aw")
         return false;
     DeviceAggregator dev;
@@ -726,11 +784,13 @@ bool ocl_handleHoles(InputArray left, InputArray right, double s, InputOutputArr
 }
 
 bool ocl_synthesize(const ViewSynthesizer& vs, InputArray left, InputArray right, double s, OutputArray _view,
-                    OutputArray _disparity, OutputArray _holeMask, StageTimes& times)
+                    OutputArray _disparity, OutputArray _holeMask, StageTimes& result)
 {
     const double tick = 1000.0 / getTickFrequency();
     const int64 t0 = getTickCount();
-    times = StageTimes();
+    // Filled here and handed over on success only: a fallback to the CPU path starts clean.
+    StageTimes times;
+    times.rangeEstimation = result.rangeEstimation; // from the caller's prepare()
     DeviceImages im;
     if (!im.init(left, right))
         return false;
@@ -778,9 +838,125 @@ bool ocl_synthesize(const ViewSynthesizer& vs, InputArray left, InputArray right
     if (_disparity.needed())
         D.copyTo(_disparity);
     times.total = (getTickCount() - t0) * tick;
+    result = times;
     return true;
 }
 
+
+bool ocl_synthesizeViews(const ViewSynthesizer& vs, InputArray left, InputArray right,
+                         const std::vector<double>& positions, OutputArrayOfArrays views, StageTimes& times)
+{
+    if (views.kind() != _InputArray::STD_VECTOR_UMAT || positions.empty())
+        return false;
+    const double tick = 1000.0 / getTickFrequency();
+    const int64 t0 = getTickCount();
+    DeviceImages im;
+    if (!im.init(left, right))
+        return false;
+    const Size size = im.left.size();
+    const int type = im.left.type(), n = (int)positions.size();
+    // Every output first, so that a view aliasing an input is found before anything is written
+    // (the CPU path computes all views before it copies them out).
+    views.create(n, 1, type);
+    for (int i = 0; i < n; i++)
+    {
+        views.create(size, type, i);
+        const UMat& v = views.getUMatRef(i);
+        if (v.u == im.left.u || v.u == im.right.u)
+            return false;
+    }
+    const bool forward = vs.getMode() == FORWARD_WARPING;
+    StageTimes st; // committed to `times` only on success (the CPU fallback sums into it)
+    st.rangeEstimation = times.rangeEstimation;
+    UMat& D = scratchBuffer("synth.D");
+    D.create(size, CV_32FC1);
+    Ptr<CostAggregator> agg = vs.getAggregator();
+    auto frontEnd = [&](double s) {
+        FrontEndTimes ft;
+        if (!frontEndDevice(im, left, s, vs.getLastNumDisparities(), vs.getTruncation(), *agg, vs.getMedianFilter(),
+                            D, &ft))
+            return false;
+        st.cost += ft.cost;
+        st.aggregation += ft.aggregation;
+        st.selection += ft.selection;
+        st.refinement += ft.refinement;
+        return true;
+    };
+    if (forward && !frontEnd(0.0)) // D0 once, reused by every view (forward_splat only reads it)
+        return false;
+    UMat& hole = scratchBuffer("synth.hole");
+    UMat& vdisp = scratchBuffer("synth.vdisp");
+    for (int i = 0; i < n; i++)
+    {
+        const double s = positions[i];
+        if (!forward && !frontEnd(s)) // Ds on the view's lattice
+            return false;
+        UMat& view = views.getUMatRef(i);
+        const int64 t = getTickCount();
+        if (forward)
+        {
+            if (!forwardWarpDevice(im, D, s, ForwardWarper::FROM_LEFT, view, hole, vdisp))
+                return false;
+        }
+        else
+        {
+            if (!inverseWarpDevice(im, D, s, vs.getColorThreshold(), view, hole))
+                return false;
+            D.copyTo(vdisp);
+        }
+        ocl::finish();
+        const int64 t1 = getTickCount();
+        st.warping += (t1 - t) * tick;
+        if (!handleHolesDevice(im.left, im.right, s, view, hole, vdisp, vs.getBorderWidth(), vs.getGapThreshold(),
+                               false, nullptr))
+            return false;
+        ocl::finish();
+        st.holeHandling += (getTickCount() - t1) * tick;
+    }
+    st.total = (getTickCount() - t0) * tick;
+    times = st;
+    return true;
+}
+
+bool ocl_awWeights(const UMat& guide, int r, double gammaColor, double gammaProximity, UMat& wH, UMat& wV)
+{
+    const int cn = guide.channels();
+    UMat pix; // the guide as float / float4 B,G,R,0 pixels, only while the weights are made
+    if (guide.empty() || !toPixels(guide, pix))
+        return false;
+    const Size size = guide.size();
+    const int K = 2 * r + 1;
+    // Weights and proximity terms exactly as DeviceAggregator::init() "aw" (and the CPU path).
+    Mat prox(1, K, CV_32F);
+    for (int k = 0; k < K; k++)
+        prox.at<float>(k) = (float)(std::abs(k - r) / gammaProximity);
+    UMat uprox;
+    prox.copyTo(uprox);
+    wH.create(size.height * K, size.width, CV_32F);
+    wV.create(size.height * K, size.width, CV_32F);
+    const String wopts = format("-D R=%d -D CN=%d -D PIX=%s", r, cn, cn == 3 ? "float4" : "float");
+    Launch l("aw_weights", ocl::stereoview::aggregation_adaptive_oclsrc, wopts);
+    return l.args(KA::ReadOnlyNoSize(pix), KA::WriteOnlyNoSize(wH), KA::WriteOnlyNoSize(wV), size.height, size.width,
+                  KA::PtrReadOnly(uprox), (float)(1.0 / gammaColor))
+        .run(size.width, size.height);
+}
+
+bool ocl_awAggregate(const UMat& cost, const UMat& wH, const UMat& wV, int r, UMat& out)
+{
+    const int K = 2 * r + 1;
+    if (cost.type() != CV_32FC1 || cost.empty() || wH.type() != CV_32FC1 || wV.type() != CV_32FC1 ||
+        wH.cols != cost.cols || wV.cols != cost.cols || wH.rows != cost.rows * K || wV.rows != cost.rows * K)
+        return false;
+    const String opts = typeOpt(1) + format(" -D R=%d", r);
+    UMat& tmp = scratchBuffer("aw.api.tmp"); // horizontal pass result; not the front end's agg.tmp1
+    tmp.create(cost.size(), CV_32FC1);
+    out.create(cost.size(), CV_32FC1); // may be `cost` itself: the horizontal pass reads it first
+    Launch h("aw_horizontal", ocl::stereoview::aggregation_adaptive_oclsrc, opts);
+    if (!h.args(KA::ReadOnlyNoSize(cost), KA::ReadOnlyNoSize(wH), KA::WriteOnly(tmp)).run(cost.cols, cost.rows))
+        return false;
+    Launch v("aw_vertical", ocl::stereoview::aggregation_adaptive_oclsrc, opts);
+    return v.args(KA::ReadOnlyNoSize(tmp), KA::ReadOnlyNoSize(wV), KA::WriteOnly(out)).run(cost.cols, cost.rows);
+}
 
 } // namespace detail
 }} // namespace cv::stereoview

@@ -76,6 +76,23 @@ the device; fills `times` (stage boundaries are synchronised so that the times a
 bool ocl_synthesize(const ViewSynthesizer& synthesizer, InputArray left, InputArray right, double s,
                     OutputArray view, OutputArray disparity, OutputArray holeMask, StageTimes& times);
 
+/** ViewSynthesizer::synthesizeViews() after its prepare(), for a std::vector<UMat> `views`:
+forward mode runs the front end once (D0, s = 0) and warps + fills every view from it; inverse
+mode runs the front end at each s. Each view is written into views.getUMatRef(i). Fills the
+stage sums of `times` (its rangeEstimation is kept) only on success; returns false (nothing
+of the inputs written) when `views` is not a vector of UMat or a view aliases an input. */
+bool ocl_synthesizeViews(const ViewSynthesizer& synthesizer, InputArray left, InputArray right,
+                         const std::vector<double>& positions, OutputArrayOfArrays views, StageTimes& times);
+
+/** AdaptiveWeightsAggregator on the device, per aggregator instance (the caller owns the
+buffers, unlike the front end's per-thread ones): the normalised AW weights of `guide`
+(CV_8U/CV_32F, 1 or 3 channels, as given to setGuideImage()) by `aw_weights`, layout
+[y*K + k][x] with K = 2*radius+1 rows per image row. */
+bool ocl_awWeights(const UMat& guide, int radius, double gammaColor, double gammaProximity, UMat& wH, UMat& wV);
+
+//! `aw_horizontal` + `aw_vertical` (NPACK = 1) of one CV_32FC1 plane with ocl_awWeights() weights.
+bool ocl_awAggregate(const UMat& cost, const UMat& wH, const UMat& wV, int radius, UMat& out);
+
 } // namespace detail
 }} // namespace cv::stereoview
 #endif

@@ -65,24 +65,45 @@ public:
             checkViewPosition(positions[i], format("positions[%d]", (int)i).c_str());
         times_ = StageTimes();
         prepare(left, right);
-        std::vector<Mat> out(positions.size());
-        Mat d0;
-        if (mode_ == FORWARD_WARPING)
-            frontEnd(left, right, 0.0, d0); // D0 once, reused by every view
-        for (size_t i = 0; i < positions.size(); i++)
+        // std::vector<UMat> views: the whole chain on the device (D0 once in forward mode);
+        // other output kinds (std::vector<Mat>, also with UMat inputs) take the CPU path.
+        bool onDevice = false;
+        if (views.kind() == _InputArray::STD_VECTOR_UMAT && ocl::useOpenCL())
         {
-            Mat d, h;
-            if (mode_ == FORWARD_WARPING)
-                d = d0;
-            else
-                frontEnd(left, right, positions[i], d);
-            renderView(left, right, positions[i], d, out[i], h);
+            try
+            {
+                onDevice = ocl_synthesizeViews(*this, left, right, positions, views, times_);
+            }
+            catch (const cv::Exception&) // a kernel that cannot build or run: the CPU path below
+            {
+                onDevice = false;
+            }
         }
-        views.create((int)out.size(), 1, left.type());
-        for (size_t i = 0; i < out.size(); i++)
+        if (!onDevice)
         {
-            views.create(out[i].size(), out[i].type(), (int)i);
-            out[i].copyTo(views.getMatRef((int)i));
+            std::vector<Mat> out(positions.size());
+            Mat d0;
+            if (mode_ == FORWARD_WARPING)
+                frontEnd(left, right, 0.0, d0); // D0 once, reused by every view
+            for (size_t i = 0; i < positions.size(); i++)
+            {
+                Mat d, h;
+                if (mode_ == FORWARD_WARPING)
+                    d = d0;
+                else
+                    frontEnd(left, right, positions[i], d);
+                renderView(left, right, positions[i], d, out[i], h);
+            }
+            views.create((int)out.size(), 1, left.type());
+            const bool umatViews = views.kind() == _InputArray::STD_VECTOR_UMAT;
+            for (size_t i = 0; i < out.size(); i++)
+            {
+                views.create(out[i].size(), out[i].type(), (int)i);
+                if (umatViews) // getMatRef() takes Mat containers only
+                    out[i].copyTo(views.getUMatRef((int)i));
+                else
+                    out[i].copyTo(views.getMatRef((int)i));
+            }
         }
         times_.total = (getTickCount() - t0) * 1000.0 / getTickFrequency();
     }

@@ -1,15 +1,25 @@
 // Disparity selection (winner-takes-all over a running minimum, the paper's depth-test trick)
 // and refinement (3x3 median), as disparity_selection.cpp and disparity_refinement.cpp.
 //
-// Build options: -D NPACK=1|4 (disparity planes per cost pixel) for wta_update.
+// Build options: -D NPACK=1|4|8|16 (disparity planes per cost pixel) for wta_update.
 
 // fmin/fmax are library calls that PoCL does not vectorise (10x slower on the median); the
 // select() form is vectorised and equal for the finite values handled here.
 #define MINV(a, b) select((a), (b), (b) < (a))
 #define MAXV(a, b) select((a), (b), (b) > (a))
 
-#if NPACK == 4
+#if NPACK == 16
+#define CT float16
+#define LANES (int16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15)
+#define VSTORE_CT vstore16
+#elif NPACK == 8
+#define CT float8
+#define LANES (int8)(0, 1, 2, 3, 4, 5, 6, 7)
+#define VSTORE_CT vstore8
+#elif NPACK == 4
 #define CT float4
+#define LANES (int4)(0, 1, 2, 3)
+#define VSTORE_CT vstore4
 #else
 #define CT float
 #endif
@@ -26,21 +36,27 @@ inline void wta_store(CT c, int x, int y, __global uchar* best, int best_step, i
     __global float* pb = ROWF(best, best_step, best_offset, y) + x;
     __global float* pd = ROWF(disp, disp_step, disp_offset, y) + x;
     float b = first ? FLT_MAX : *pb, d = first ? 0.f : *pd;
-#if NPACK == 4
-    const float v[4] = { c.x, c.y, c.z, c.w };
+#if NPACK > 1
+    // Branch-free (no divergent lanes on a GPU, a straight line for PoCL): lanes >= nvalid
+    // never win; a strictly smaller value wins in the scan over the lanes, so the result is
+    // the sequential scan's (the smaller disparity on ties).
+    float v[NPACK];
+    VSTORE_CT(select(c, (CT)(FLT_MAX), LANES >= nvalid), 0, v);
+    float m = v[0], k = 0.f;
     #pragma unroll
-    for (int k = 0; k < 4; k++)
-        if (k < nvalid && v[k] < b)
-        {
-            b = v[k];
-            d = (float)(d0 + k);
-        }
-#else
-    if (c < b)
+    for (int j = 1; j < NPACK; j++)
     {
-        b = c;
-        d = (float)d0;
+        const int w = v[j] < m;
+        m = w ? v[j] : m;
+        k = w ? (float)j : k;
     }
+    const int win = m < b;
+    b = win ? m : b;
+    d = win ? (float)d0 + k : d;
+#else
+    const int win = c < b;
+    b = win ? c : b;
+    d = win ? (float)d0 : d;
 #endif
     *pb = b;
     *pd = d;

@@ -89,7 +89,8 @@ inline void sideStats(__global const uchar* H, __global const float* D, __global
 inline T toT(float v)
 {
 #ifdef T_UCHAR
-    return convert_uchar(clamp(rint(v), 0.f, 255.f)); // = saturate_cast<uchar>(float)
+    // = saturate_cast<uchar>(float): see TO_UCHAR in inverse_warping.cl
+    return (uchar)as_int(select(select(v, 0.f, v < 0.f), 255.f, v > 255.f) + 12582912.f);
 #else
     return v;
 #endif
@@ -132,6 +133,9 @@ __kernel void hole_fill(__global const uchar* left, int left_step, int left_offs
 #else
     const float g[1] = { 1.f };
 #endif
+    // At s = 0 (s = 1) the view is the left (right) camera, which sees all of it: every
+    // lookup goes to that image (HoleHandler's srcBegin / srcEnd).
+    const int srcBegin = s == (REAL)1 ? 1 : 0, srcEnd = s == (REAL)0 ? 1 : 2;
     float col[3];
     int x = 0;
     while (x < cols)
@@ -210,7 +214,7 @@ __kernel void hole_fill(__global const uchar* left, int left_step, int left_offs
                 d = dL;
                 fromLeft = true;
                 for (int k = 0; k < 2; k++)
-                    for (int src = 0; src < 2; src++)
+                    for (int src = srcBegin; src < srcEnd; src++)
                     {
                         const float dk = k == 0 ? dL : dR;
                         if (src == 0)
@@ -228,6 +232,8 @@ __kernel void hole_fill(__global const uchar* left, int left_step, int left_offs
                         }
                     }
             }
+            if (srcEnd - srcBegin == 1)
+                fromLeft = srcBegin == 0;
             if (fromLeft)
                 sampleLinear(I0, cols, xf + sf * d, col);
             else

@@ -26,9 +26,11 @@ inline float lumaAbsDiff(PIX a, PIX b)
 #endif
 }
 
-// Round half to even and saturate, like saturate_cast<uchar>(float) (cvRound); written out
-// because PoCL's convert_uchar_sat_rte is a scalar library call (not vectorised).
-#define TO_UCHAR(v) convert_uchar(clamp(rint(v), 0.f, 255.f))
+// Round half to even and saturate, like saturate_cast<uchar>(float) (cvRound), written out
+// because PoCL's convert_uchar_sat_rte and rint are scalar library calls: once clamped to
+// [0, 255], v + 1.5 * 2^23 is rounded to an integer, half to even, by the float addition
+// itself, and that integer is the low byte of the sum's bits (1.6x faster kernel on PoCL).
+#define TO_UCHAR(v) ((uchar)as_int(select(select((v), 0.f, (v) < 0.f), 255.f, (v) > 255.f) + 12582912.f))
 
 // Scalar code per work-item (channels unrolled, pixels read as floats): PoCL vectorises
 // across work-items only when the body has no vector types.

@@ -3,8 +3,9 @@
 // Build options:
 //   -D CN=1|3       channels of the input images
 //   -D SRC_T=uchar|float   input depth (to_pixels only)
-//   -D NPACK=1|4    disparities per output pixel: 4 packs four consecutive disparity planes
-//                   into one float4, as the paper packs them into one RGBA texel
+//   -D NPACK=1|4|8  disparities per output pixel (tad_cost_x4, tad_cost_lattice): 4 packs
+//                   four consecutive disparity planes into one float4, as the paper packs them
+//                   into one RGBA texel, 8 into a float8; tad_cost computes one plane
 //
 // Pixels are first converted once per image to float (CN=1) or float4 B,G,R,0 (CN=3), so
 // that a sample is one aligned load. Samples at x + s*d and x - (1-s)*d use linear
@@ -21,12 +22,6 @@
 #define PIX float4
 #else
 #define PIX float
-#endif
-
-#if NPACK == 4
-#define CT float4
-#else
-#define CT float
 #endif
 
 #define PIX_PTR(base, step, off, y) ((__global const PIX*)((base) + (off) + (y) * (step)))
@@ -75,7 +70,8 @@ inline float tad(__global const PIX* L, __global const PIX* R, int cols, int x, 
     return scale * MINV(lumaAbsDiff(sampleRow(L, cols, x, iL, fL), sampleRow(R, cols, x, iR, fR)), trunc);
 }
 
-// One cost value per disparity lane; iL/fL, iR/fR: left and right sample offsets of the lanes.
+// One cost plane (TruncatedAbsoluteDifference::compute): iL/fL, iR/fR hold the left and right
+// sample offsets in their first lane.
 __kernel void tad_cost(__global const uchar* left, int left_step, int left_offset,
                        __global const uchar* right, int right_step, int right_offset,
                        __global uchar* dst, int dst_step, int dst_offset, int rows, int cols,
@@ -86,14 +82,194 @@ __kernel void tad_cost(__global const uchar* left, int left_step, int left_offse
         return;
     __global const PIX* L = PIX_PTR(left, left_step, left_offset, y);
     __global const PIX* R = PIX_PTR(right, right_step, right_offset, y);
-    CT c;
-#if NPACK == 4
-    c.x = tad(L, R, cols, x, iL.x, fL.x, iR.x, fR.x, scale, trunc);
-    c.y = tad(L, R, cols, x, iL.y, fL.y, iR.y, fR.y, scale, trunc);
-    c.z = tad(L, R, cols, x, iL.z, fL.z, iR.z, fR.z, scale, trunc);
-    c.w = tad(L, R, cols, x, iL.w, fL.w, iR.w, fR.w, scale, trunc);
-#else
-    c = tad(L, R, cols, x, iL.x, fL.x, iR.x, fR.x, scale, trunc);
-#endif
-    ((__global CT*)(dst + dst_offset + y * dst_step))[x] = c;
+    ((__global float*)(dst + dst_offset + y * dst_step))[x] = tad(L, R, cols, x, iL.x, fL.x, iR.x, fR.x, scale, trunc);
 }
+
+#if NPACK == 4 || NPACK == 8
+// Four pixels x4 .. x4+3 of one row per work-item, NPACK disparity lanes each: the samples of
+// one lane at four consecutive pixels are four consecutive pixels of the source row, loaded
+// as one vector (float16 = four B,G,R,0 pixels, or float4 grey) and interpolated with one
+// fraction, so the arithmetic runs four pixels wide instead of one. The operations and their
+// order are those of tad() above, so the result is the same bit for bit.
+#if CN == 3
+#define PIX4 float16
+#define VLOAD_PIX4(p) vload16(0, (__global const float*)(p))
+#else
+#define PIX4 float4
+#define VLOAD_PIX4(p) vload4(0, (__global const float*)(p))
+#endif
+
+#if NPACK == 8
+#define OFFI int8
+#define OFFF float8
+#else
+#define OFFI int4
+#define OFFF float4
+#endif
+
+// Pixels x .. x+3 of `row` (x may lie outside the row: clamped like sampleRow()).
+inline PIX4 load4(__global const PIX* row, int cols, int x)
+{
+    if (x >= 0 && x + 3 < cols)
+        return VLOAD_PIX4(row + x);
+#if CN == 3
+    return (float16)(row[clamp(x, 0, cols - 1)], row[clamp(x + 1, 0, cols - 1)], row[clamp(x + 2, 0, cols - 1)],
+                     row[clamp(x + 3, 0, cols - 1)]);
+#else
+    return (float4)(row[clamp(x, 0, cols - 1)], row[clamp(x + 1, 0, cols - 1)], row[clamp(x + 2, 0, cols - 1)],
+                    row[clamp(x + 3, 0, cols - 1)]);
+#endif
+}
+
+inline PIX4 sample4(__global const PIX* row, int cols, int x, int i, float f)
+{
+    const PIX4 a = load4(row, cols, x + i);
+    if (f == 0.f)
+        return a;
+    const PIX4 b = load4(row, cols, x + i + 1);
+    return fma((PIX4)(f), b - a, a);
+}
+
+// Cost of one lane at the four pixels.
+inline float4 tad4(__global const PIX* L, __global const PIX* R, int cols, int x, int iL, float fL, int iR, float fR,
+                   float scale, float trunc)
+{
+    const PIX4 d = fabs(sample4(L, cols, x, iL, fL) - sample4(R, cols, x, iR, fR));
+#if CN == 3
+    float4 g = 0.114f * d.s048c;
+    g = fma(0.587f, d.s159d, g);
+    g = fma(0.299f, d.s26ae, g);
+#else
+    const float4 g = d;
+#endif
+    return scale * MINV(g, (float4)(trunc));
+}
+
+__kernel void tad_cost_x4(__global const uchar* left, int left_step, int left_offset,
+                          __global const uchar* right, int right_step, int right_offset,
+                          __global uchar* dst, int dst_step, int dst_offset, int rows, int cols,
+                          OFFI iL, OFFF fL, OFFI iR, OFFF fR, float scale, float trunc)
+{
+    const int x = 4 * get_global_id(0), y = get_global_id(1);
+    if (x >= cols || y >= rows)
+        return;
+    __global const PIX* L = PIX_PTR(left, left_step, left_offset, y);
+    __global const PIX* R = PIX_PTR(right, right_step, right_offset, y);
+    const float4 c0 = tad4(L, R, cols, x, iL.s0, fL.s0, iR.s0, fR.s0, scale, trunc);
+    const float4 c1 = tad4(L, R, cols, x, iL.s1, fL.s1, iR.s1, fR.s1, scale, trunc);
+    const float4 c2 = tad4(L, R, cols, x, iL.s2, fL.s2, iR.s2, fR.s2, scale, trunc);
+    const float4 c3 = tad4(L, R, cols, x, iL.s3, fL.s3, iR.s3, fR.s3, scale, trunc);
+#if NPACK == 8
+    const float4 c4 = tad4(L, R, cols, x, iL.s4, fL.s4, iR.s4, fR.s4, scale, trunc);
+    const float4 c5 = tad4(L, R, cols, x, iL.s5, fL.s5, iR.s5, fR.s5, scale, trunc);
+    const float4 c6 = tad4(L, R, cols, x, iL.s6, fL.s6, iR.s6, fR.s6, scale, trunc);
+    const float4 c7 = tad4(L, R, cols, x, iL.s7, fL.s7, iR.s7, fR.s7, scale, trunc);
+#define PIXEL_LANES(j) (float8)(c0.j, c1.j, c2.j, c3.j, c4.j, c5.j, c6.j, c7.j)
+#define STORE_LANES(v, k, p) vstore8(v, k, p)
+#else
+#define PIXEL_LANES(j) (float4)(c0.j, c1.j, c2.j, c3.j)
+#define STORE_LANES(v, k, p) vstore4(v, k, p)
+#endif
+    // Transposed to pixel-major: each pixel's NPACK lanes are contiguous.
+    __global float* out = (__global float*)(dst + dst_offset + y * dst_step) + x * NPACK;
+    STORE_LANES(PIXEL_LANES(s0), 0, out);
+    if (x + 1 < cols)
+        STORE_LANES(PIXEL_LANES(s1), 1, out);
+    if (x + 2 < cols)
+        STORE_LANES(PIXEL_LANES(s2), 2, out);
+    if (x + 3 < cols)
+        STORE_LANES(PIXEL_LANES(s3), 3, out);
+}
+#endif
+
+#ifdef LATTICE
+// s in {0, 0.5, 1}: every sample lies on a lattice of step 1/Q (-D Q=1|2), so the cost of
+// NPACK consecutive disparities reads NPACK consecutive lattice values, one vector load per
+// image and channel, as fusedSquareSweep() does on the CPU. A lattice row holds, for every
+// lattice index m in [-PAD, Q*cols + PAD), the value sampleRow() gives at position m / Q
+// (the replicated border included), channel planes stacked (row y*CN + c); the right
+// image's lattice is stored reversed (slot m holds index Q*cols-1-m) so that x - (1-s)*d
+// runs forward in d. -D LA, RB (0|1): lattice index Q*x + LA*d on the left, Q*x - RB*d on
+// the right. The values and the order of operations are tad()'s, so the result is the same.
+#define PAD (NPACK + 1)
+
+#if NPACK == 8
+#define LANES_T float8
+#define VLOADN vload8
+#elif NPACK == 4
+#define LANES_T float4
+#define VLOADN vload4
+#else
+#define LANES_T float
+#define VLOADN(o, p) (*(p))
+#endif
+
+__kernel void build_lattice(__global const uchar* src, int src_step, int src_offset,
+                            __global uchar* dst, int dst_step, int dst_offset, int rows, int lw,
+                            int cols, int reversed)
+{
+    const int i = get_global_id(0), y = get_global_id(1);
+    if (i >= lw || y >= rows)
+        return;
+    const int QW = Q * cols, m = i - PAD;
+    const int j = reversed ? QW - 1 - m : m; // index into the forward lattice
+    __global const PIX* row = PIX_PTR(src, src_step, src_offset, y);
+    PIX v;
+    if (j <= 0)
+        v = row[0];
+    else if (j >= QW - 1)
+        v = row[cols - 1];
+    else
+    {
+        const int p = j / Q;
+        v = row[p];
+#if Q == 2
+        if (j & 1)
+            v = fma((PIX)(0.5f), row[min(p + 1, cols - 1)] - v, v);
+#endif
+    }
+#if CN == 3
+    ((__global float*)(dst + dst_offset + (3 * y) * dst_step))[i] = v.x;
+    ((__global float*)(dst + dst_offset + (3 * y + 1) * dst_step))[i] = v.y;
+    ((__global float*)(dst + dst_offset + (3 * y + 2) * dst_step))[i] = v.z;
+#else
+    ((__global float*)(dst + dst_offset + y * dst_step))[i] = v;
+#endif
+}
+
+#define LAT_ROW(base, step, off, r) ((__global const float*)((base) + (off) + (r) * (step)) + PAD)
+
+__kernel void tad_cost_lattice(__global const uchar* latL, int latL_step, int latL_offset,
+                               __global const uchar* latR, int latR_step, int latR_offset,
+                               __global uchar* dst, int dst_step, int dst_offset, int rows, int cols,
+                               int d0, float scale, float trunc)
+{
+    const int x = get_global_id(0), y = get_global_id(1);
+    if (x >= cols || y >= rows)
+        return;
+    const int QW = Q * cols;
+    // Start indices clamped into the padding: a run that starts beyond it lies wholly in it.
+    const int mL = clamp(Q * x + LA * d0, -PAD, QW), mR = clamp(QW - 1 - Q * x + RB * d0, -PAD, QW);
+    // Channel c of row y is lattice row CN*y + c (written out: twice as fast on PoCL as a loop).
+    __global const float* lr = LAT_ROW(latL, latL_step, latL_offset, CN * y) + mL;
+    __global const float* rr = LAT_ROW(latR, latR_step, latR_offset, CN * y) + mR;
+#if LA
+#define SAMPLE_L(c) VLOADN(0, lr + (c) * (latL_step / 4))
+#else
+#define SAMPLE_L(c) ((LANES_T)(lr[(c) * (latL_step / 4)]))
+#endif
+#if RB
+#define SAMPLE_R(c) VLOADN(0, rr + (c) * (latR_step / 4))
+#else
+#define SAMPLE_R(c) ((LANES_T)(rr[(c) * (latR_step / 4)]))
+#endif
+#if CN == 3
+    LANES_T g = 0.114f * fabs(SAMPLE_L(0) - SAMPLE_R(0));
+    g = fma(0.587f, fabs(SAMPLE_L(1) - SAMPLE_R(1)), g);
+    g = fma(0.299f, fabs(SAMPLE_L(2) - SAMPLE_R(2)), g);
+#else
+    const LANES_T g = fabs(SAMPLE_L(0) - SAMPLE_R(0));
+#endif
+    ((__global LANES_T*)(dst + dst_offset + y * dst_step))[x] = scale * MINV(g, (LANES_T)(trunc));
+}
+#endif

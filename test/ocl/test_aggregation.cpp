@@ -10,7 +10,8 @@ using namespace cv::stereoview;
 class OCL_Aggregation : public ::testing::TestWithParam<const char*> {};
 
 // Tolerance: summation order differs (direct window sums / recursions on the device, running
-// sums on the CPU); relative 1e-4 of the cost range 0..255.
+// sums on the CPU); relative 1e-4 of the cost range 0..255. Measured on PoCL 3.1: sq 1.4e-4,
+// sh 9.2e-5, bo 0, tr 6.1e-5, aw 1.1e-4 (Mat guide, uploaded once for the device weights).
 TEST_P(OCL_Aggregation, UMatMatchesMat)
 {
     OCL_REQUIRE_DEVICE();
@@ -25,15 +26,9 @@ TEST_P(OCL_Aggregation, UMatMatchesMat)
     agg->aggregate(cost, ref);
     UMat ucost = cost.getUMat(ACCESS_READ), uout;
     const int64_t before = launches();
+    // AW with a Mat guide: the guide is uploaded once and its weights made on the device.
     agg->aggregate(ucost, uout);
-    if (name == "aw")
-    {
-        // AW keeps its guide in host memory; its public aggregate() stays on the CPU (the
-        // device front end computes AW weights itself, see OCL_Disparity).
-        EXPECT_EQ(launches(), before);
-    }
-    else
-        EXPECT_GT(launches(), before) << "the OpenCL kernels did not run";
+    EXPECT_GT(launches(), before) << "the OpenCL kernels did not run";
     ASSERT_EQ(uout.type(), CV_32FC1);
     EXPECT_LE(maxAbsDiff(uout.getMat(ACCESS_READ), ref), 0.0255);
 }
@@ -62,6 +57,124 @@ TEST(OCL_Aggregation, SmallWindowsAndGrey)
         EXPECT_GT(launches(), before) << agg->getShortName();
         EXPECT_LE(maxAbsDiff(uout.getMat(ACCESS_READ), ref), 0.0255) << agg->getShortName();
     }
+}
+
+// AW on the device from a UMat guide (weights kept in the aggregator's own device buffers):
+// UMat aggregate() against the Mat aggregate() of a Mat guide; the same instance still
+// aggregates Mat costs (its CPU weights are made from the device copy of the guide at the
+// first CPU use: bit-exact); parameter changes and a new guide recompute the device weights;
+// two instances with different guides and parameters do not share weights. Measured max abs
+// difference on PoCL 3.1: 1.1e-4 / 1.2e-4 (window 33, two planes), 6.1e-5 (window 11), 7.6e-5
+// (grey, window 9), cost 0..255: summation order and PoCL's exp() against cv::exp; bound 0.0255
+// as the other aggregators (about 200x margin).
+TEST(OCL_Aggregation, AdaptiveWeightsUMatGuide)
+{
+    OCL_REQUIRE_DEVICE();
+    Pair pair(3);
+    Mat cost, cost2;
+    TruncatedAbsoluteDifference::create(32)->compute(pair.left, pair.right, 18, 0.0, cost);
+    TruncatedAbsoluteDifference::create(32)->compute(pair.left, pair.right, 7, 0.5, cost2);
+    Ptr<AdaptiveWeightsAggregator> cpu = AdaptiveWeightsAggregator::create();
+    cpu->setGuideImage(pair.left);
+    Mat ref, ref2;
+    cpu->aggregate(cost, ref);
+    cpu->aggregate(cost2, ref2);
+
+    Ptr<AdaptiveWeightsAggregator> agg = AdaptiveWeightsAggregator::create();
+    UMat uguide = pair.left.getUMat(ACCESS_READ), ucost = cost.getUMat(ACCESS_READ), uout;
+    int64_t before = launches();
+    agg->setGuideImage(uguide);
+    agg->aggregate(ucost, uout);
+    EXPECT_GE(launches() - before, 4) << "to_pixels, aw_weights, aw_horizontal, aw_vertical";
+    ASSERT_EQ(uout.type(), CV_32FC1);
+    const double d1 = maxAbsDiff(uout.getMat(ACCESS_READ), ref);
+    EXPECT_LE(d1, 0.0255);
+    // Second plane: the weights are reused (only the two passes run).
+    before = launches();
+    agg->aggregate(cost2.getUMat(ACCESS_READ), uout);
+    EXPECT_EQ(launches() - before, 2);
+    const double d2 = maxAbsDiff(uout.getMat(ACCESS_READ), ref2);
+    EXPECT_LE(d2, 0.0255);
+    // In place on the device.
+    UMat inplace = cost2.getUMat(ACCESS_READ).clone();
+    agg->aggregate(inplace, inplace);
+    EXPECT_LE(maxAbsDiff(inplace.getMat(ACCESS_READ), ref2), 0.0255);
+
+    // The CPU path of the same instance, from the device copy of the guide: bit-exact.
+    Mat mout;
+    before = launches();
+    agg->aggregate(cost, mout);
+    EXPECT_EQ(launches(), before);
+    EXPECT_EQ(maxAbsDiff(mout, ref), 0.0);
+
+    // A parameter change recomputes both kinds of weights.
+    Ptr<AdaptiveWeightsAggregator> cpu11 = AdaptiveWeightsAggregator::create(11, 8.0, 5.0);
+    cpu11->setGuideImage(pair.left);
+    Mat ref11;
+    cpu11->aggregate(cost, ref11);
+    agg->setWindowSize(11);
+    agg->setGammaColor(8.0);
+    agg->setGammaProximity(5.0);
+    agg->aggregate(ucost, uout);
+    const double d3 = maxAbsDiff(uout.getMat(ACCESS_READ), ref11);
+    EXPECT_LE(d3, 0.0255);
+    agg->aggregate(cost, mout);
+    EXPECT_EQ(maxAbsDiff(mout, ref11), 0.0);
+
+    // Two instances, different guides (grey / colour) and windows, interleaved.
+    Pair grey(1);
+    Mat gcost;
+    TruncatedAbsoluteDifference::create(32)->compute(grey.left, grey.right, 9, 0.0, gcost);
+    Ptr<AdaptiveWeightsAggregator> cpuGrey = AdaptiveWeightsAggregator::create(9);
+    cpuGrey->setGuideImage(grey.left);
+    Mat gref;
+    cpuGrey->aggregate(gcost, gref);
+    Ptr<AdaptiveWeightsAggregator> other = AdaptiveWeightsAggregator::create(9);
+    other->setGuideImage(grey.left.getUMat(ACCESS_READ));
+    UMat gout, cout11;
+    other->aggregate(gcost.getUMat(ACCESS_READ), gout);
+    agg->aggregate(ucost, cout11);
+    other->aggregate(gcost.getUMat(ACCESS_READ), gout);
+    const double d4 = maxAbsDiff(gout.getMat(ACCESS_READ), gref);
+    EXPECT_LE(d4, 0.0255);
+    EXPECT_LE(maxAbsDiff(cout11.getMat(ACCESS_READ), ref11), 0.0255);
+    std::cout << "[ AW UMat ] max abs diff vs CPU: window 33 " << d1 << ", " << d2 << "; window 11 " << d3
+              << "; grey window 9 " << d4 << std::endl;
+
+    // A new guide replaces the device weights; a wrong size raises the CPU path's error.
+    agg->setGuideImage(grey.left.getUMat(ACCESS_READ));
+    agg->setWindowSize(9);
+    agg->setGammaColor(17.6);
+    agg->setGammaProximity(40.0);
+    agg->aggregate(gcost.getUMat(ACCESS_READ), gout);
+    EXPECT_LE(maxAbsDiff(gout.getMat(ACCESS_READ), gref), 0.0255);
+    UMat small(40, 50, CV_32FC1, Scalar(1));
+    EXPECT_THROW(agg->aggregate(small, gout), cv::Exception);
+    Ptr<AdaptiveWeightsAggregator> none = AdaptiveWeightsAggregator::create();
+    EXPECT_THROW(none->aggregate(ucost, gout), cv::Exception);
+}
+
+// setUseOpenCL(false): a UMat guide and UMat costs take the CPU path, bit-exact, no launch.
+TEST(OCL_Aggregation, AdaptiveWeightsDisabledOpenCL)
+{
+    OCL_REQUIRE_DEVICE();
+    Pair pair(3);
+    Mat cost;
+    TruncatedAbsoluteDifference::create(32)->compute(pair.left, pair.right, 18, 0.0, cost);
+    Ptr<AdaptiveWeightsAggregator> cpu = AdaptiveWeightsAggregator::create();
+    cpu->setGuideImage(pair.left);
+    Mat ref;
+    cpu->aggregate(cost, ref);
+    Ptr<AdaptiveWeightsAggregator> agg = AdaptiveWeightsAggregator::create();
+    UMat uguide = pair.left.getUMat(ACCESS_READ), ucost = cost.getUMat(ACCESS_READ), uout;
+    cv::ocl::setUseOpenCL(false);
+    const int64_t before = launches();
+    agg->setGuideImage(uguide);
+    agg->aggregate(ucost, uout);
+    const int64_t after = launches();
+    cv::ocl::setUseOpenCL(true);
+    EXPECT_EQ(after, before);
+    EXPECT_EQ(maxAbsDiff(uout.getMat(ACCESS_READ), ref), 0.0);
 }
 
 } // namespace

@@ -34,7 +34,7 @@ TEST_P(OCL_Disparity, UMatMatchesMat)
     const int64_t before = launches();
     est->compute(uL, uR, ud, p.s);
     const int64_t n = launches() - before;
-    EXPECT_GE(n, 8 * 3) << "expected at least cost + aggregation + WTA per group of four planes";
+    EXPECT_GE(n, 4 * 3) << "expected at least cost + aggregation + WTA per group of eight planes";
     ASSERT_EQ(ud.type(), CV_32FC1);
     const Mat d = ud.getMat(ACCESS_READ);
     const double frac = differingFraction(d, ref);
@@ -49,25 +49,31 @@ INSTANTIATE_TEST_CASE_P(OCL, OCL_Disparity,
                                           FrontCase{ "tr", 0.0, 3, true }, FrontCase{ "tr", 0.5, 3, true },
                                           FrontCase{ "aw", 0.0, 3, true }, FrontCase{ "aw", 0.5, 3, true },
                                           FrontCase{ "sq", 0.3, 1, false }, FrontCase{ "tr", 0.5, 1, false },
-                                          FrontCase{ "aw", 0.0, 1, true }));
+                                          FrontCase{ "aw", 0.0, 1, true },
+                                          // s = 1 (right lattice broadcast) and s off the lattice
+                                          // in colour (tad_cost_x4)
+                                          FrontCase{ "sq", 1.0, 3, true }, FrontCase{ "tr", 0.3, 3, true },
+                                          FrontCase{ "sq", 0.7, 3, false }));
 
-// Numbers of disparities not a multiple of the packing (4): the spare lanes must not win.
-TEST(OCL_Disparity, RangeNotMultipleOfFour)
+// Numbers of disparities not a multiple of the packing (8 lanes): the spare lanes must not
+// win, on and off the sample lattice.
+TEST(OCL_Disparity, RangeNotMultipleOfPacking)
 {
     OCL_REQUIRE_DEVICE();
     Pair pair(3);
-    for (int S : { 1, 5, 27 })
+    for (int S : { 1, 5, 13, 27 })
+        for (double s : { 0.0, 0.5, 0.4 })
     {
         Ptr<DisparityEstimator> est = DisparityEstimator::create(createCostAggregator("sq"), S);
         Mat ref;
-        est->compute(pair.left, pair.right, ref, 0.0);
+        est->compute(pair.left, pair.right, ref, s);
         UMat ud;
-        est->compute(pair.left.getUMat(ACCESS_READ), pair.right.getUMat(ACCESS_READ), ud, 0.0);
+        est->compute(pair.left.getUMat(ACCESS_READ), pair.right.getUMat(ACCESS_READ), ud, s);
         const Mat d = ud.getMat(ACCESS_READ);
         double mx = 0;
         minMaxLoc(d, nullptr, &mx);
         EXPECT_LE(mx, S - 1);
-        EXPECT_LT(differingFraction(d, ref), 0.005) << "S=" << S;
+        EXPECT_LT(differingFraction(d, ref), 0.005) << "S=" << S << " s=" << s;
     }
 }
 

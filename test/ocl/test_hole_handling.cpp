@@ -61,7 +61,11 @@ TEST_P(OCL_HoleHandling, UMatMatchesMat)
 INSTANTIATE_TEST_CASE_P(OCL, OCL_HoleHandling,
                         ::testing::Values(HoleCase{ 3, CV_8U, 0.5, true, -1 }, HoleCase{ 3, CV_8U, 0.3, true, 12 },
                                           HoleCase{ 1, CV_8U, 0.5, false, -1 }, HoleCase{ 3, CV_32F, 0.5, false, -1 },
-                                          HoleCase{ 3, CV_8U, 0.8, false, 0 }));
+                                          HoleCase{ 3, CV_8U, 0.8, false, 0 },
+                                          // s = 0 and 1: the view is a camera, every lookup
+                                          // goes to that image (found by synthesizeViews tests)
+                                          HoleCase{ 3, CV_8U, 0.0, false, -1 }, HoleCase{ 3, CV_8U, 1.0, false, -1 },
+                                          HoleCase{ 1, CV_32F, 1.0, false, 8 }));
 
 } // namespace
 } // namespace stereoview_test

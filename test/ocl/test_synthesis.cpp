@@ -31,7 +31,7 @@ TEST_P(OCL_Synthesis, UMatMatchesMat)
     UMat uL = pair.left.getUMat(ACCESS_READ), uR = pair.right.getUMat(ACCESS_READ), uview, udisp, uholes;
     const int64_t before = launches();
     vs->synthesize(uL, uR, 0.5, uview, udisp, uholes);
-    EXPECT_GT(launches() - before, 8 * 3 + 2) << "the chain did not run on the device";
+    EXPECT_GT(launches() - before, 4 * 3 + 2) << "the chain did not run on the device";
     ASSERT_EQ(uview.type(), view.type());
     EXPECT_LT(differingFraction(udisp.getMat(ACCESS_READ), disp), 0.005);
     EXPECT_LT(differingFraction(uholes.getMat(ACCESS_READ), holes), 0.005);
@@ -71,6 +71,23 @@ TEST(OCL_Fallback, DisabledOpenCLRunsCpuPath)
     EXPECT_EQ(maxAbsDiff(uview.getMat(ACCESS_READ), view), 0.0);
     EXPECT_EQ(maxAbsDiff(udisp.getMat(ACCESS_READ), disp), 0.0);
     EXPECT_EQ(maxAbsDiff(ud0.getMat(ACCESS_READ), d0), 0.0);
+}
+
+// numDisparities = 0 on UMat: the range estimate (CPU, on the mapped input) is reported in
+// the stage times of the device chain, and the chain still runs on the device.
+TEST(OCL_Synthesis, EstimatedRangeIsTimed)
+{
+    OCL_REQUIRE_DEVICE();
+    Pair pair(3);
+    Ptr<ViewSynthesizer> vs = ViewSynthesizer::create(createCostAggregator("sq"), INVERSE_WARPING, 0);
+    UMat uL = pair.left.getUMat(ACCESS_READ), uR = pair.right.getUMat(ACCESS_READ), uview;
+    const int64_t before = launches();
+    vs->synthesize(uL, uR, 0.5, uview);
+    EXPECT_GT(launches(), before);
+    const StageTimes t = vs->getLastStageTimes();
+    EXPECT_GT(vs->getLastNumDisparities(), 0);
+    EXPECT_GT(t.rangeEstimation, 0.0);
+    EXPECT_GE(t.total, t.rangeEstimation + t.cost + t.aggregation);
 }
 
 // Programs are built once per option set: a second run of the same chain must not pay the

@@ -142,7 +142,13 @@ over the taps inside the image. A grey guide uses \f$\Delta c = |I_0(x,y) - I_0(
 The weights depend only on the guide image and are computed once in setGuideImage()
 (2 x windowSize floats per pixel, independent of the disparity range; changing a parameter
 recomputes them for the current guide). aggregate() throws when no guide image was set or
-when its size differs from the cost's. `gammaColor`, `gammaProximity`: finite, > 0. */
+when its size differs from the cost's. `gammaColor`, `gammaProximity`: finite, > 0.
+
+OpenCL: aggregate() with a `UMat` output and a `CV_32FC1` cost runs on the device when
+cv::ocl::useOpenCL() is true, with weights kept on the device by this aggregator instance
+(made at the first such call after setGuideImage() or a parameter change). A `UMat` guide
+stays on the device (its CPU weights are made only at the first CPU aggregation); a `Mat`
+guide gets its CPU weights in setGuideImage() and is uploaded once for the device weights. */
 class CV_EXPORTS_W AdaptiveWeightsAggregator : public CostAggregator
 {
 public:

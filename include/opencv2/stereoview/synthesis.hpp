@@ -61,7 +61,10 @@ public:
                                     OutputArray holeMask = noArray()) = 0;
 
     /** @brief Many views at once. Forward mode estimates D0 once and warps every view from it;
-    inverse mode estimates Ds per view. */
+    inverse mode estimates Ds per view. With `views` a `std::vector<UMat>` and
+    cv::ocl::useOpenCL(), the whole chain runs on the device (each view written into its
+    `UMat`); other containers (`std::vector<Mat>`, also with `UMat` inputs), a view that
+    aliases an input, or a kernel that does not build or run take the CPU path. */
     CV_WRAP virtual void synthesizeViews(InputArray left, InputArray right,
                                          const std::vector<double>& positions,
                                          OutputArrayOfArrays views) = 0;
