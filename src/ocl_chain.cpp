@@ -98,13 +98,35 @@ struct Launch
                  w->first ? 1 : 0);
         return *this;
     }
+    /* Work-group size: 64 x 8 (2-D) or 64 (1-D), halved (rows first) until the kernel allows
+       it. OpenCV rounds the global size up to a multiple (the kernels check their range).
+       Left to the driver (a null local size), PoCL ran the AW passes, AW's weights and the
+       cost kernel 2-3x slower at 450x375. */
+    void localSize(int dims, size_t l[2]) const
+    {
+        size_t maxWG = k.workGroupSize();
+        if (maxWG == 0)
+            maxWG = ocl::Device::getDefault().maxWorkGroupSize();
+        l[0] = 64;
+        l[1] = dims == 2 ? 8 : 1;
+        while (l[0] * l[1] > maxWG && l[0] * l[1] > 1)
+        {
+            if (l[1] > 1)
+                l[1] /= 2;
+            else
+                l[0] /= 2;
+        }
+    }
+
     //! 2-D range cols x rows (or 1-D when rows == 0).
     bool run(int cols, int rows)
     {
         if (!ok() || n < 0)
             return false;
         size_t g[2] = { (size_t)cols, (size_t)std::max(rows, 1) };
-        const bool r = k.run(rows > 0 ? 2 : 1, g, nullptr, false);
+        size_t l[2];
+        localSize(rows > 0 ? 2 : 1, l);
+        const bool r = k.run(rows > 0 ? 2 : 1, g, l, false);
         if (r)
             g_launches++;
         return r;
@@ -167,7 +189,7 @@ struct CostLattice
         else if (s == 0.5) { q = 2; la = 1; rb = 1; }
         else return false;
         npack = np;
-        return build(leftPix, cn, false, left) && build(rightPix, cn, true, right);
+        return build(leftPix, cn, left) && build(rightPix, cn, right);
     }
     String opts(int cn) const
     {
@@ -175,13 +197,12 @@ struct CostLattice
     }
 
 private:
-    bool build(const UMat& pix, int cn, bool reversed, UMat& lat) const
+    bool build(const UMat& pix, int cn, UMat& lat) const
     {
-        const int lw = q * pix.cols + 2 * (npack + 1);
-        lat.create(pix.rows * cn, lw, CV_32FC1);
+        lat.create(pix.rows * cn, q * pix.cols + 2 * (npack + 1), CV_32FC1);
         Launch l("build_lattice", ocl::stereoview::matching_cost_oclsrc, opts(cn));
-        return l.args(KA::ReadOnlyNoSize(pix), KA::WriteOnlyNoSize(lat), pix.rows, lw, pix.cols, reversed ? 1 : 0)
-            .run(lw, pix.rows);
+        return l.args(KA::ReadOnlyNoSize(pix), KA::WriteOnlyNoSize(lat), pix.rows, pix.cols)
+            .run((pix.cols + 3) / 4 + 1, pix.rows);
     }
 };
 
@@ -238,6 +259,27 @@ bool planePass(const char* name, const ocl::ProgramSource& src, const String& op
     out.create(in.size(), in.type());
     Launch l(name, src, opts);
     return l.args(KA::ReadOnlyNoSize(in), KA::WriteOnly(out)).run(in.cols, in.rows);
+}
+
+/** AW's separable weights from the guide as to_pixels() output ([y*K + k][x], K = 2r+1),
+normalised, eight pixels per work-item (aw_weights). The proximity terms as the CPU path. */
+bool awWeightsFromPixels(const UMat& pix, int cn, int r, double gammaColor, double gammaProximity, UMat& wH,
+                         UMat& wV)
+{
+    const Size size = pix.size();
+    const int K = 2 * r + 1;
+    Mat prox(1, K, CV_32F);
+    for (int k = 0; k < K; k++)
+        prox.at<float>(k) = (float)(std::abs(k - r) / gammaProximity);
+    UMat& uprox = scratchBuffer("aw.prox");
+    prox.copyTo(uprox);
+    wH.create(size.height * K, size.width, CV_32F);
+    wV.create(size.height * K, size.width, CV_32F);
+    const String wopts = format("-D R=%d -D CN=%d -D PIX=%s", r, cn, cn == 3 ? "float4" : "float");
+    Launch l("aw_weights", ocl::stereoview::aggregation_adaptive_oclsrc, wopts);
+    return l.args(KA::ReadOnlyNoSize(pix), KA::WriteOnlyNoSize(wH), KA::WriteOnlyNoSize(wV), size.height, size.width,
+                  KA::PtrReadOnly(uprox), (float)(1.0 / gammaColor))
+        .run((size.width + 7) / 8, size.height);
 }
 
 /** Device form of one aggregator: parameters read through the public interface, per-image
@@ -297,21 +339,9 @@ public:
             const auto* aw = dynamic_cast<const AdaptiveWeightsAggregator*>(&agg);
             if (!aw || guidePixels.empty() || guidePixels.size() != size)
                 return false;
-            const int K = 2 * r_ + 1;
-            Mat prox(1, K, CV_32F);
-            for (int k = 0; k < K; k++)
-                prox.at<float>(k) = (float)(std::abs(k - r_) / aw->getGammaProximity());
-            UMat& uprox = scratchBuffer("aw.prox");
-            prox.copyTo(uprox);
-            wH_.create(size.height * K, size.width, CV_32F);
-            wV_.create(size.height * K, size.width, CV_32F);
-            const String wopts = format("-D R=%d -D CN=%d -D PIX=%s", r_, guideChannels,
-                                        guideChannels == 3 ? "float4" : "float");
-            Launch l("aw_weights", ocl::stereoview::aggregation_adaptive_oclsrc, wopts);
             optsAw_ = t + format(" -D R=%d", r_);
-            return l.args(KA::ReadOnlyNoSize(guidePixels), KA::WriteOnlyNoSize(wH_), KA::WriteOnlyNoSize(wV_),
-                          size.height, size.width, KA::PtrReadOnly(uprox), (float)(1.0 / aw->getGammaColor()))
-                .run(size.width, size.height);
+            return awWeightsFromPixels(guidePixels, guideChannels, r_, aw->getGammaColor(), aw->getGammaProximity(),
+                                       wH_, wV_);
         }
         if (name_ == "bo")
         {
@@ -924,21 +954,7 @@ bool ocl_awWeights(const UMat& guide, int r, double gammaColor, double gammaProx
     UMat pix; // the guide as float / float4 B,G,R,0 pixels, only while the weights are made
     if (guide.empty() || !toPixels(guide, pix))
         return false;
-    const Size size = guide.size();
-    const int K = 2 * r + 1;
-    // Weights and proximity terms exactly as DeviceAggregator::init() "aw" (and the CPU path).
-    Mat prox(1, K, CV_32F);
-    for (int k = 0; k < K; k++)
-        prox.at<float>(k) = (float)(std::abs(k - r) / gammaProximity);
-    UMat uprox;
-    prox.copyTo(uprox);
-    wH.create(size.height * K, size.width, CV_32F);
-    wV.create(size.height * K, size.width, CV_32F);
-    const String wopts = format("-D R=%d -D CN=%d -D PIX=%s", r, cn, cn == 3 ? "float4" : "float");
-    Launch l("aw_weights", ocl::stereoview::aggregation_adaptive_oclsrc, wopts);
-    return l.args(KA::ReadOnlyNoSize(pix), KA::WriteOnlyNoSize(wH), KA::WriteOnlyNoSize(wV), size.height, size.width,
-                  KA::PtrReadOnly(uprox), (float)(1.0 / gammaColor))
-        .run(size.width, size.height);
+    return awWeightsFromPixels(pix, cn, r, gammaColor, gammaProximity, wH, wV);
 }
 
 bool ocl_awAggregate(const UMat& cost, const UMat& wH, const UMat& wV, int r, UMat& out)

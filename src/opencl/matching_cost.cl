@@ -187,69 +187,97 @@ __kernel void tad_cost_x4(__global const uchar* left, int left_step, int left_of
 // NPACK consecutive disparities reads NPACK consecutive lattice values, one vector load per
 // image and channel, as fusedSquareSweep() does on the CPU. A lattice row holds, for every
 // lattice index m in [-PAD, Q*cols + PAD), the value sampleRow() gives at position m / Q
-// (the replicated border included), channel planes stacked (row y*CN + c); the right
-// image's lattice is stored reversed (slot m holds index Q*cols-1-m) so that x - (1-s)*d
-// runs forward in d. -D LA, RB (0|1): lattice index Q*x + LA*d on the left, Q*x - RB*d on
-// the right. The values and the order of operations are tad()'s, so the result is the same.
+// (the replicated border included), channel planes stacked (row y*CN + c). -D LA, RB (0|1):
+// lattice index Q*x + LA*d on the left, Q*x - RB*d on the right, where the lanes run
+// backwards (one load, then the lanes reversed). The values and the order of operations are
+// tad()'s, so the result is the same.
 #define PAD (NPACK + 1)
 
-#if NPACK == 8
+#if NPACK == 16
+#define LANES_T float16
+#define VLOADN vload16
+#define REVERSED(v) (v).sfedcba9876543210
+#elif NPACK == 8
 #define LANES_T float8
 #define VLOADN vload8
+#define REVERSED(v) (v).s76543210
 #elif NPACK == 4
 #define LANES_T float4
 #define VLOADN vload4
+#define REVERSED(v) (v).s3210
 #else
 #define LANES_T float
 #define VLOADN(o, p) (*(p))
+#define REVERSED(v) (v)
 #endif
 
+#define LAT_OUT(c) ((__global float*)(dst + dst_offset + (CN * y + (c)) * dst_step) + PAD)
+
+// One lattice row segment per work-item: pixels 4i .. 4i+3 (the last work-item of a row
+// writes the padding). Values as sampleRow(): v(p), and for Q = 2 also
+// fma(0.5, v(p+1) - v(p), v(p)) with v(cols) = v(cols-1).
 __kernel void build_lattice(__global const uchar* src, int src_step, int src_offset,
-                            __global uchar* dst, int dst_step, int dst_offset, int rows, int lw,
-                            int cols, int reversed)
+                            __global uchar* dst, int dst_step, int dst_offset, int rows, int cols)
 {
-    const int i = get_global_id(0), y = get_global_id(1);
-    if (i >= lw || y >= rows)
+    const int i = get_global_id(0), y = get_global_id(1), groups = (cols + 3) / 4;
+    if (i > groups || y >= rows)
         return;
-    const int QW = Q * cols, m = i - PAD;
-    const int j = reversed ? QW - 1 - m : m; // index into the forward lattice
     __global const PIX* row = PIX_PTR(src, src_step, src_offset, y);
-    PIX v;
-    if (j <= 0)
-        v = row[0];
-    else if (j >= QW - 1)
-        v = row[cols - 1];
-    else
+    if (i == groups)
     {
-        const int p = j / Q;
-        v = row[p];
+        const PIX first = row[0], last = row[cols - 1];
+        for (int k = 0; k < PAD; k++)
+        {
+#if CN == 3
+            LAT_OUT(0)[k - PAD] = first.x;
+            LAT_OUT(1)[k - PAD] = first.y;
+            LAT_OUT(2)[k - PAD] = first.z;
+            LAT_OUT(0)[Q * cols + k] = last.x;
+            LAT_OUT(1)[Q * cols + k] = last.y;
+            LAT_OUT(2)[Q * cols + k] = last.z;
+#else
+            LAT_OUT(0)[k - PAD] = first;
+            LAT_OUT(0)[Q * cols + k] = last;
+#endif
+        }
+        return;
+    }
+    const int p0 = 4 * i, p1 = min(cols, p0 + 4);
+    for (int p = p0; p < p1; p++)
+    {
+        const PIX v = row[p];
 #if Q == 2
-        if (j & 1)
-            v = fma((PIX)(0.5f), row[min(p + 1, cols - 1)] - v, v);
+        const PIX h = fma((PIX)(0.5f), row[min(p + 1, cols - 1)] - v, v);
+#endif
+#if CN == 3
+        LAT_OUT(0)[Q * p] = v.x;
+        LAT_OUT(1)[Q * p] = v.y;
+        LAT_OUT(2)[Q * p] = v.z;
+#if Q == 2
+        LAT_OUT(0)[2 * p + 1] = h.x;
+        LAT_OUT(1)[2 * p + 1] = h.y;
+        LAT_OUT(2)[2 * p + 1] = h.z;
+#endif
+#else
+        LAT_OUT(0)[Q * p] = v;
+#if Q == 2
+        LAT_OUT(0)[2 * p + 1] = h;
+#endif
 #endif
     }
-#if CN == 3
-    ((__global float*)(dst + dst_offset + (3 * y) * dst_step))[i] = v.x;
-    ((__global float*)(dst + dst_offset + (3 * y + 1) * dst_step))[i] = v.y;
-    ((__global float*)(dst + dst_offset + (3 * y + 2) * dst_step))[i] = v.z;
-#else
-    ((__global float*)(dst + dst_offset + y * dst_step))[i] = v;
-#endif
 }
 
 #define LAT_ROW(base, step, off, r) ((__global const float*)((base) + (off) + (r) * (step)) + PAD)
 
-__kernel void tad_cost_lattice(__global const uchar* latL, int latL_step, int latL_offset,
-                               __global const uchar* latR, int latR_step, int latR_offset,
-                               __global uchar* dst, int dst_step, int dst_offset, int rows, int cols,
-                               int d0, float scale, float trunc)
+// Cost of the NPACK lanes d0 .. d0+NPACK-1 at (x, y).
+inline LANES_T latticeCost(__global const uchar* latL, int latL_step, int latL_offset, __global const uchar* latR,
+                           int latR_step, int latR_offset, int cols, int x, int y, int d0, float scale, float trunc)
 {
-    const int x = get_global_id(0), y = get_global_id(1);
-    if (x >= cols || y >= rows)
-        return;
     const int QW = Q * cols;
     // Start indices clamped into the padding: a run that starts beyond it lies wholly in it.
-    const int mL = clamp(Q * x + LA * d0, -PAD, QW), mR = clamp(QW - 1 - Q * x + RB * d0, -PAD, QW);
+    // (The right run, read forwards, starts at Q*x - RB*(d0 + NPACK-1), clamped alike.)
+    const int mL = clamp(Q * x + LA * d0, -PAD, QW);
+    const int mR = QW - NPACK - clamp(QW - 1 - Q * x + RB * d0, -PAD, QW) + (RB ? 0 : NPACK - 1);
     // Channel c of row y is lattice row CN*y + c (written out: twice as fast on PoCL as a loop).
     __global const float* lr = LAT_ROW(latL, latL_step, latL_offset, CN * y) + mL;
     __global const float* rr = LAT_ROW(latR, latR_step, latR_offset, CN * y) + mR;
@@ -259,7 +287,7 @@ __kernel void tad_cost_lattice(__global const uchar* latL, int latL_step, int la
 #define SAMPLE_L(c) ((LANES_T)(lr[(c) * (latL_step / 4)]))
 #endif
 #if RB
-#define SAMPLE_R(c) VLOADN(0, rr + (c) * (latR_step / 4))
+#define SAMPLE_R(c) REVERSED(VLOADN(0, rr + (c) * (latR_step / 4)))
 #else
 #define SAMPLE_R(c) ((LANES_T)(rr[(c) * (latR_step / 4)]))
 #endif
@@ -270,6 +298,19 @@ __kernel void tad_cost_lattice(__global const uchar* latL, int latL_step, int la
 #else
     const LANES_T g = fabs(SAMPLE_L(0) - SAMPLE_R(0));
 #endif
-    ((__global LANES_T*)(dst + dst_offset + y * dst_step))[x] = scale * MINV(g, (LANES_T)(trunc));
+    return scale * MINV(g, (LANES_T)(trunc));
 }
+
+__kernel void tad_cost_lattice(__global const uchar* latL, int latL_step, int latL_offset,
+                               __global const uchar* latR, int latR_step, int latR_offset,
+                               __global uchar* dst, int dst_step, int dst_offset, int rows, int cols,
+                               int d0, float scale, float trunc)
+{
+    const int x = get_global_id(0), y = get_global_id(1);
+    if (x >= cols || y >= rows)
+        return;
+    ((__global LANES_T*)(dst + dst_offset + y * dst_step))[x] =
+        latticeCost(latL, latL_step, latL_offset, latR, latR_step, latR_offset, cols, x, y, d0, scale, trunc);
+}
+
 #endif
