@@ -5,6 +5,7 @@
 // (data/teddy) and compares it with the true centre view im4.png.
 #include "sample_common.hpp"
 
+#include <opencv2/core/ocl.hpp>
 #include <opencv2/stereoview.hpp>
 
 #include <algorithm>
@@ -123,7 +124,8 @@ int main(int argc, char** argv)
 {
     return runSample("stereoview_synthesize", [&]() -> int {
         Args args(argc, argv, {"left", "right", "data", "truth", "s", "views", "aggregator", "mode", "num-disparities",
-                               "truncation", "median", "repeat", "out", "disparity-out", "scale", "holes-out"});
+                               "truncation", "median", "repeat", "device", "out", "disparity-out", "scale",
+                               "holes-out"});
         if (args.help())
         {
             std::printf(kUsage, sceneLayoutsHelp().c_str());
@@ -145,6 +147,7 @@ int main(int argc, char** argv)
         const int truncation = (int)args.integer("truncation", 32, 1, 255);
         const bool median = args.onOff("median", true);
         const int repeat = (int)args.integer("repeat", 1, 1, 1000);
+        const bool onDevice = args.choice("device", "cpu", {"cpu", "opencl"}) == "opencl";
         const double scale = args.real("scale", 4.0, 1e-6, 65535.0);
         const std::string outPath = args.str("out", numViews ? "view.png" : (s == 0.5 ? "centre_view.png" : "view.png"));
         const std::string dispOut = args.str("disparity-out"), holesOut = args.str("holes-out");
@@ -211,6 +214,37 @@ int main(int argc, char** argv)
 
         cv::Ptr<sv::ViewSynthesizer> synth =
             sv::ViewSynthesizer::create(sv::createCostAggregator(aggName), mode, numDisparities, truncation, median);
+        cv::UMat uLeft, uRight;
+        if (onDevice)
+        {
+            cv::ocl::setUseOpenCL(true);
+            if (!cv::ocl::useOpenCL())
+                CV_Error(cv::Error::OpenCLApiCallError,
+                         "--device opencl: OpenCV finds no usable OpenCL device (on a CPU-only machine set "
+                         "OPENCV_OPENCL_DEVICE=:CPU: so that OpenCV takes PoCL)");
+            const cv::ocl::Device& dev = cv::ocl::Device::getDefault();
+            std::printf("device     OpenCL: %s (%s)\n", dev.name().c_str(), dev.version().c_str());
+            left.copyTo(uLeft);
+            right.copyTo(uRight);
+            // first call builds the kernels (cached afterwards): not part of the reported times
+            cv::UMat warm;
+            synth->synthesize(uLeft, uRight, numViews ? 0.5 : s, warm);
+        }
+        else
+            std::printf("device     CPU (cv::Mat), %d threads\n", cv::getNumThreads());
+        // One view through the chosen path; outputs come back as Mat for writing.
+        auto synthesizeOne = [&](double at, cv::Mat& view, cv::Mat& disparity, cv::Mat& holes) {
+            if (!onDevice)
+            {
+                synth->synthesize(left, right, at, view, disparity, holes);
+                return;
+            }
+            cv::UMat v, d, h;
+            synth->synthesize(uLeft, uRight, at, v, d, h);
+            v.copyTo(view);
+            d.copyTo(disparity);
+            h.copyTo(holes);
+        };
         auto printRange = [&]() {
             const int S = synth->getLastNumDisparities();
             std::printf("range      0..%d (%d disparities, %s)", S - 1, S, numDisparities ? "given" : "estimated");
@@ -227,7 +261,7 @@ int main(int argc, char** argv)
             cv::Mat view, disparity, holes;
             for (int r = 0; r < repeat; r++)
             {
-                synth->synthesize(left, right, s, view, disparity, holes);
+                synthesizeOne(s, view, disparity, holes);
                 runs.push_back(synth->getLastStageTimes());
             }
             std::vector<sv::StageTimes> sorted = runs;
@@ -276,7 +310,16 @@ int main(int argc, char** argv)
                         mode == sv::FORWARD_WARPING ? "D0 estimated once, warped to every view"
                                                     : "Ds estimated for every view");
             std::fflush(stdout);
-            synth->synthesizeViews(left, right, positions, views);
+            if (onDevice)
+            {
+                std::vector<cv::UMat> uviews;
+                synth->synthesizeViews(uLeft, uRight, positions, uviews);
+                views.resize(uviews.size());
+                for (size_t i = 0; i < uviews.size(); i++)
+                    uviews[i].copyTo(views[i]);
+            }
+            else
+                synth->synthesizeViews(left, right, positions, views);
             printRange();
             const sv::StageTimes t = synth->getLastStageTimes();
             printStageTimes(t, numViews);
@@ -288,7 +331,7 @@ int main(int argc, char** argv)
             if (perView)
             {
                 cv::Mat disparity, holes;
-                synth->synthesize(left, right, positions[i], view, disparity, holes);
+                synthesizeOne(positions[i], view, disparity, holes);
                 if (!dispOut.empty())
                     writeDisparity(numberedPath(dispOut, i), disparity, scale);
                 if (!holesOut.empty())

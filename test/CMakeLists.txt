@@ -28,4 +28,8 @@ if(TARGET stereoview_synthesize)
     list(APPEND _bad_files_args $<TARGET_FILE:stereoview_disparity>)
   endif()
   add_test(NAME samples_bad_files COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/samples_bad_files.sh ${_bad_files_args})
+  # --device opencl: the sample's UMat path on PoCL gives the CPU path's picture.
+  add_test(NAME sample_device_opencl
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sample_device.sh $<TARGET_FILE:stereoview_synthesize>)
+  set_tests_properties(sample_device_opencl PROPERTIES ENVIRONMENT "OPENCV_OPENCL_DEVICE=:CPU:")
 endif()
