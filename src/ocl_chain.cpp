@@ -813,38 +813,35 @@ bool ocl_handleHoles(InputArray left, InputArray right, double s, InputOutputArr
     return handleHolesDevice(I0, I1, s, V, H, D, borderWidth, gapThreshold, true, lastBorderWidth);
 }
 
-bool ocl_synthesize(const ViewSynthesizer& vs, InputArray left, InputArray right, double s, OutputArray _view,
-                    OutputArray _disparity, OutputArray _holeMask, StageTimes& result)
+namespace {
+
+//! The synthesizer's front end on the device into D, its stage times added to `st`.
+bool synthFrontEnd(const ViewSynthesizer& vs, const DeviceImages& im, InputArray left, double s, UMat& D,
+                   StageTimes& st)
 {
-    const double tick = 1000.0 / getTickFrequency();
-    const int64 t0 = getTickCount();
-    // Filled here and handed over on success only: a fallback to the CPU path starts clean.
-    StageTimes times;
-    times.rangeEstimation = result.rangeEstimation; // from the caller's prepare()
-    DeviceImages im;
-    if (!im.init(left, right))
-        return false;
-    const bool forward = vs.getMode() == FORWARD_WARPING;
     FrontEndTimes ft;
-    UMat& D = scratchBuffer("synth.D");
     D.create(im.left.size(), CV_32FC1);
     Ptr<CostAggregator> agg = vs.getAggregator();
-    if (!frontEndDevice(im, left, forward ? 0.0 : s, vs.getLastNumDisparities(), vs.getTruncation(), *agg,
-                        vs.getMedianFilter(), D, &ft))
+    if (!frontEndDevice(im, left, s, vs.getLastNumDisparities(), vs.getTruncation(), *agg, vs.getMedianFilter(), D,
+                        &ft))
         return false;
-    times.cost = ft.cost;
-    times.aggregation = ft.aggregation;
-    times.selection = ft.selection;
-    times.refinement = ft.refinement;
+    st.cost += ft.cost;
+    st.aggregation += ft.aggregation;
+    st.selection += ft.selection;
+    st.refinement += ft.refinement;
+    return true;
+}
 
-    int64 t = getTickCount();
-    _view.create(im.left.size(), im.left.type());
-    UMat view = _view.getUMat();
-    if (view.u == im.left.u || view.u == im.right.u)
-        return false; // the view aliases an input: the CPU path copies
+/** One view from D (D0 splatted forward, or Ds sampled inversely) into `view`, then hole
+handling; `holesBefore` (if needed) gets the hole mask before hole handling. */
+bool synthRenderView(const ViewSynthesizer& vs, const DeviceImages& im, const UMat& D, double s, UMat& view,
+                     OutputArray holesBefore, StageTimes& st)
+{
+    const double tick = 1000.0 / getTickFrequency();
     UMat& hole = scratchBuffer("synth.hole");
     UMat& vdisp = scratchBuffer("synth.vdisp");
-    if (forward)
+    const int64 t = getTickCount();
+    if (vs.getMode() == FORWARD_WARPING)
     {
         if (!forwardWarpDevice(im, D, s, ForwardWarper::FROM_LEFT, view, hole, vdisp))
             return false;
@@ -856,22 +853,46 @@ bool ocl_synthesize(const ViewSynthesizer& vs, InputArray left, InputArray right
         D.copyTo(vdisp);
     }
     ocl::finish();
-    int64 t1 = getTickCount();
-    times.warping = (t1 - t) * tick;
-    if (_holeMask.needed())
-        hole.copyTo(_holeMask); // the holes before hole handling
+    const int64 t1 = getTickCount();
+    st.warping += (t1 - t) * tick;
+    if (holesBefore.needed())
+        hole.copyTo(holesBefore);
     if (!handleHolesDevice(im.left, im.right, s, view, hole, vdisp, vs.getBorderWidth(), vs.getGapThreshold(), false,
                            nullptr))
         return false;
     ocl::finish();
-    times.holeHandling = (getTickCount() - t1) * tick;
+    st.holeHandling += (getTickCount() - t1) * tick;
+    return true;
+}
+
+} // namespace
+
+bool ocl_synthesize(const ViewSynthesizer& vs, InputArray left, InputArray right, double s, OutputArray _view,
+                    OutputArray _disparity, OutputArray _holeMask, StageTimes& result)
+{
+    const double tick = 1000.0 / getTickFrequency();
+    const int64 t0 = getTickCount();
+    // Filled here and handed over on success only: a fallback to the CPU path starts clean.
+    StageTimes times;
+    times.rangeEstimation = result.rangeEstimation; // from the caller's prepare()
+    DeviceImages im;
+    if (!im.init(left, right))
+        return false;
+    UMat& D = scratchBuffer("synth.D");
+    if (!synthFrontEnd(vs, im, left, vs.getMode() == FORWARD_WARPING ? 0.0 : s, D, times))
+        return false;
+    _view.create(im.left.size(), im.left.type());
+    UMat view = _view.getUMat();
+    if (view.u == im.left.u || view.u == im.right.u)
+        return false; // the view aliases an input: the CPU path copies
+    if (!synthRenderView(vs, im, D, s, view, _holeMask, times))
+        return false;
     if (_disparity.needed())
         D.copyTo(_disparity);
     times.total = (getTickCount() - t0) * tick;
     result = times;
     return true;
 }
-
 
 bool ocl_synthesizeViews(const ViewSynthesizer& vs, InputArray left, InputArray right,
                          const std::vector<double>& positions, OutputArrayOfArrays views, StageTimes& times)
@@ -899,49 +920,14 @@ bool ocl_synthesizeViews(const ViewSynthesizer& vs, InputArray left, InputArray 
     StageTimes st; // committed to `times` only on success (the CPU fallback sums into it)
     st.rangeEstimation = times.rangeEstimation;
     UMat& D = scratchBuffer("synth.D");
-    D.create(size, CV_32FC1);
-    Ptr<CostAggregator> agg = vs.getAggregator();
-    auto frontEnd = [&](double s) {
-        FrontEndTimes ft;
-        if (!frontEndDevice(im, left, s, vs.getLastNumDisparities(), vs.getTruncation(), *agg, vs.getMedianFilter(),
-                            D, &ft))
-            return false;
-        st.cost += ft.cost;
-        st.aggregation += ft.aggregation;
-        st.selection += ft.selection;
-        st.refinement += ft.refinement;
-        return true;
-    };
-    if (forward && !frontEnd(0.0)) // D0 once, reused by every view (forward_splat only reads it)
+    if (forward && !synthFrontEnd(vs, im, left, 0.0, D, st)) // D0 once, reused by every view
         return false;
-    UMat& hole = scratchBuffer("synth.hole");
-    UMat& vdisp = scratchBuffer("synth.vdisp");
     for (int i = 0; i < n; i++)
     {
-        const double s = positions[i];
-        if (!forward && !frontEnd(s)) // Ds on the view's lattice
+        if (!forward && !synthFrontEnd(vs, im, left, positions[i], D, st)) // Ds on the view's lattice
             return false;
-        UMat& view = views.getUMatRef(i);
-        const int64 t = getTickCount();
-        if (forward)
-        {
-            if (!forwardWarpDevice(im, D, s, ForwardWarper::FROM_LEFT, view, hole, vdisp))
-                return false;
-        }
-        else
-        {
-            if (!inverseWarpDevice(im, D, s, vs.getColorThreshold(), view, hole))
-                return false;
-            D.copyTo(vdisp);
-        }
-        ocl::finish();
-        const int64 t1 = getTickCount();
-        st.warping += (t1 - t) * tick;
-        if (!handleHolesDevice(im.left, im.right, s, view, hole, vdisp, vs.getBorderWidth(), vs.getGapThreshold(),
-                               false, nullptr))
+        if (!synthRenderView(vs, im, D, positions[i], views.getUMatRef(i), noArray(), st))
             return false;
-        ocl::finish();
-        st.holeHandling += (getTickCount() - t1) * tick;
     }
     st.total = (getTickCount() - t0) * tick;
     times = st;
