@@ -221,8 +221,8 @@ bool tadCostPacked(const UMat& L, const UMat& R, int cn, int d0, int npack, doub
                       scale, trunc)
             .run(L.cols, L.rows);
     }
-    Vec<int, 8> iL, iR;
-    Vec<float, 8> fL, fR;
+    Vec<int, kPack> iL, iR;
+    Vec<float, kPack> fL, fR;
     for (int k = 0; k < npack; k++)
     {
         splitOffset(s * (d0 + k), iL[k], fL[k]);
@@ -236,14 +236,10 @@ bool tadCostPacked(const UMat& L, const UMat& R, int cn, int d0, int npack, doub
                       Vec4f(fL[0], 0, 0, 0), Vec4i(iR[0], 0, 0, 0), Vec4f(fR[0], 0, 0, 0), scale, trunc)
             .run(L.cols, L.rows);
     }
+    CV_Assert(npack == kPack); // the sweep's eight lanes: int8 / float8 offsets
     Launch l("tad_cost_x4", ocl::stereoview::matching_cost_oclsrc, opts);
-    l.args(KA::ReadOnlyNoSize(L), KA::ReadOnlyNoSize(R), KA::WriteOnly(cost));
-    if (npack == 8)
-        l.args(iL, fL, iR, fR);
-    else
-        l.args(Vec4i(iL[0], iL[1], iL[2], iL[3]), Vec4f(fL[0], fL[1], fL[2], fL[3]), Vec4i(iR[0], iR[1], iR[2], iR[3]),
-               Vec4f(fR[0], fR[1], fR[2], fR[3]));
-    return l.args(scale, trunc).run((L.cols + 3) / 4, L.rows);
+    return l.args(KA::ReadOnlyNoSize(L), KA::ReadOnlyNoSize(R), KA::WriteOnly(cost), iL, fL, iR, fR, scale, trunc)
+        .run((L.cols + 3) / 4, L.rows);
 }
 
 //! One (kernel, options) pass src -> dst over the whole plane, dst of src's type.

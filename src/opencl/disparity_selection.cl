@@ -1,18 +1,14 @@
 // Disparity selection (winner-takes-all over a running minimum, the paper's depth-test trick)
 // and refinement (3x3 median), as disparity_selection.cpp and disparity_refinement.cpp.
 //
-// Build options: -D NPACK=1|4|8|16 (disparity planes per cost pixel) for wta_update.
+// Build options: -D NPACK=1|4|8 (disparity planes per cost pixel) for wta_update.
 
 // fmin/fmax are library calls that PoCL does not vectorise (10x slower on the median); the
 // select() form is vectorised and equal for the finite values handled here.
 #define MINV(a, b) select((a), (b), (b) < (a))
 #define MAXV(a, b) select((a), (b), (b) > (a))
 
-#if NPACK == 16
-#define CT float16
-#define LANES (int16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15)
-#define VSTORE_CT vstore16
-#elif NPACK == 8
+#if NPACK == 8
 #define CT float8
 #define LANES (int8)(0, 1, 2, 3, 4, 5, 6, 7)
 #define VSTORE_CT vstore8

@@ -193,11 +193,7 @@ __kernel void tad_cost_x4(__global const uchar* left, int left_step, int left_of
 // tad()'s, so the result is the same.
 #define PAD (NPACK + 1)
 
-#if NPACK == 16
-#define LANES_T float16
-#define VLOADN vload16
-#define REVERSED(v) (v).sfedcba9876543210
-#elif NPACK == 8
+#if NPACK == 8
 #define LANES_T float8
 #define VLOADN vload8
 #define REVERSED(v) (v).s76543210
