@@ -53,7 +53,7 @@ bool ocl_selectWinnerTakesAll(InputArray cost, int disparity, InputOutputArray b
 bool ocl_refineDisparityMedian(InputArray disparity, OutputArray refined);
 
 /** Front end on validated input (DisparityEstimator::compute()): guide preparation, the
-packed plane sweep (four disparities per float4: cost -> aggregation -> WTA), median. */
+packed plane sweep (eight disparities per float8: cost -> aggregation -> WTA), median. */
 bool ocl_estimateFrontEnd(InputArray left, InputArray right, double s, int numDisparities, int truncation,
                           CostAggregator& aggregator, bool median, OutputArray disparity,
                           FrontEndTimes* times = nullptr);

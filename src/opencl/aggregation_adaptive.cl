@@ -6,7 +6,7 @@
 // not read.
 //
 // Build options: -D R=radius; -D CN=1|3 and -D PIX=float|float4 (guide pixels, as produced
-// by to_pixels in matching_cost.cl) for aw_weights; -D T=float|float4 for the passes.
+// by to_pixels in matching_cost.cl) for aw_weights; -D T=float|float8 for the passes.
 
 #define K (2 * R + 1)
 

@@ -5,7 +5,7 @@
 // 2 (edge after); the pair of passes is iterated k times (window 4k+1). Taps outside the
 // image are dropped and the kernel renormalised over the rest.
 //
-// Build options: -D T=float|float4.
+// Build options: -D T=float|float8 (one plane or eight packed disparity planes).
 
 #define ROW(base, step, off, y) ((__global T*)((base) + (off) + (y) * (step)))
 #define BROW(base, step, off, y) ((__global const uchar*)((base) + (off) + (y) * (step)))

@@ -2,7 +2,7 @@
 // aggregation_square.cl) followed by a separable min filter of radius t, clipped to the
 // image, as aggregation_shiftable.cpp.
 //
-// Build options: -D T=float|float4, -D RT=shift radius t (>= 1).
+// Build options: -D T=float|float8, -D RT=shift radius t (>= 1).
 
 // fmin/fmax are library calls that PoCL does not vectorise (10x slower on the median); the
 // select() form is vectorised and equal for the finite values handled here.

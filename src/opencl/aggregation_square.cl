@@ -2,7 +2,7 @@
 // of the window inside the image, as boxAggregateBand() in aggregation_square.cpp:
 // out = (sum over the clipped window) * (1/countX) * (1/countY).
 //
-// Build options: -D T=float|float4 (one plane or four packed disparity planes), -D R=radius.
+// Build options: -D T=float|float8 (one plane or eight packed disparity planes), -D R=radius.
 
 #define ROW(base, step, off, y) ((__global T*)((base) + (off) + (y) * (step)))
 

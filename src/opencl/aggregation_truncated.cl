@@ -6,7 +6,7 @@
 // runs one chain along a row (horizontal pass) or a column (vertical pass), so the x-adjacent
 // work-items of the vertical pass read adjacent memory.
 //
-// Build options: -D T=float|float4, -D R=window radius r.
+// Build options: -D T=float|float8, -D R=window radius r.
 // invGeo[n-1] = 1 / sum_{k<n} q^k for n = 1..r+1 in-image taps (host, in double).
 
 // fmin/fmax are library calls that PoCL does not vectorise (10x slower on the median); the
