@@ -57,6 +57,17 @@ inline bool sceneOk(benchmark::State& state, const ScenePair& sc)
     return true;
 }
 
+//! The last call's per-stage times (ms) as counters t_cost, t_aggregation, ..., t_holes.
+inline void setStageCounters(benchmark::State& state, const cv::stereoview::StageTimes& t)
+{
+    state.counters["t_cost"] = t.cost;
+    state.counters["t_aggregation"] = t.aggregation;
+    state.counters["t_selection"] = t.selection;
+    state.counters["t_refinement"] = t.refinement;
+    state.counters["t_warping"] = t.warping;
+    state.counters["t_holes"] = t.holeHandling;
+}
+
 void registerPipeline(); // perf_pipeline.cpp: Synthesize, Disparity, Stage, Peer
 void registerGrowth();   // perf_growth.cpp: Growth/*
 

@@ -70,13 +70,7 @@ void registerPipeline()
                         vs->synthesize(sc.left, sc.right, sc.s, view);
                     timedLoop(st, [&] { vs->synthesize(sc.left, sc.right, sc.s, view); },
                               (double)sc.left.total() * sc.numDisparities);
-                    const StageTimes t = vs->getLastStageTimes();
-                    st.counters["t_cost"] = t.cost;
-                    st.counters["t_aggregation"] = t.aggregation;
-                    st.counters["t_selection"] = t.selection;
-                    st.counters["t_refinement"] = t.refinement;
-                    st.counters["t_warping"] = t.warping;
-                    st.counters["t_holes"] = t.holeHandling;
+                    setStageCounters(st, vs->getLastStageTimes());
                 }), scn);
             }
             const std::string nm = "Disparity/" + scn + "/" + a;

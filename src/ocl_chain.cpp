@@ -23,39 +23,45 @@ int64 oclKernelLaunches()
 
 namespace {
 
+/* A program's source: common.cl, then for a last aggregation pass fused with the WTA
+   (-D FUSE_WTA) disparity_selection.cl, then the stage's file; cl2cpp embeds each file on its
+   own and OpenCL C cannot #include embedded text. Made once per combination. */
+const ocl::ProgramSource& programSource(const ocl::ProgramSource& stage, bool withSelection)
+{
+    static std::mutex mtx;
+    static std::map<std::pair<const ocl::ProgramSource*, bool>, ocl::ProgramSource> composed;
+    std::lock_guard<std::mutex> lock(mtx);
+    const auto key = std::make_pair(&stage, withSelection);
+    auto it = composed.find(key);
+    if (it == composed.end())
+    {
+        String code = ocl::stereoview::common_oclsrc.source() + "\n";
+        if (withSelection)
+            code += ocl::stereoview::disparity_selection_oclsrc.source() + "\n";
+        it = composed.emplace(key, ocl::ProgramSource(code + stage.source())).first;
+    }
+    return it->second;
+}
+
 /* Programs are built once per (source, options, context) and kept: cv::ocl::Context caches
    them too, but keying by our own string avoids even its source hashing, and a failed build
    is remembered (no retry per call). Kernels are created per call from the cached program
    (clCreateKernel is cheap; a cv::ocl::Kernel object cannot be re-run while in flight). */
-ocl::Program getProgram(const ocl::ProgramSource& src, const String& opts)
+ocl::Program getProgram(const ocl::ProgramSource& stage, const String& opts, bool withSelection)
 {
     static std::mutex mtx;
     static std::map<std::string, ocl::Program> cache;
     const ocl::Context& ctx = ocl::Context::getDefault();
-    const std::string key = format("%p|%p|", (const void*)&src, ctx.ptr()) + opts;
+    const std::string key = format("%p|%d|%p|", (const void*)&stage, (int)withSelection, ctx.ptr()) + opts;
     std::lock_guard<std::mutex> lock(mtx);
     auto it = cache.find(key);
     if (it != cache.end())
         return it->second;
     String err;
-    ocl::Program prog(src, opts, err);
+    ocl::Program prog(programSource(stage, withSelection), opts, err);
     // A failed build leaves prog empty: remembered, and the CPU path takes over.
     cache[key] = prog;
     return prog;
-}
-
-//! The aggregator's source with disparity_selection.cl in front (-D FUSE_WTA programs).
-const ocl::ProgramSource& fusedWithWta(const ocl::ProgramSource& aggregatorSource)
-{
-    static std::mutex mtx;
-    static std::map<const ocl::ProgramSource*, ocl::ProgramSource> fused;
-    std::lock_guard<std::mutex> lock(mtx);
-    auto it = fused.find(&aggregatorSource);
-    if (it == fused.end())
-        it = fused.emplace(&aggregatorSource, ocl::ProgramSource(ocl::stereoview::disparity_selection_oclsrc.source() +
-                                                                 "\n" + aggregatorSource.source()))
-                 .first;
-    return it->second;
 }
 
 //! Where a fused last aggregation pass puts its WTA update (see wta_store()).
@@ -71,16 +77,13 @@ struct Launch
 {
     ocl::Kernel k;
     int n = 0; // arguments set so far
-    Launch(const char* name, const ocl::ProgramSource& src, const String& opts)
-    {
-        ocl::Program p = getProgram(src, opts);
-        if (p.ptr())
-            k.create(name, p);
-    }
+    Launch(const char* name, const ocl::ProgramSource& src, const String& opts) : Launch(name, src, opts, nullptr) {}
     //! Final aggregation pass: fused with the WTA update when `wta` is given.
     Launch(const char* name, const ocl::ProgramSource& src, const String& opts, const WtaTarget* wta)
-        : Launch(name, wta ? fusedWithWta(src) : src, wta ? opts + " -D FUSE_WTA" : opts)
     {
+        ocl::Program p = getProgram(src, wta ? opts + " -D FUSE_WTA" : opts, wta != nullptr);
+        if (p.ptr())
+            k.create(name, p);
     }
     bool ok() const { return !k.empty(); }
     //! Appends arguments after those already set.
@@ -212,6 +215,7 @@ one vector load per lane group and channel; otherwise four pixels per work-item.
 bool tadCostPacked(const UMat& L, const UMat& R, int cn, int d0, int npack, double s, int truncation,
                    const CostLattice* lattice, UMat& cost)
 {
+    CV_Assert(npack == 1 || npack == kPack); // one plane, or the sweep's eight lanes (int8 / float8)
     cost.create(L.size(), CV_32FC(npack));
     const float scale = 255.f / truncation, trunc = (float)truncation;
     if (lattice)
@@ -232,11 +236,10 @@ bool tadCostPacked(const UMat& L, const UMat& R, int cn, int d0, int npack, doub
     if (npack == 1)
     {
         Launch l("tad_cost", ocl::stereoview::matching_cost_oclsrc, opts);
-        return l.args(KA::ReadOnlyNoSize(L), KA::ReadOnlyNoSize(R), KA::WriteOnly(cost), Vec4i(iL[0], 0, 0, 0),
-                      Vec4f(fL[0], 0, 0, 0), Vec4i(iR[0], 0, 0, 0), Vec4f(fR[0], 0, 0, 0), scale, trunc)
+        return l.args(KA::ReadOnlyNoSize(L), KA::ReadOnlyNoSize(R), KA::WriteOnly(cost), iL[0], fL[0], iR[0], fR[0],
+                      scale, trunc)
             .run(L.cols, L.rows);
     }
-    CV_Assert(npack == kPack); // the sweep's eight lanes: int8 / float8 offsets
     Launch l("tad_cost_x4", ocl::stereoview::matching_cost_oclsrc, opts);
     return l.args(KA::ReadOnlyNoSize(L), KA::ReadOnlyNoSize(R), KA::WriteOnly(cost), iL, fL, iR, fR, scale, trunc)
         .run((L.cols + 3) / 4, L.rows);
@@ -271,7 +274,7 @@ bool awWeightsFromPixels(const UMat& pix, int cn, int r, double gammaColor, doub
     prox.copyTo(uprox);
     wH.create(size.height * K, size.width, CV_32F);
     wV.create(size.height * K, size.width, CV_32F);
-    const String wopts = format("-D R=%d -D CN=%d -D PIX=%s", r, cn, cn == 3 ? "float4" : "float");
+    const String wopts = format("-D R=%d -D CN=%d", r, cn);
     Launch l("aw_weights", ocl::stereoview::aggregation_adaptive_oclsrc, wopts);
     return l.args(KA::ReadOnlyNoSize(pix), KA::WriteOnlyNoSize(wH), KA::WriteOnlyNoSize(wV), size.height, size.width,
                   KA::PtrReadOnly(uprox), (float)(1.0 / gammaColor))

@@ -27,19 +27,8 @@ public:
         checkViewPosition(s);
         times_ = StageTimes();
         prepare(left, right);
-        bool onDevice = false;
-        if (view.isUMat() && ocl::useOpenCL())
-        {
-            try
-            {
-                onDevice = ocl_synthesize(*this, left, right, s, view, disparity, holeMask, times_);
-            }
-            catch (const cv::Exception&) // a kernel that cannot build or run: the CPU path below
-            {
-                onDevice = false;
-            }
-        }
-        if (!onDevice)
+        if (!onDevice(view.isUMat(),
+                      [&] { return ocl_synthesize(*this, left, right, s, view, disparity, holeMask, times_); }))
         {
             // Forward: D0 (s = 0) splatted to s; inverse: Ds estimated on the view's lattice.
             Mat d, v, h;
@@ -67,19 +56,8 @@ public:
         prepare(left, right);
         // std::vector<UMat> views: the whole chain on the device (D0 once in forward mode);
         // other output kinds (std::vector<Mat>, also with UMat inputs) take the CPU path.
-        bool onDevice = false;
-        if (views.kind() == _InputArray::STD_VECTOR_UMAT && ocl::useOpenCL())
-        {
-            try
-            {
-                onDevice = ocl_synthesizeViews(*this, left, right, positions, views, times_);
-            }
-            catch (const cv::Exception&) // a kernel that cannot build or run: the CPU path below
-            {
-                onDevice = false;
-            }
-        }
-        if (!onDevice)
+        if (!onDevice(views.kind() == _InputArray::STD_VECTOR_UMAT,
+                      [&] { return ocl_synthesizeViews(*this, left, right, positions, views, times_); }))
         {
             std::vector<Mat> out(positions.size());
             Mat d0;
@@ -95,15 +73,7 @@ public:
                 renderView(left, right, positions[i], d, out[i], h);
             }
             views.create((int)out.size(), 1, left.type());
-            const bool umatViews = views.kind() == _InputArray::STD_VECTOR_UMAT;
-            for (size_t i = 0; i < out.size(); i++)
-            {
-                views.create(out[i].size(), out[i].type(), (int)i);
-                if (umatViews) // getMatRef() takes Mat containers only
-                    out[i].copyTo(views.getUMatRef((int)i));
-                else
-                    out[i].copyTo(views.getMatRef((int)i));
-            }
+            views.assign(out); // copies into a std::vector<Mat> or std::vector<UMat>
         }
         times_.total = (getTickCount() - t0) * 1000.0 / getTickFrequency();
     }
@@ -154,6 +124,23 @@ public:
     String getDefaultName() const CV_OVERRIDE { return "StereoView.ViewSynthesizer"; }
 
 private:
+    /** The device chain `run` when `eligible` (UMat outputs) and OpenCL is in use; false, and
+    the caller's CPU path runs, when it is not or a kernel cannot build or run. */
+    template <typename Run>
+    static bool onDevice(bool eligible, Run run)
+    {
+        if (!eligible || !ocl::useOpenCL())
+            return false;
+        try
+        {
+            return run();
+        }
+        catch (const cv::Exception&)
+        {
+            return false;
+        }
+    }
+
     void prepare(InputArray left, InputArray right)
     {
         checkImagePair(left, right);

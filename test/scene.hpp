@@ -128,6 +128,9 @@ struct Scene
         return vis;
     }
 
+    //! 255 where the view pixel at s shows a point that both inputs show.
+    cv::Mat visibleInBoth(double s) const { return visibleFromInput(s, true) & visibleFromInput(s, false); }
+
     /** Left pixels visible in the right view too (mask 255): the right view at x0 - d shows
     the same layer point. */
     cv::Mat leftVisibleInRight() const

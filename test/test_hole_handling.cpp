@@ -14,26 +14,6 @@ namespace {
 //! The large test scene: background d = 8, box d = 24, 320x160; at s = 0.5 all shifts are integers.
 Scene bigScene(int channels = 3) { return stereoview_test::frontoParallelScene(channels, Size(320, 160), 8, 24); }
 
-//! 255 where the view pixel at s shows a point that both inputs show (from the renderer).
-Mat visibleInBoth(const Scene& sc, double s)
-{
-    Mat Is, Ds, I0, D0, I1, D1;
-    sc.render(s, Is, Ds);
-    sc.render(0.0, I0, D0);
-    sc.render(1.0, I1, D1);
-    Mat vis(sc.size, CV_8U, Scalar(0));
-    for (int y = 0; y < sc.size.height; y++)
-        for (int x = 0; x < sc.size.width; x++)
-        {
-            const float d = Ds.at<float>(y, x);
-            const int r0 = (int)std::floor(x + s * d + 0.5), r1 = (int)std::floor(x - (1 - s) * d + 0.5);
-            if (d >= 0 && r0 >= 0 && r0 < sc.size.width && std::abs(D0.at<float>(y, r0) - d) < 0.5f && r1 >= 0 &&
-                r1 < sc.size.width && std::abs(D1.at<float>(y, r1) - d) < 0.5f)
-                vis.at<uchar>(y, x) = 255;
-        }
-    return vis;
-}
-
 /** The pixels of `cols` on the rows where the hole mask equals the truly occluded pixels there
 (the photometric test missed none of them, so each occlusion is one run). */
 Mat completeRows(const Mat& holes, const Mat& occluded, Range cols)
@@ -72,7 +52,7 @@ TEST(HoleHandling, InversePathEveryBranchIsExact)
     Rendered r(sc, s);
     Mat view, holes, Ds;
     InverseWarper::create()->warp(r.I0, r.I1, r.Dt, s, view, holes, Ds);
-    const Mat occluded = visibleInBoth(sc, s) == 0;
+    const Mat occluded = sc.visibleInBoth(s) == 0;
     const int W = sc.size.width;
     const Mat leftOcc = completeRows(holes, occluded, Range(70, 90));
     const Mat rightOcc = completeRows(holes, occluded, Range(190, 210));
@@ -264,7 +244,7 @@ TEST(HoleHandling, BorderWidthAutoAndOverride)
     Mat vo = v0.clone(), dOver = d0.clone();
     hh->handle(r.I0, r.I1, 0.5, vo, holes, dOver);
     EXPECT_EQ(hh->getLastBorderWidth(), sc.size.width);
-    const Mat occLeft = holes & completeRows(holes, visibleInBoth(sc, 0.5) == 0, Range(70, 90));
+    const Mat occLeft = holes & completeRows(holes, sc.visibleInBoth(0.5) == 0, Range(70, 90));
     ASSERT_GT(countNonZero(occLeft), 100);
     EXPECT_EQ(countNonZero((da != 8) & occLeft), 0);
     EXPECT_EQ(countNonZero((dOver != 24) & occLeft), 0);

@@ -50,7 +50,7 @@ TEST(InverseWarping, TrueViewDisparityGivesTrueViewAndOcclusions)
     sc.render(0.5, It, Dt);
     Mat view, holes, Ds;
     InverseWarper::create(20.0)->warp(I0, I1, Dt, 0.5, view, holes, Ds);
-    const Mat both = sc.visibleFromInput(0.5, true) & sc.visibleFromInput(0.5, false);
+    const Mat both = sc.visibleInBoth(0.5);
     const Mat occluded = both == 0;
     const Mat err = stereoview_test::maxAbsDiffPerPixel(view, It);
     EXPECT_EQ(countNonZero(err & both), 0); // exact where both cameras see the point
@@ -105,7 +105,7 @@ TEST(InverseWarping, SlantedSceneLinearResampling)
         sc.render(s, It, Dt);
         Mat view, holes;
         InverseWarper::create()->warp(I0, I1, Dt, s, view, holes);
-        const Mat both = sc.visibleFromInput(s, true) & sc.visibleFromInput(s, false);
+        const Mat both = sc.visibleInBoth(s);
         const Mat err = stereoview_test::maxAbsDiffPerPixel(view, It);
         const double nrmse = computeNRMSE(view, It, both);
         const double within4 = (double)countNonZero((err <= 4) & both) / countNonZero(both);

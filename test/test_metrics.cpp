@@ -111,32 +111,6 @@ TEST(Metrics, BadPixelRateHandMade)
     EXPECT_THROW(computeBadPixelRate(nanEst, truth), cv::Exception);
 }
 
-namespace {
-
-//! Ground truth from the renderer: view pixels whose point both inputs show.
-Mat visibleInBoth(const Scene& sc, double s)
-{
-    Mat Is, Ds, I0, D0, I1, D1;
-    sc.render(s, Is, Ds);
-    sc.render(0.0, I0, D0);
-    sc.render(1.0, I1, D1);
-    Mat vis(sc.size, CV_8U, Scalar(0));
-    for (int y = 0; y < sc.size.height; y++)
-        for (int x = 0; x < sc.size.width; x++)
-        {
-            const float d = Ds.at<float>(y, x);
-            if (d < 0)
-                continue;
-            const int r0 = (int)std::floor(x + s * d + 0.5), r1 = (int)std::floor(x - (1 - s) * d + 0.5);
-            if (r0 >= 0 && r0 < sc.size.width && std::abs(D0.at<float>(y, r0) - d) < 0.5f && r1 >= 0 &&
-                r1 < sc.size.width && std::abs(D1.at<float>(y, r1) - d) < 0.5f)
-                vis.at<uchar>(y, x) = 255;
-        }
-    return vis;
-}
-
-} // namespace
-
 TEST(Metrics, NonOccludedMaskMatchesTheScene)
 {
     // Fronto-parallel, integer shifts: exact.
@@ -150,7 +124,7 @@ TEST(Metrics, NonOccludedMaskMatchesTheScene)
         Mat mask;
         computeNonOccludedMask(D0, D1, s, mask);
         ASSERT_EQ(mask.type(), CV_8UC1);
-        EXPECT_EQ(countNonZero(mask != visibleInBoth(sc, s)), 0);
+        EXPECT_EQ(countNonZero(mask != sc.visibleInBoth(s)), 0);
         // x16 fixed point gives the same
         Mat d016, d116, mask16;
         D0.convertTo(d016, CV_16S, 16);
@@ -166,7 +140,7 @@ TEST(Metrics, NonOccludedMaskMatchesTheScene)
     sc.render(0.0, I, D0);
     sc.render(1.0, I, D1);
     computeNonOccludedMask(D0, D1, 0.5, mask);
-    const Mat truth = visibleInBoth(sc, 0.5);
+    const Mat truth = sc.visibleInBoth(0.5);
     const int diff = countNonZero(mask != truth);
     EXPECT_LE(diff, 65 + 58) << "of " << countNonZero(truth);
     // Middlebury: 0 = unknown, excluded

@@ -167,13 +167,7 @@ void registerOpenCL()
                 UMat view;
                 oclLoop(st, [&] { vs->synthesize(ds.left, ds.right, ds.sc->s, view); },
                         (double)ds.sc->left.total() * ds.sc->numDisparities);
-                const StageTimes t = vs->getLastStageTimes();
-                st.counters["t_cost"] = t.cost;
-                st.counters["t_aggregation"] = t.aggregation;
-                st.counters["t_selection"] = t.selection;
-                st.counters["t_refinement"] = t.refinement;
-                st.counters["t_warping"] = t.warping;
-                st.counters["t_holes"] = t.holeHandling;
+                setStageCounters(st, vs->getLastStageTimes());
             }));
         }
         minTime(reg("Disparity/" + scn + "/" + a + "/ocl", [scn, a](benchmark::State& st) {

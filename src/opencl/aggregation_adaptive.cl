@@ -5,12 +5,12 @@
 // horizontal pass and a vertical pass on its result. Out-of-image taps have weight 0 and are
 // not read.
 //
-// Build options: -D R=radius; -D CN=1|3 and -D PIX=float|float4 (guide pixels, as produced
-// by to_pixels in matching_cost.cl) for aw_weights; -D T=float|float8 for the passes.
+// Build options: -D R=radius; -D CN=1|3 (guide pixels as to_pixels in matching_cost.cl writes
+// them, PIX in common.cl) for aw_weights; -D T=float|float8 for the passes.
 
 #define K (2 * R + 1)
 
-#ifdef PIX
+#ifdef CN
 // Eight pixels x .. x+7 of one row per work-item, so that sqrt and exp run eight wide (PoCL
 // vectorises vector types, not work-items: with one pixel per work-item and scalar exp this
 // kernel took 60 ms at 450x375, a third of AW's chain).
@@ -124,7 +124,6 @@ __kernel void aw_weights(__global const uchar* guide, int guide_step, int guide_
 #endif
 
 #ifdef T
-#define ROW(base, step, off, y) ((__global T*)((base) + (off) + (y) * (step)))
 #define WROW(base, step, off, y, k) ((__global const float*)((base) + (off) + ((y) * K + (k)) * (step)))
 
 __kernel void aw_horizontal(__global const uchar* src, int src_step, int src_offset,
@@ -153,11 +152,7 @@ __kernel void aw_horizontal(__global const uchar* src, int src_step, int src_off
 
 __kernel void aw_vertical(__global const uchar* src, int src_step, int src_offset,
                           __global const uchar* wv, int wv_step, int wv_offset,
-                          __global uchar* dst, int dst_step, int dst_offset, int rows, int cols
-#ifdef FUSE_WTA
-    WTA_ARGS
-#endif
-)
+                          __global uchar* dst, int dst_step, int dst_offset, int rows, int cols LAST_PASS_ARGS)
 {
     const int x = get_global_id(0), y = get_global_id(1);
     if (x >= cols || y >= rows)
@@ -166,10 +161,6 @@ __kernel void aw_vertical(__global const uchar* src, int src_step, int src_offse
     T s = (T)(0.f);
     for (int k = ka; k < kb; k++)
         s = fma((T)(WROW(wv, wv_step, wv_offset, y, k)[x]), ROW(src, src_step, src_offset, y + k - R)[x], s);
-#ifdef FUSE_WTA
-    WTA_STORE(s, x, y);
-#else
-    ROW(dst, dst_step, dst_offset, y)[x] = s;
-#endif
+    LAST_PASS_STORE(s, x, y);
 }
 #endif

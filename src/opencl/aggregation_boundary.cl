@@ -7,7 +7,6 @@
 //
 // Build options: -D T=float|float8 (one plane or eight packed disparity planes).
 
-#define ROW(base, step, off, y) ((__global T*)((base) + (off) + (y) * (step)))
 #define BROW(base, step, off, y) ((__global const uchar*)((base) + (off) + (y) * (step)))
 
 inline uchar kernelCode(bool before, bool after)
@@ -83,11 +82,7 @@ __kernel void bo_horizontal(__global const uchar* src, int src_step, int src_off
 
 __kernel void bo_vertical(__global const uchar* src, int src_step, int src_offset,
                           __global const uchar* codes, int codes_step, int codes_offset,
-                          __global uchar* dst, int dst_step, int dst_offset, int rows, int cols
-#ifdef FUSE_WTA
-    WTA_ARGS
-#endif
-)
+                          __global uchar* dst, int dst_step, int dst_offset, int rows, int cols LAST_PASS_ARGS)
 {
     const int x = get_global_id(0), y = get_global_id(1);
     if (x >= cols || y >= rows)
@@ -110,9 +105,5 @@ __kernel void bo_vertical(__global const uchar* src, int src_step, int src_offse
         }
         o = clippedTaps(c, inside, a);
     }
-#ifdef FUSE_WTA
-    WTA_STORE(o, x, y);
-#else
-    ROW(dst, dst_step, dst_offset, y)[x] = o;
-#endif
+    LAST_PASS_STORE(o, x, y);
 }

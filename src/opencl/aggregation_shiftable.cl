@@ -4,12 +4,6 @@
 //
 // Build options: -D T=float|float8, -D RT=shift radius t (>= 1).
 
-// fmin/fmax are library calls that PoCL does not vectorise (10x slower on the median); the
-// select() form is vectorised and equal for the finite values handled here.
-#define MINV(a, b) select((a), (b), (b) < (a))
-#define MAXV(a, b) select((a), (b), (b) > (a))
-
-#define ROW(base, step, off, y) ((__global T*)((base) + (off) + (y) * (step)))
 
 __kernel void min_horizontal(__global const uchar* src, int src_step, int src_offset,
                              __global uchar* dst, int dst_step, int dst_offset, int rows, int cols)
@@ -26,11 +20,7 @@ __kernel void min_horizontal(__global const uchar* src, int src_step, int src_of
 }
 
 __kernel void min_vertical(__global const uchar* src, int src_step, int src_offset,
-                           __global uchar* dst, int dst_step, int dst_offset, int rows, int cols
-#ifdef FUSE_WTA
-    WTA_ARGS
-#endif
-)
+                           __global uchar* dst, int dst_step, int dst_offset, int rows, int cols LAST_PASS_ARGS)
 {
     const int x = get_global_id(0), y = get_global_id(1);
     if (x >= cols || y >= rows)
@@ -39,9 +29,5 @@ __kernel void min_vertical(__global const uchar* src, int src_step, int src_offs
     T m = ROW(src, src_step, src_offset, a)[x];
     for (int yy = a + 1; yy <= b; yy++)
         m = MINV(m, ROW(src, src_step, src_offset, yy)[x]);
-#ifdef FUSE_WTA
-    WTA_STORE(m, x, y);
-#else
-    ROW(dst, dst_step, dst_offset, y)[x] = m;
-#endif
+    LAST_PASS_STORE(m, x, y);
 }

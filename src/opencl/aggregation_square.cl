@@ -4,7 +4,6 @@
 //
 // Build options: -D T=float|float8 (one plane or eight packed disparity planes), -D R=radius.
 
-#define ROW(base, step, off, y) ((__global T*)((base) + (off) + (y) * (step)))
 
 // Vertical clipped sums of the columns.
 __kernel void box_vertical(__global const uchar* src, int src_step, int src_offset,
@@ -22,11 +21,7 @@ __kernel void box_vertical(__global const uchar* src, int src_step, int src_offs
 
 // Horizontal clipped sums of the column sums, then the renormalisation.
 __kernel void box_horizontal(__global const uchar* src, int src_step, int src_offset,
-                             __global uchar* dst, int dst_step, int dst_offset, int rows, int cols
-#ifdef FUSE_WTA
-    WTA_ARGS
-#endif
-)
+                             __global uchar* dst, int dst_step, int dst_offset, int rows, int cols LAST_PASS_ARGS)
 {
     const int x = get_global_id(0), y = get_global_id(1);
     if (x >= cols || y >= rows)
@@ -49,10 +44,6 @@ __kernel void box_horizontal(__global const uchar* src, int src_step, int src_of
     }
     const float invX = 1.f / (float)(min(cols - 1, x + R) - max(0, x - R) + 1);
     const float invY = 1.f / (float)(min(rows - 1, y + R) - max(0, y - R) + 1);
-#ifdef FUSE_WTA
-    WTA_STORE(s * invX * invY, x, y);
-#else
-    ROW(dst, dst_step, dst_offset, y)[x] = s * invX * invY;
-#endif
+    LAST_PASS_STORE(s * invX * invY, x, y);
 }
 

@@ -9,12 +9,6 @@
 // Build options: -D T=float|float8, -D R=window radius r.
 // invGeo[n-1] = 1 / sum_{k<n} q^k for n = 1..r+1 in-image taps (host, in double).
 
-// fmin/fmax are library calls that PoCL does not vectorise (10x slower on the median); the
-// select() form is vectorised and equal for the finite values handled here.
-#define MINV(a, b) select((a), (b), (b) < (a))
-#define MAXV(a, b) select((a), (b), (b) > (a))
-
-#define ROW(base, step, off, y) ((__global T*)((base) + (off) + (y) * (step)))
 
 // One row per work-item: HL(x) = sum_{u=0..r} q^u c(x-u) / WL(x), HR(x) likewise to the right.
 __kernel void tr_horizontal(__global const uchar* src, int src_step, int src_offset,
@@ -56,11 +50,7 @@ __kernel void tr_vertical(__global const uchar* hl, int hl_step, int hl_offset,
                           __global uchar* ul, int ul_step, int ul_offset,
                           __global uchar* ur, int ur_step, int ur_offset,
                           __global uchar* dst, int dst_step, int dst_offset, int rows, int cols,
-                          __global const float* invGeo, float q, float nq, float pa, float pb
-#ifdef FUSE_WTA
-    WTA_ARGS
-#endif
-)
+                          __global const float* invGeo, float q, float nq, float pa, float pb LAST_PASS_ARGS)
 {
     const int x = get_global_id(0);
     if (x >= cols)
@@ -105,10 +95,6 @@ __kernel void tr_vertical(__global const uchar* hl, int hl_step, int hl_offset,
         const T Ur = (vul + vur) * 0.5f, Br = (vbl + vbr) * 0.5f;
         const T mr = MINV(MINV(Lr, Rr), MINV(Ur, Br));
         const T F = (Ur + Br) * 0.5f;
-#ifdef FUSE_WTA
-        WTA_STORE(MINV(MINV(me + pa, mr + pb), F), x, y);
-#else
-        ROW(dst, dst_step, dst_offset, y)[x] = MINV(MINV(me + pa, mr + pb), F);
-#endif
+        LAST_PASS_STORE(MINV(MINV(me + pa, mr + pb), F), x, y);
     }
 }

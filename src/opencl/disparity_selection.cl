@@ -1,21 +1,12 @@
 // Disparity selection (winner-takes-all over a running minimum, the paper's depth-test trick)
 // and refinement (3x3 median), as disparity_selection.cpp and disparity_refinement.cpp.
 //
-// Build options: -D NPACK=1|4|8 (disparity planes per cost pixel) for wta_update.
-
-// fmin/fmax are library calls that PoCL does not vectorise (10x slower on the median); the
-// select() form is vectorised and equal for the finite values handled here.
-#define MINV(a, b) select((a), (b), (b) < (a))
-#define MAXV(a, b) select((a), (b), (b) > (a))
+// Build options: -D NPACK=1|8 (disparity planes per cost pixel) for wta_update.
 
 #if NPACK == 8
 #define CT float8
 #define LANES (int8)(0, 1, 2, 3, 4, 5, 6, 7)
 #define VSTORE_CT vstore8
-#elif NPACK == 4
-#define CT float4
-#define LANES (int4)(0, 1, 2, 3)
-#define VSTORE_CT vstore4
 #else
 #define CT float
 #endif

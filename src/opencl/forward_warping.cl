@@ -8,13 +8,6 @@
 // Build options: -D CN=1|3, -D SRC_T=uchar|float, -D FROM_LEFT=0|1, -D USE_DOUBLE (k*d in
 // double like the CPU path, when the device has fp64).
 
-#ifdef USE_DOUBLE
-#pragma OPENCL EXTENSION cl_khr_fp64 : enable
-#define REAL double
-#else
-#define REAL float
-#endif
-
 __kernel void forward_splat(__global const uchar* src, int src_step, int src_offset,
                             __global const uchar* disp, int disp_step, int disp_offset,
                             __global uchar* view, int view_step, int view_offset,

@@ -9,18 +9,6 @@
 // Build options: -D CN=1|3, -D T=uchar|float (image depth), -D T_UCHAR when T is uchar,
 // -D USE_DOUBLE (band widths in double like the CPU path, when the device has fp64).
 
-// fmin/fmax are library calls that PoCL does not vectorise (10x slower on the median); the
-// select() form is vectorised and equal for the finite values handled here.
-#define MINV(a, b) select((a), (b), (b) < (a))
-#define MAXV(a, b) select((a), (b), (b) > (a))
-
-#ifdef USE_DOUBLE
-#pragma OPENCL EXTENSION cl_khr_fp64 : enable
-#define REAL double
-#else
-#define REAL float
-#endif
-
 #define INVALID_DISPARITY (-1.f)
 #define CONFIDENT(H, D, x) ((H)[x] == 0 && (D)[x] >= 0.f)
 
@@ -89,8 +77,7 @@ inline void sideStats(__global const uchar* H, __global const float* D, __global
 inline T toT(float v)
 {
 #ifdef T_UCHAR
-    // = saturate_cast<uchar>(float): see TO_UCHAR in inverse_warping.cl
-    return (uchar)as_int(select(select(v, 0.f, v < 0.f), 255.f, v > 255.f) + 12582912.f);
+    return TO_UCHAR(v); // = saturate_cast<uchar>(float)
 #else
     return v;
 #endif
@@ -129,7 +116,7 @@ __kernel void hole_fill(__global const uchar* left, int left_step, int left_offs
     __global const T* I1 = (__global const T*)(right + right_offset + y * right_step);
     const float sf = (float)s, s1 = 1.f - sf;
 #if CN == 3
-    const float g[3] = { 0.114f, 0.587f, 0.299f };
+    const float g[3] = { LUMA_B, LUMA_G, LUMA_R };
 #else
     const float g[1] = { 1.f };
 #endif

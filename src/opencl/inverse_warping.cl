@@ -7,33 +7,7 @@
 // Build options: -D CN=1|3 (the images come as pixels of to_pixels in matching_cost.cl:
 // float or float4 B,G,R,0), -D DST_T=uchar|float (view depth).
 
-#if CN == 3
-#define PIX float4
-#else
-#define PIX float
-#endif
-
-inline float lumaAbsDiff(PIX a, PIX b)
-{
-#if CN == 3
-    const float4 d = fabs(a - b);
-    float s = 0.114f * d.x;
-    s = fma(0.587f, d.y, s);
-    s = fma(0.299f, d.z, s);
-    return s;
-#else
-    return fabs(a - b);
-#endif
-}
-
-// Round half to even and saturate, like saturate_cast<uchar>(float) (cvRound), written out
-// because PoCL's convert_uchar_sat_rte and rint are scalar library calls: once clamped to
-// [0, 255], v + 1.5 * 2^23 is rounded to an integer, half to even, by the float addition
-// itself, and that integer is the low byte of the sum's bits (1.6x faster kernel on PoCL).
-#define TO_UCHAR(v) ((uchar)as_int(select(select((v), 0.f, (v) < 0.f), 255.f, (v) > 255.f) + 12582912.f))
-
-// Scalar code per work-item (channels unrolled, pixels read as floats): PoCL vectorises
-// across work-items only when the body has no vector types.
+// One pixel per work-item, channels unrolled, pixels read as floats.
 __kernel void inverse_warp(__global const uchar* left, int left_step, int left_offset,
                            __global const uchar* right, int right_step, int right_offset,
                            __global const uchar* disp, int disp_step, int disp_offset,
@@ -64,7 +38,7 @@ __kernel void inverse_warp(__global const uchar* left, int left_step, int left_o
     __global DST_T* dst = (__global DST_T*)(view + view_offset + y * view_step) + x * CN;
     float diff = 0.f;
 #if CN == 3
-    const float g[3] = { 0.114f, 0.587f, 0.299f };
+    const float g[3] = { LUMA_B, LUMA_G, LUMA_R };
 #else
     const float g[1] = { 1.f };
 #endif

@@ -3,26 +3,15 @@
 // Build options:
 //   -D CN=1|3       channels of the input images
 //   -D SRC_T=uchar|float   input depth (to_pixels only)
-//   -D NPACK=1|4|8  disparities per output pixel (tad_cost_x4, tad_cost_lattice): 4 packs
-//                   four consecutive disparity planes into one float4, as the paper packs them
-//                   into one RGBA texel, 8 into a float8; tad_cost computes one plane
+//   -D NPACK=8      disparities per output pixel of tad_cost_x4 and tad_cost_lattice (one
+//                   float8; the paper packed four into an RGBA texel); tad_cost computes one
+//                   plane
 //
 // Pixels are first converted once per image to float (CN=1) or float4 B,G,R,0 (CN=3), so
 // that a sample is one aligned load. Samples at x + s*d and x - (1-s)*d use linear
 // interpolation with a replicated border, exactly as tadCostRow() in matching_cost.cpp:
 // the host passes the integer part i = floor(offset) and the fraction f of each disparity's
 // offset, computed in double like the CPU path.
-
-// fmin/fmax are library calls that PoCL does not vectorise (10x slower on the median); the
-// select() form is vectorised and equal for the finite values handled here.
-#define MINV(a, b) select((a), (b), (b) < (a))
-#define MAXV(a, b) select((a), (b), (b) > (a))
-
-#if CN == 3
-#define PIX float4
-#else
-#define PIX float
-#endif
 
 #define PIX_PTR(base, step, off, y) ((__global const PIX*)((base) + (off) + (y) * (step)))
 
@@ -41,20 +30,6 @@ __kernel void to_pixels(__global const uchar* src, int src_step, int src_offset,
     ((__global PIX*)(dst + dst_offset + y * dst_step))[x] = v;
 }
 
-// g . |a - b| (eq. 6) in B, G, R order, accumulated like the CPU path: B, then G, then R.
-inline float lumaAbsDiff(PIX a, PIX b)
-{
-#if CN == 3
-    const float4 d = fabs(a - b);
-    float s = 0.114f * d.x;
-    s = fma(0.587f, d.y, s);
-    s = fma(0.299f, d.z, s);
-    return s;
-#else
-    return fabs(a - b);
-#endif
-}
-
 inline PIX sampleRow(__global const PIX* row, int cols, int x, int i, float f)
 {
     const PIX a = row[clamp(x + i, 0, cols - 1)];
@@ -70,22 +45,22 @@ inline float tad(__global const PIX* L, __global const PIX* R, int cols, int x, 
     return scale * MINV(lumaAbsDiff(sampleRow(L, cols, x, iL, fL), sampleRow(R, cols, x, iR, fR)), trunc);
 }
 
-// One cost plane (TruncatedAbsoluteDifference::compute): iL/fL, iR/fR hold the left and right
-// sample offsets in their first lane.
+// One cost plane (TruncatedAbsoluteDifference::compute): iL/fL, iR/fR are the left and right
+// sample offsets of its disparity.
 __kernel void tad_cost(__global const uchar* left, int left_step, int left_offset,
                        __global const uchar* right, int right_step, int right_offset,
                        __global uchar* dst, int dst_step, int dst_offset, int rows, int cols,
-                       int4 iL, float4 fL, int4 iR, float4 fR, float scale, float trunc)
+                       int iL, float fL, int iR, float fR, float scale, float trunc)
 {
     const int x = get_global_id(0), y = get_global_id(1);
     if (x >= cols || y >= rows)
         return;
     __global const PIX* L = PIX_PTR(left, left_step, left_offset, y);
     __global const PIX* R = PIX_PTR(right, right_step, right_offset, y);
-    ((__global float*)(dst + dst_offset + y * dst_step))[x] = tad(L, R, cols, x, iL.x, fL.x, iR.x, fR.x, scale, trunc);
+    ((__global float*)(dst + dst_offset + y * dst_step))[x] = tad(L, R, cols, x, iL, fL, iR, fR, scale, trunc);
 }
 
-#if NPACK == 4 || NPACK == 8
+#if NPACK == 8
 // Four pixels x4 .. x4+3 of one row per work-item, NPACK disparity lanes each: the samples of
 // one lane at four consecutive pixels are four consecutive pixels of the source row, loaded
 // as one vector (float16 = four B,G,R,0 pixels, or float4 grey) and interpolated with one
@@ -99,13 +74,6 @@ __kernel void tad_cost(__global const uchar* left, int left_step, int left_offse
 #define VLOAD_PIX4(p) vload4(0, (__global const float*)(p))
 #endif
 
-#if NPACK == 8
-#define OFFI int8
-#define OFFF float8
-#else
-#define OFFI int4
-#define OFFF float4
-#endif
 
 // Pixels x .. x+3 of `row` (x may lie outside the row: clamped like sampleRow()).
 inline PIX4 load4(__global const PIX* row, int cols, int x)
@@ -136,9 +104,9 @@ inline float4 tad4(__global const PIX* L, __global const PIX* R, int cols, int x
 {
     const PIX4 d = fabs(sample4(L, cols, x, iL, fL) - sample4(R, cols, x, iR, fR));
 #if CN == 3
-    float4 g = 0.114f * d.s048c;
-    g = fma(0.587f, d.s159d, g);
-    g = fma(0.299f, d.s26ae, g);
+    float4 g = LUMA_B * d.s048c;
+    g = fma(LUMA_G, d.s159d, g);
+    g = fma(LUMA_R, d.s26ae, g);
 #else
     const float4 g = d;
 #endif
@@ -148,7 +116,7 @@ inline float4 tad4(__global const PIX* L, __global const PIX* R, int cols, int x
 __kernel void tad_cost_x4(__global const uchar* left, int left_step, int left_offset,
                           __global const uchar* right, int right_step, int right_offset,
                           __global uchar* dst, int dst_step, int dst_offset, int rows, int cols,
-                          OFFI iL, OFFF fL, OFFI iR, OFFF fR, float scale, float trunc)
+                          int8 iL, float8 fL, int8 iR, float8 fR, float scale, float trunc)
 {
     const int x = 4 * get_global_id(0), y = get_global_id(1);
     if (x >= cols || y >= rows)
@@ -159,26 +127,20 @@ __kernel void tad_cost_x4(__global const uchar* left, int left_step, int left_of
     const float4 c1 = tad4(L, R, cols, x, iL.s1, fL.s1, iR.s1, fR.s1, scale, trunc);
     const float4 c2 = tad4(L, R, cols, x, iL.s2, fL.s2, iR.s2, fR.s2, scale, trunc);
     const float4 c3 = tad4(L, R, cols, x, iL.s3, fL.s3, iR.s3, fR.s3, scale, trunc);
-#if NPACK == 8
     const float4 c4 = tad4(L, R, cols, x, iL.s4, fL.s4, iR.s4, fR.s4, scale, trunc);
     const float4 c5 = tad4(L, R, cols, x, iL.s5, fL.s5, iR.s5, fR.s5, scale, trunc);
     const float4 c6 = tad4(L, R, cols, x, iL.s6, fL.s6, iR.s6, fR.s6, scale, trunc);
     const float4 c7 = tad4(L, R, cols, x, iL.s7, fL.s7, iR.s7, fR.s7, scale, trunc);
 #define PIXEL_LANES(j) (float8)(c0.j, c1.j, c2.j, c3.j, c4.j, c5.j, c6.j, c7.j)
-#define STORE_LANES(v, k, p) vstore8(v, k, p)
-#else
-#define PIXEL_LANES(j) (float4)(c0.j, c1.j, c2.j, c3.j)
-#define STORE_LANES(v, k, p) vstore4(v, k, p)
-#endif
-    // Transposed to pixel-major: each pixel's NPACK lanes are contiguous.
-    __global float* out = (__global float*)(dst + dst_offset + y * dst_step) + x * NPACK;
-    STORE_LANES(PIXEL_LANES(s0), 0, out);
+    // Transposed to pixel-major: each pixel's eight lanes are contiguous.
+    __global float* out = (__global float*)(dst + dst_offset + y * dst_step) + x * 8;
+    vstore8(PIXEL_LANES(s0), 0, out);
     if (x + 1 < cols)
-        STORE_LANES(PIXEL_LANES(s1), 1, out);
+        vstore8(PIXEL_LANES(s1), 1, out);
     if (x + 2 < cols)
-        STORE_LANES(PIXEL_LANES(s2), 2, out);
+        vstore8(PIXEL_LANES(s2), 2, out);
     if (x + 3 < cols)
-        STORE_LANES(PIXEL_LANES(s3), 3, out);
+        vstore8(PIXEL_LANES(s3), 3, out);
 }
 #endif
 
@@ -193,19 +155,12 @@ __kernel void tad_cost_x4(__global const uchar* left, int left_step, int left_of
 // tad()'s, so the result is the same.
 #define PAD (NPACK + 1)
 
-#if NPACK == 8
+#if NPACK != 8
+#error "the lattice cost kernels take -D NPACK=8"
+#endif
 #define LANES_T float8
 #define VLOADN vload8
 #define REVERSED(v) (v).s76543210
-#elif NPACK == 4
-#define LANES_T float4
-#define VLOADN vload4
-#define REVERSED(v) (v).s3210
-#else
-#define LANES_T float
-#define VLOADN(o, p) (*(p))
-#define REVERSED(v) (v)
-#endif
 
 #define LAT_OUT(c) ((__global float*)(dst + dst_offset + (CN * y + (c)) * dst_step) + PAD)
 
@@ -288,9 +243,9 @@ inline LANES_T latticeCost(__global const uchar* latL, int latL_step, int latL_o
 #define SAMPLE_R(c) ((LANES_T)(rr[(c) * (latR_step / 4)]))
 #endif
 #if CN == 3
-    LANES_T g = 0.114f * fabs(SAMPLE_L(0) - SAMPLE_R(0));
-    g = fma(0.587f, fabs(SAMPLE_L(1) - SAMPLE_R(1)), g);
-    g = fma(0.299f, fabs(SAMPLE_L(2) - SAMPLE_R(2)), g);
+    LANES_T g = LUMA_B * fabs(SAMPLE_L(0) - SAMPLE_R(0));
+    g = fma(LUMA_G, fabs(SAMPLE_L(1) - SAMPLE_R(1)), g);
+    g = fma(LUMA_R, fabs(SAMPLE_L(2) - SAMPLE_R(2)), g);
 #else
     const LANES_T g = fabs(SAMPLE_L(0) - SAMPLE_R(0));
 #endif
