@@ -2,9 +2,6 @@
 // Matching cost: truncated absolute difference, paper eq. 5-6.
 #include "precomp.hpp"
 #include "ocl_chain.hpp"
-#if defined(__AVX2__) && defined(__FMA__)
-#include <immintrin.h>
-#endif
 
 namespace cv {
 namespace stereoview {
@@ -69,29 +66,7 @@ void tadCostRow(const ImagePlanes& left, const ImagePlanes& right, int y, int d,
         cost[x] = scalarAt(x);
     int x = xb;
     const bool interpL = shL.f > 0, interpR = shR.f > 0;
-#if defined(__AVX2__) && defined(__FMA__)
-    {
-        const __m256 vscale = _mm256_set1_ps(scale), vtrunc = _mm256_set1_ps(trunc);
-        const __m256 vfL = _mm256_set1_ps(shL.f), vfR = _mm256_set1_ps(shR.f);
-        const __m256 absMask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
-        for (; x <= xe - 8; x += 8)
-        {
-            __m256 sum = _mm256_setzero_ps();
-            for (int c = 0; c < cn; c++)
-            {
-                const float* pl = L[c] + x + shL.i;
-                const float* pr = R[c] + x + shR.i;
-                __m256 a = _mm256_loadu_ps(pl), b = _mm256_loadu_ps(pr);
-                if (interpL)
-                    a = _mm256_fmadd_ps(vfL, _mm256_sub_ps(_mm256_loadu_ps(pl + 1), a), a);
-                if (interpR)
-                    b = _mm256_fmadd_ps(vfR, _mm256_sub_ps(_mm256_loadu_ps(pr + 1), b), b);
-                sum = _mm256_fmadd_ps(_mm256_set1_ps(g[c]), _mm256_and_ps(_mm256_sub_ps(a, b), absMask), sum);
-            }
-            _mm256_storeu_ps(cost + x, _mm256_mul_ps(vscale, _mm256_min_ps(sum, vtrunc)));
-        }
-    }
-#elif CV_SIMD
+#if CV_SIMD // 8 lanes with the AVX2 baseline (STEREOVIEW_SIMD256)
     const int VL = v_float32::nlanes;
     const v_float32 vscale = vx_setall_f32(scale), vtrunc = vx_setall_f32(trunc);
     const v_float32 vfL = vx_setall_f32(shL.f), vfR = vx_setall_f32(shR.f);
