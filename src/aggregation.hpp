@@ -1,20 +1,133 @@
 // This file is part of the stereoview module.
-// Internal base of the cost aggregators (paper section 3.3): parameters, persistence and
-// the band interface the plane sweep drives. One aggregator per aggregation_*.cpp.
+// Internal base of the cost aggregators (paper section 3.3): the band interface the CPU plane
+// sweep drives, the device interface the OpenCL sweep drives, parameters and persistence,
+// and the registry of the module's aggregators. One aggregator per aggregation_*.cpp, its
+// CPU and OpenCL host code side by side, its kernels in src/opencl/aggregation_*.cl.
 #ifndef OPENCV_STEREOVIEW_AGGREGATION_HPP
 #define OPENCV_STEREOVIEW_AGGREGATION_HPP
 
 #include "precomp.hpp"
-#include "ocl_chain.hpp"
+#include "ocl_runtime.hpp"
 
 namespace cv {
 namespace stereoview {
 namespace detail {
 
-/** Common part of every aggregator: the window size, aggregate() over a whole plane,
-`write/read` of the window size. `Interface` is the public class. */
+/** Scratch buffers of one band, reused across disparity planes. */
+struct BandScratch
+{
+    std::vector<Mat> buffers;
+    //! Buffer i, at least rows x cols CV_32F (re-allocated only when it grows).
+    Mat& get(int i, int rows, int cols, int type = CV_32F)
+    {
+        if ((int)buffers.size() <= i) buffers.resize(i + 1);
+        Mat& m = buffers[i];
+        if (m.rows < rows || m.cols < cols || m.type() != type)
+            m.create(std::max(rows, m.rows), std::max(cols, m.cols), type);
+        return m;
+    }
+};
+
+/** What DisparityEstimator needs from an aggregator: a band-wise kernel.
+A band is a run of output rows [y0, y1); the cost rows handed in cover
+[max(0, y0 - R), min(H, y1 + R)) with R = supportRadius() (row 0 of `cost` is image row
+`costRow0`), so a window clipped to the band is a window clipped to the image. */
+class BandAggregation
+{
+public:
+    virtual ~BandAggregation() {}
+    //! Rows of cost needed above and below an output row.
+    virtual int supportRadius() const = 0;
+    //! Throws when the guide image is missing or of another size than `costSize`.
+    virtual void checkReady(Size costSize) const = 0;
+    /** Aggregates image rows [y0, y1) into rows 0..y1-y0 of `out` (CV_32F, >= cost.cols
+    columns). `cost` may be a view into a larger buffer. */
+    virtual void aggregateBand(const Mat& cost, int costRow0, int y0, int y1, Mat& out,
+                               BandScratch& scratch) const = 0;
+    //! Disparity planes the sweep hands to aggregateBands() at once (1: aggregateBand() only).
+    virtual int planesPerPass() const { return 1; }
+    /** aggregateBand() of `count` planes (count <= planesPerPass()) with the same band
+    geometry: must give the same floats as `count` calls of aggregateBand(). */
+    virtual void aggregateBands(const Mat* cost, int count, int costRow0, int y0, int y1, Mat* out,
+                                BandScratch& scratch) const
+    {
+        for (int p = 0; p < count; p++)
+            aggregateBand(cost[p], costRow0, y0, y1, out[p], scratch);
+    }
+    /** The whole sweep (cost -> aggregation -> WTA, raw disparities into `disparity`) by a
+    form of this aggregator's own, where it has one for these inputs; false: the sweep runs
+    the band chain. It must give the band chain's disparities (SQ's fused sweep: bit for bit). */
+    virtual bool sweepFused(const ImagePlanes& /*left*/, const ImagePlanes& /*right*/, double /*s*/, int /*S*/,
+                            int /*truncation*/, Mat& /*disparity*/) const
+    {
+        return false;
+    }
+};
+
+//! Runs a BandAggregation over a whole plane (the public CostAggregator::aggregate()).
+void aggregatePlane(const BandAggregation& agg, InputArray cost, OutputArray aggregated);
+//! Number of output rows per band for a given support radius and image.
+int bandHeight(int rows, int radius);
+
+//! Box sum over a clipped window, renormalised (SQ): shared by SQ and SH.
+void boxAggregateBand(const Mat& cost, int costRow0, int y0, int y1, int radius, Mat& out,
+                      BandScratch& scratch, int scratchBase = 0);
+
+//! Aggregator implementation behind a public CostAggregator (nullptr for foreign ones).
+const BandAggregation* bandAggregation(const CostAggregator* aggregator);
+
+/** The device form of one aggregator for one frame (DeviceAggregation::makeDevicePass()):
+per-image data made once, then run() per packed cost plane. */
+class DeviceAggregationPass
+{
+public:
+    virtual ~DeviceAggregationPass() {}
+    /** Aggregates the packed cost plane `cost` into `out`, or, with `wta`, its last pass fused
+    with the WTA update straight into the running minimum (`out` is then not written). False:
+    a kernel did not build or run, or (with `wta`) the pass has no fused form, in which case
+    the caller runs it without and then the separate WTA. */
+    virtual bool run(const UMat& cost, UMat& out, const WtaTarget* wta) = 0;
+};
+
+/** What the device plane sweep and the UMat aggregate() need from an aggregator (the device
+analogue of BandAggregation): the sweep never asks an aggregator its name. */
+class DeviceAggregation
+{
+public:
+    virtual ~DeviceAggregation() {}
+    /** True when the device pass reads per-image data that setGuideImage() makes on the host
+    (BO's boundary map); false when it makes its own from the guide pixels (AW) or has none. */
+    virtual bool guideOnHost() const = 0;
+    /** The pass for planes of `size` with `npack` disparities per pixel (1 or kPack).
+    `guidePixels`: the guide image I0 as to_pixels() output with `guideChannels` channels, or
+    empty (the public aggregate() of one plane). An empty Ptr: this aggregator does not run
+    on the device for these inputs, and the CPU path runs. */
+    virtual Ptr<DeviceAggregationPass> makeDevicePass(Size size, int npack, const UMat& guidePixels,
+                                                      int guideChannels) const = 0;
+};
+
+//! Device side of a module aggregator (nullptr for foreign ones, which run on the CPU).
+const DeviceAggregation* deviceAggregation(const CostAggregator* aggregator);
+
+/** Intermediate planes of the device aggregation passes, per thread, shared by the
+aggregators (one runs at a time on a thread). */
+struct DeviceAggregationBuffers
+{
+    UMat tmp1, tmp2, tmp3, tmp4;
+};
+
+/** SQ's device passes (box_vertical, box_horizontal; the second fused with the WTA when `wta`
+is given) over packed planes: shared by SQ and SH. */
+bool deviceBoxPass(const UMat& cost, int R, int npack, UMat& out, const WtaTarget* wta);
+
+//! CostAggregator::aggregate() of one CV_32FC1 UMat plane through the aggregator's device pass.
+bool ocl_aggregatePlane(const BandAggregation& band, const DeviceAggregation& device, InputArray cost,
+                        OutputArray aggregated);
+
+/** Common part of every aggregator: the window size, aggregate() over a whole plane on the
+CPU or the device, `write/read` of the window size. `Interface` is the public class. */
 template <class Interface>
-class AggregatorBase : public Interface, public BandAggregation
+class AggregatorBase : public Interface, public BandAggregation, public DeviceAggregation
 {
 public:
     explicit AggregatorBase(int windowSize) { setWindowSizeChecked(windowSize); }
@@ -22,7 +135,7 @@ public:
     void aggregate(InputArray cost, OutputArray aggregated) const CV_OVERRIDE
     {
         CV_INSTRUMENT_REGION();
-        CV_OCL_RUN(aggregated.isUMat(), ocl_aggregate(*this, cost, aggregated))
+        CV_OCL_RUN(aggregated.isUMat(), ocl_aggregatePlane(*this, *this, cost, aggregated))
         aggregatePlane(*this, cost, aggregated);
     }
     int getWindowSize() const CV_OVERRIDE { return windowSize_; }
@@ -33,6 +146,7 @@ public:
     {
         checkWindowSize(windowSize_, "windowSize", costSize);
     }
+    bool guideOnHost() const CV_OVERRIDE { return this->usesGuideImage(); }
 
     void write(FileStorage& fs) const CV_OVERRIDE
     {
@@ -71,6 +185,13 @@ inside [0, W). O(1) per pixel for large R, direct SIMD taps for small R. */
 void boxSumRow(const float* in, float* out, int W, int R);
 //! Horizontal min over in[x-R..x+R] clipped to [0, W).
 void minRow(const float* in, float* out, int W, int R);
+
+/** Writes `aggregator` as the map `key` (its own write(): "name" is its getDefaultName()),
+the one format in which every class that holds an aggregator saves it. */
+void writeAggregator(FileStorage& fs, const String& key, const CostAggregator& aggregator);
+/** Reads a map written by writeAggregator(): the module aggregator whose getDefaultName() is
+its "name", with its parameters. Throws for an unknown name. */
+Ptr<CostAggregator> readAggregator(const FileNode& node);
 
 } // namespace detail
 }} // namespace cv::stereoview

@@ -22,6 +22,7 @@
 //  - a Mat guide: the CPU weights are made in setGuideImage() as always; a UMat aggregate()
 //    uploads the guide once (as float planes merged) and makes the device weights from it.
 #include "aggregation.hpp"
+#include "matching_cost.hpp" // toPixels(): the guide on the device
 
 #include <mutex>
 
@@ -30,6 +31,94 @@ namespace stereoview {
 namespace detail {
 
 namespace {
+
+//! |u| / gp of eq. 17 for tap offset u: the proximity term of both paths' weights.
+inline float proximityTerm(int u, double gammaProximity)
+{
+    return (float)(std::abs(u) / gammaProximity);
+}
+
+// ---- OpenCL host code (kernels: src/opencl/aggregation_adaptive.cl) ------------------------
+
+//! This stage's device buffers, per thread (see deviceScratch()).
+struct AdaptiveDeviceBuffers
+{
+    UMat wH, wV;   // the front end's weights of the current frame
+    UMat prox;     // proximity terms of the taps
+    UMat planeTmp; // horizontal pass of the public aggregate() (not the front end's tmp1)
+};
+
+/** AW's separable weights from the guide as to_pixels() output ([y*K + k][x], K = 2r+1),
+normalised, eight pixels per work-item (aw_weights). The proximity terms as the CPU path. */
+bool deviceWeights(const UMat& pix, int cn, int r, double gammaColor, double gammaProximity, UMat& wH, UMat& wV)
+{
+    const Size size = pix.size();
+    const int K = 2 * r + 1;
+    Mat prox(1, K, CV_32F);
+    for (int k = 0; k < K; k++)
+        prox.at<float>(k) = proximityTerm(k - r, gammaProximity);
+    UMat& uprox = deviceScratch<AdaptiveDeviceBuffers>().prox;
+    prox.copyTo(uprox);
+    wH.create(size.height * K, size.width, CV_32F);
+    wV.create(size.height * K, size.width, CV_32F);
+    const String wopts = format("-D R=%d -D CN=%d", r, cn);
+    Launch l("aw_weights", ocl::stereoview::aggregation_adaptive_oclsrc, wopts);
+    return l.args(KA::ReadOnlyNoSize(pix), KA::WriteOnlyNoSize(wH), KA::WriteOnlyNoSize(wV), size.height, size.width,
+                  KA::PtrReadOnly(uprox), (float)(1.0 / gammaColor))
+        .run((size.width + 7) / 8, size.height);
+}
+
+//! The weights of a guide image as given to setGuideImage() (CV_8U/CV_32F, 1 or 3 channels).
+bool deviceWeightsOfGuide(const UMat& guide, int r, double gammaColor, double gammaProximity, UMat& wH, UMat& wV)
+{
+    const int cn = guide.channels();
+    UMat pix; // the guide as float / float4 B,G,R,0 pixels, only while the weights are made
+    if (guide.empty() || !toPixels(guide, pix))
+        return false;
+    return deviceWeights(pix, cn, r, gammaColor, gammaProximity, wH, wV);
+}
+
+//! aw_horizontal into `tmp`, then aw_vertical (fused with the WTA when `wta` is given).
+bool devicePasses(const UMat& cost, const UMat& wH, const UMat& wV, const String& opts, UMat& tmp, UMat& out,
+                  const WtaTarget* wta)
+{
+    tmp.create(cost.size(), cost.type());
+    if (!wta)
+        out.create(cost.size(), cost.type()); // may be `cost` itself: the horizontal pass reads it first
+    Launch h("aw_horizontal", ocl::stereoview::aggregation_adaptive_oclsrc, opts);
+    if (!h.args(KA::ReadOnlyNoSize(cost), KA::ReadOnlyNoSize(wH), KA::WriteOnly(tmp)).run(cost.cols, cost.rows))
+        return false;
+    Launch v("aw_vertical", ocl::stereoview::aggregation_adaptive_oclsrc, opts, wta);
+    return v.args(KA::ReadOnlyNoSize(tmp), KA::ReadOnlyNoSize(wV), KA::WriteOnly(wta ? *wta->best : out))
+        .wta(wta)
+        .run(cost.cols, cost.rows);
+}
+
+//! The front end's pass: weights of this frame's guide pixels, made once in the constructor.
+class AdaptiveWeightsDevicePass CV_FINAL : public DeviceAggregationPass
+{
+public:
+    AdaptiveWeightsDevicePass(int r, int npack)
+        : opts_(typeOpt(npack) + format(" -D R=%d", r)), r_(r), buffers_(deviceScratch<AdaptiveDeviceBuffers>())
+    {
+    }
+    bool makeWeights(const UMat& guidePixels, int cn, double gammaColor, double gammaProximity)
+    {
+        return deviceWeights(guidePixels, cn, r_, gammaColor, gammaProximity, buffers_.wH, buffers_.wV);
+    }
+    bool run(const UMat& cost, UMat& out, const WtaTarget* wta) CV_OVERRIDE
+    {
+        return devicePasses(cost, buffers_.wH, buffers_.wV, opts_, deviceScratch<DeviceAggregationBuffers>().tmp1,
+                            out, wta);
+    }
+
+private:
+    String opts_;
+    int r_;
+    AdaptiveDeviceBuffers& buffers_;
+};
+
+// ---- the aggregator ---------------------------------------------------------------------
 
 class AdaptiveWeightsAggregatorImpl CV_FINAL : public AggregatorBase<AdaptiveWeightsAggregator>
 {
@@ -112,6 +201,18 @@ public:
     void aggregateBands(const Mat* cost, int count, int costRow0, int y0, int y1, Mat* out,
                         BandScratch& scratch) const CV_OVERRIDE;
 
+    //! The device sweep makes its weights from the guide pixels (no CPU weights for a UMat chain).
+    bool guideOnHost() const CV_OVERRIDE { return false; }
+    Ptr<DeviceAggregationPass> makeDevicePass(Size size, int npack, const UMat& guidePixels,
+                                              int guideChannels) const CV_OVERRIDE
+    {
+        if (guidePixels.empty() || guidePixels.size() != size)
+            return Ptr<DeviceAggregationPass>(); // the public aggregate() has its own hook below
+        Ptr<AdaptiveWeightsDevicePass> pass = makePtr<AdaptiveWeightsDevicePass>(radius(), npack);
+        if (!pass->makeWeights(guidePixels, guideChannels, gs_, gp_))
+            return Ptr<DeviceAggregationPass>();
+        return pass;
+    }
     String getShortName() const CV_OVERRIDE { return "aw"; }
     String getDefaultName() const CV_OVERRIDE { return "StereoView.AdaptiveWeightsAggregator"; }
 
@@ -180,7 +281,7 @@ private:
                 merge(guide_.planes, merged);
                 merged.copyTo(devGuide_);
             }
-            if (!ocl_awWeights(devGuide_, radius(), gs_, gp_, dwH_, dwV_))
+            if (!deviceWeightsOfGuide(devGuide_, radius(), gs_, gp_, dwH_, dwV_))
                 return false;
             // Another thread's queue may read them next: complete before they are handed out.
             ocl::finish();
@@ -200,7 +301,8 @@ private:
         UMat cost = _cost.getUMat();
         _aggregated.create(cost.size(), CV_32FC1);
         UMat out = _aggregated.getUMat();
-        return ocl_awAggregate(cost, wH, wV, radius(), out);
+        return devicePasses(cost, wH, wV, typeOpt(1) + format(" -D R=%d", radius()),
+                            deviceScratch<AdaptiveDeviceBuffers>().planeTmp, out, nullptr);
     }
 
     double gs_ = 17.6, gp_ = 40.0;
@@ -272,7 +374,7 @@ void AdaptiveWeightsAggregatorImpl::computeCpuWeights() const
         };
         // Unnormalised weight row: exp(-sqrt(d2)/gs - |t|/gp) on [xa, xb), 0 elsewhere.
         auto weightRow = [&](float* w, int t, int xa, int xb) {
-            const float prox = (float)(std::abs(t) / gp_);
+            const float prox = proximityTerm(t, gp_);
             std::fill(w, w + W, 0.f);
             if (xa >= xb)
                 return;

@@ -229,6 +229,73 @@ void verticalPass(const float* const r[5], float* o, const float* coef, const uc
     }
 }
 
+// ---- OpenCL host code (kernels: src/opencl/aggregation_boundary.cl) ------------------------
+
+//! This stage's device buffers, per thread (see deviceScratch()).
+struct BoundaryDeviceBuffers
+{
+    UMat boundary, codes;
+};
+
+/** The boundary map (made on the host by setGuideImage(), uploaded once per frame) turned
+into kernel codes (bo_codes), then k iterations of bo_horizontal + bo_vertical; the last
+vertical pass fused with the WTA. */
+class BoundaryGuidedDevicePass CV_FINAL : public DeviceAggregationPass
+{
+public:
+    BoundaryGuidedDevicePass(int iterations, int npack)
+        : iterations_(iterations), opts_(typeOpt(npack)), codes_(deviceScratch<BoundaryDeviceBuffers>().codes)
+    {
+    }
+    bool makeCodes(const Mat& boundaryMap)
+    {
+        UMat& ub = deviceScratch<BoundaryDeviceBuffers>().boundary;
+        boundaryMap.copyTo(ub);
+        if (iterations_ == 0)
+            return true;
+        codes_.create(boundaryMap.size(), CV_8UC2);
+        Launch l("bo_codes", ocl::stereoview::aggregation_boundary_oclsrc, opts_);
+        return l.args(KA::ReadOnlyNoSize(ub), KA::WriteOnly(codes_)).run(boundaryMap.cols, boundaryMap.rows);
+    }
+    bool run(const UMat& cost, UMat& out, const WtaTarget* wta) CV_OVERRIDE
+    {
+        if (iterations_ == 0)
+        {
+            cost.copyTo(out);
+            return !wta; // no pass to fuse: the caller runs the separate WTA
+        }
+        DeviceAggregationBuffers& buf = deviceScratch<DeviceAggregationBuffers>();
+        buf.tmp1.create(cost.size(), cost.type());
+        buf.tmp2.create(cost.size(), cost.type());
+        for (int i = 1; i <= iterations_; i++)
+        {
+            const UMat& src = i == 1 ? cost : buf.tmp2;
+            const bool last = i == iterations_;
+            const WtaTarget* w = last ? wta : nullptr;
+            UMat& dst = last ? (wta ? *wta->best : out) : buf.tmp2;
+            if (!w)
+                dst.create(cost.size(), cost.type());
+            Launch h("bo_horizontal", ocl::stereoview::aggregation_boundary_oclsrc, opts_);
+            if (!h.args(KA::ReadOnlyNoSize(src), KA::ReadOnlyNoSize(codes_), KA::WriteOnly(buf.tmp1))
+                     .run(cost.cols, cost.rows))
+                return false;
+            Launch v("bo_vertical", ocl::stereoview::aggregation_boundary_oclsrc, opts_, w);
+            if (!v.args(KA::ReadOnlyNoSize(buf.tmp1), KA::ReadOnlyNoSize(codes_), KA::WriteOnly(dst))
+                     .wta(w)
+                     .run(cost.cols, cost.rows))
+                return false;
+        }
+        return true;
+    }
+
+private:
+    int iterations_;
+    String opts_;
+    UMat& codes_;
+};
+
+// ---- the aggregator ---------------------------------------------------------------------
+
 class BoundaryGuidedAggregatorImpl CV_FINAL : public AggregatorBase<BoundaryGuidedAggregator>
 {
 public:
@@ -321,6 +388,16 @@ public:
         }
     }
 
+    Ptr<DeviceAggregationPass> makeDevicePass(Size size, int npack, const UMat&, int) const CV_OVERRIDE
+    {
+        // The boundary map of the last setGuideImage() (the front end calls it, guideOnHost()).
+        if (boundary_.empty() || boundary_.size() != size || boundary_.type() != CV_8UC1)
+            return Ptr<DeviceAggregationPass>();
+        Ptr<BoundaryGuidedDevicePass> pass = makePtr<BoundaryGuidedDevicePass>(iterations(), npack);
+        if (!pass->makeCodes(boundary_))
+            return Ptr<DeviceAggregationPass>();
+        return pass;
+    }
     String getShortName() const CV_OVERRIDE { return "bo"; }
     String getDefaultName() const CV_OVERRIDE { return "StereoView.BoundaryGuidedAggregator"; }
 

@@ -111,6 +111,35 @@ void minRowDoubling(const float* in, float* out, int n, int t, float* const* lv)
         out[x] = clipped(x);
 }
 
+// ---- OpenCL host code (kernels: src/opencl/aggregation_shiftable.cl) ------------------------
+
+//! SQ's box passes, then the separable min (min_horizontal, min_vertical; the last fused with the WTA).
+class ShiftableWindowDevicePass CV_FINAL : public DeviceAggregationPass
+{
+public:
+    ShiftableWindowDevicePass(int R, int shift, int npack)
+        : R_(R), shift_(shift), npack_(npack), optsMin_(typeOpt(npack) + format(" -D RT=%d", shift))
+    {
+    }
+    bool run(const UMat& cost, UMat& out, const WtaTarget* wta) CV_OVERRIDE
+    {
+        if (shift_ == 0)
+            return deviceBoxPass(cost, R_, npack_, out, wta);
+        DeviceAggregationBuffers& buf = deviceScratch<DeviceAggregationBuffers>();
+        return deviceBoxPass(cost, R_, npack_, buf.tmp2, nullptr) &&
+               devicePlanePass("min_horizontal", ocl::stereoview::aggregation_shiftable_oclsrc, optsMin_, buf.tmp2,
+                               buf.tmp1) &&
+               devicePlanePass("min_vertical", ocl::stereoview::aggregation_shiftable_oclsrc, optsMin_, buf.tmp1, out,
+                               wta);
+    }
+
+private:
+    int R_, shift_, npack_;
+    String optsMin_;
+};
+
+// ---- the aggregator ---------------------------------------------------------------------
+
 class ShiftableWindowAggregatorImpl CV_FINAL : public AggregatorBase<ShiftableWindowAggregator>
 {
 public:
@@ -189,6 +218,10 @@ public:
         }
     }
 
+    Ptr<DeviceAggregationPass> makeDevicePass(Size, int npack, const UMat&, int) const CV_OVERRIDE
+    {
+        return makePtr<ShiftableWindowDevicePass>(radius(), shiftRadius_, npack);
+    }
     String getShortName() const CV_OVERRIDE { return "sh"; }
     String getDefaultName() const CV_OVERRIDE { return "StereoView.ShiftableWindowAggregator"; }
 

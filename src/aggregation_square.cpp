@@ -15,7 +15,7 @@ static const int kBoxBlock = 32;
 void boxSumRow(const float* in, float* out, int W, int R)
 {
     // One formula for every radius, shared with the estimator's fused square-window sweep
-    // (disparity_estimation.cpp, fusedSquareSweep), which reproduces it bit for bit:
+    // (fusedSquareSweep below), which reproduces it bit for bit:
     //  - border parts (and narrow rows): clipped sums in increasing x, starting from 0;
     //  - inside [xb, xe): blocks of kBoxBlock pixels; each block starts with a direct sum of
     //    the 2R+1 taps (from 0, increasing k), then runs s = s + (in[x+R] - in[x-R-1]).
@@ -141,32 +141,6 @@ void boxAggregateBand(const Mat& cost, int costRow0, int y0, int y1, int R, Mat&
     }
 }
 
-namespace {
-
-class SquareWindowAggregatorImpl CV_FINAL : public AggregatorBase<SquareWindowAggregator>
-{
-public:
-    explicit SquareWindowAggregatorImpl(int windowSize) : AggregatorBase(windowSize) {}
-
-    int supportRadius() const CV_OVERRIDE { return radius(); }
-    void aggregateBand(const Mat& cost, int costRow0, int y0, int y1, Mat& out,
-                       BandScratch& scratch) const CV_OVERRIDE
-    {
-        boxAggregateBand(cost, costRow0, y0, y1, radius(), out, scratch);
-    }
-    String getShortName() const CV_OVERRIDE { return "sq"; }
-    String getDefaultName() const CV_OVERRIDE { return "StereoView.SquareWindowAggregator"; }
-};
-
-} // namespace
-
-int squareWindowRadius(const CostAggregator* aggregator)
-{
-    const SquareWindowAggregatorImpl* sq = dynamic_cast<const SquareWindowAggregatorImpl*>(aggregator);
-    return sq ? sq->supportRadius() : -1;
-}
-
-
 #if defined(__AVX2__) && defined(__FMA__)
 namespace {
 
@@ -216,12 +190,9 @@ order, of the plain chain tadCostRow -> boxAggregateBand -> wtaUpdateRow, on the
 (bandHeight), so the disparities are bit-identical to it. Memory: the lattice rows of one
 band and 2R+2 cost rows of 16 lanes per worker, independent of S.
 Applies to s in {0, 0.5, 1}, where every sample lies on a half-pixel lattice. */
-bool fusedSquareSweep(const CostAggregator& aggregator, const ImagePlanes& left, const ImagePlanes& right,
-                      double s, int S, int truncation, Mat& disparity)
+static bool fusedSquareSweep(int R, const ImagePlanes& left, const ImagePlanes& right, double s, int S,
+                             int truncation, Mat& disparity)
 {
-    const int R = squareWindowRadius(&aggregator);
-    if (R < 0)
-        return false;
     int q, la, rb; // left lattice index q*x + la*d, right lattice index q*x - rb*d
     if (s == 0.0) { q = 1; la = 0; rb = 1; }
     else if (s == 1.0) { q = 1; la = 1; rb = 0; }
@@ -433,11 +404,64 @@ bool fusedSquareSweep(const CostAggregator& aggregator, const ImagePlanes& left,
     return true;
 }
 #else
-bool fusedSquareSweep(const CostAggregator&, const ImagePlanes&, const ImagePlanes&, double, int, int, Mat&)
+static bool fusedSquareSweep(int, const ImagePlanes&, const ImagePlanes&, double, int, int, Mat&)
 {
     return false;
 }
 #endif
+
+// ---- OpenCL host code (kernels: src/opencl/aggregation_square.cl) ---------------------------
+
+bool deviceBoxPass(const UMat& cost, int R, int npack, UMat& out, const WtaTarget* wta)
+{
+    const String opts = typeOpt(npack) + format(" -D R=%d", R);
+    UMat& tmp = deviceScratch<DeviceAggregationBuffers>().tmp1;
+    return devicePlanePass("box_vertical", ocl::stereoview::aggregation_square_oclsrc, opts, cost, tmp) &&
+           devicePlanePass("box_horizontal", ocl::stereoview::aggregation_square_oclsrc, opts, tmp, out, wta);
+}
+
+namespace {
+
+class SquareWindowDevicePass CV_FINAL : public DeviceAggregationPass
+{
+public:
+    SquareWindowDevicePass(int R, int npack) : R_(R), npack_(npack) {}
+    bool run(const UMat& cost, UMat& out, const WtaTarget* wta) CV_OVERRIDE
+    {
+        return deviceBoxPass(cost, R_, npack_, out, wta);
+    }
+
+private:
+    int R_, npack_;
+};
+
+// ---- the aggregator ---------------------------------------------------------------------
+
+class SquareWindowAggregatorImpl CV_FINAL : public AggregatorBase<SquareWindowAggregator>
+{
+public:
+    explicit SquareWindowAggregatorImpl(int windowSize) : AggregatorBase(windowSize) {}
+
+    int supportRadius() const CV_OVERRIDE { return radius(); }
+    void aggregateBand(const Mat& cost, int costRow0, int y0, int y1, Mat& out,
+                       BandScratch& scratch) const CV_OVERRIDE
+    {
+        boxAggregateBand(cost, costRow0, y0, y1, radius(), out, scratch);
+    }
+    bool sweepFused(const ImagePlanes& left, const ImagePlanes& right, double s, int S, int truncation,
+                    Mat& disparity) const CV_OVERRIDE
+    {
+        return fusedSquareSweep(radius(), left, right, s, S, truncation, disparity);
+    }
+    Ptr<DeviceAggregationPass> makeDevicePass(Size, int npack, const UMat&, int) const CV_OVERRIDE
+    {
+        return makePtr<SquareWindowDevicePass>(radius(), npack);
+    }
+    String getShortName() const CV_OVERRIDE { return "sq"; }
+    String getDefaultName() const CV_OVERRIDE { return "StereoView.SquareWindowAggregator"; }
+};
+
+} // namespace
 
 } // namespace detail
 

@@ -293,6 +293,59 @@ inline void verticalDirect(float* stA, float* stB, const float* const* hA, const
     }
 }
 
+// ---- OpenCL host code (kernels: src/opencl/aggregation_truncated.cl) ------------------------
+
+//! The device's inverse geometric sums, per thread (see deviceScratch()).
+struct TruncatedDeviceBuffers
+{
+    UMat invGeo;
+};
+
+/** tr_horizontal (one-sided row sums) then tr_vertical (quadrants, rectangles, the min of
+eq. 13; fused with the WTA), with the coefficients of makeCoeffs(), as the CPU path. */
+class TruncatedWindowsDevicePass CV_FINAL : public DeviceAggregationPass
+{
+public:
+    TruncatedWindowsDevicePass(const TrCoeffs& k, double a, double b, int npack)
+        : r_(k.r), q_(k.q), nq_(-k.qr1), pa_((float)(255.0 * a)), pb_((float)(255.0 * b)),
+          opts_(typeOpt(npack) + format(" -D R=%d", k.r)), invGeo_(deviceScratch<TruncatedDeviceBuffers>().invGeo)
+    {
+        Mat inv(1, r_ + 1, CV_32F);
+        for (int n = 0; n <= r_; n++)
+            inv.at<float>(n) = (float)k.invGeo[n];
+        inv.copyTo(invGeo_);
+    }
+    bool run(const UMat& cost, UMat& out, const WtaTarget* wta) CV_OVERRIDE
+    {
+        DeviceAggregationBuffers& buf = deviceScratch<DeviceAggregationBuffers>();
+        buf.tmp1.create(cost.size(), cost.type());
+        buf.tmp2.create(cost.size(), cost.type());
+        buf.tmp3.create(cost.size(), cost.type());
+        buf.tmp4.create(cost.size(), cost.type());
+        if (!wta)
+            out.create(cost.size(), cost.type());
+        Launch h("tr_horizontal", ocl::stereoview::aggregation_truncated_oclsrc, opts_);
+        if (!h.args(KA::ReadOnlyNoSize(cost), KA::WriteOnlyNoSize(buf.tmp1), KA::WriteOnlyNoSize(buf.tmp2), cost.rows,
+                    cost.cols, KA::PtrReadOnly(invGeo_), q_, nq_)
+                 .run(cost.rows, 0))
+            return false;
+        Launch v("tr_vertical", ocl::stereoview::aggregation_truncated_oclsrc, opts_, wta);
+        return v.args(KA::ReadOnlyNoSize(buf.tmp1), KA::ReadOnlyNoSize(buf.tmp2), KA::WriteOnlyNoSize(buf.tmp3),
+                      KA::WriteOnlyNoSize(buf.tmp4), KA::WriteOnly(wta ? *wta->best : out), KA::PtrReadOnly(invGeo_),
+                      q_, nq_, pa_, pb_)
+            .wta(wta)
+            .run(cost.cols, 0);
+    }
+
+private:
+    int r_;
+    float q_, nq_, pa_, pb_;
+    String opts_;
+    UMat& invGeo_;
+};
+
+// ---- the aggregator ---------------------------------------------------------------------
+
 class TruncatedWindowsAggregatorImpl CV_FINAL : public AggregatorBase<TruncatedWindowsAggregator>
 {
 public:
@@ -332,6 +385,10 @@ public:
     void aggregateBand(const Mat& cost, int costRow0, int y0, int y1, Mat& out,
                        BandScratch& scratch) const CV_OVERRIDE;
 
+    Ptr<DeviceAggregationPass> makeDevicePass(Size, int npack, const UMat&, int) const CV_OVERRIDE
+    {
+        return makePtr<TruncatedWindowsDevicePass>(makeCoeffs(radius(), falloff_, inPixels_), a_, b_, npack);
+    }
     String getShortName() const CV_OVERRIDE { return "tr"; }
     String getDefaultName() const CV_OVERRIDE { return "StereoView.TruncatedWindowsAggregator"; }
 

@@ -1,6 +1,7 @@
 // This file is part of the stereoview module.
 // Input validation and conversions shared by every stage.
 #include "precomp.hpp"
+#include "ocl_runtime.hpp"
 
 namespace cv {
 namespace stereoview {
@@ -154,57 +155,29 @@ void toDisparity32F(InputArray disparity, Mat& out, const char* name, Size expec
     }
 }
 
-int bandHeight(int rows, int radius)
+namespace {
+//! Masks of deviceDisparityLooksValid(), per thread (see deviceScratch()).
+struct DisparityCheckBuffers
 {
-    // Bands trade recomputed margin rows (2R per band) against parallelism and cache
-    // footprint. The layout must not depend on getNumThreads(): running sums and recursive
-    // filters restart at band starts, so another layout rounds differently, and results must
-    // be bit-identical for any thread count (test_determinism.cpp).
-    // Band count n ~ rows / (6R + 32), so that the margins cost at most ~1/3 of a band
-    // (the old rows/64 layout recomputed 38 % (SQ) to 67 % (TR, AW) extra rows at Teddy
-    // size: -10 % time for TR and AW, -6 % for SQ, measured single-threaded), at least 2
-    // and at most 64, rounded down to an even count (to a multiple of 4 from 8 on) so that
-    // 2 or 4 workers get equal shares.
-    int n = rows / (6 * radius + 32);
-    n = std::max(2, std::min(64, n));
-    n = n >= 8 ? n / 4 * 4 : n / 2 * 2;
-    int h = (rows + n - 1) / n;
-    h = std::max(h, 2 * radius + 16);
-    return std::max(1, std::min(h, rows));
-}
+    UMat nan, neg, bad;
+};
+} // namespace
 
-void aggregatePlane(const BandAggregation& agg, InputArray _cost, OutputArray _aggregated)
+//! Device check of a user disparity map: CV_32FC1, finite, >= 0 or -1, below `width`.
+bool deviceDisparityLooksValid(const UMat& D, int width)
 {
-    if (_cost.empty())
-        CV_Error(Error::StsBadArg, "stereoview: cost is empty");
-    if (_cost.type() != CV_32FC1)
-        CV_Error_(Error::StsUnsupportedFormat, ("stereoview: cost has type %s; accepted: CV_32FC1",
-                                                typeToString(_cost.type()).c_str()));
-    Mat cost = _cost.getMat();
-    if (!checkRange(cost, true, nullptr, -FLT_MAX, FLT_MAX))
-        CV_Error(Error::StsBadArg, "stereoview: cost holds NaN or Inf values; accepted: finite costs (0..255)");
-    agg.checkReady(cost.size());
-    _aggregated.create(cost.size(), CV_32F);
-    Mat aggregated = _aggregated.getMat();
-    if (aggregated.data == cost.data)
-        cost = cost.clone();
-    const int H = cost.rows, R = agg.supportRadius(), bh = bandHeight(H, R);
-    const int nbands = (H + bh - 1) / bh;
-    parallel_for_(Range(0, nbands), [&](const Range& r) {
-        BandScratch scratch;
-        for (int b = r.start; b < r.end; b++)
-        {
-            const int y0 = b * bh, y1 = std::min(H, y0 + bh);
-            const int c0 = std::max(0, y0 - R), c1 = std::min(H, y1 + R);
-            Mat out = aggregated.rowRange(y0, y1);
-            agg.aggregateBand(cost.rowRange(c0, c1), c0, y0, y1, out, scratch);
-        }
-    });
-}
-
-const BandAggregation* bandAggregation(const CostAggregator* aggregator)
-{
-    return dynamic_cast<const BandAggregation*>(aggregator);
+    if (D.type() != CV_32FC1)
+        return false;
+    DisparityCheckBuffers& buf = deviceScratch<DisparityCheckBuffers>();
+    UMat &nan = buf.nan, &neg = buf.neg, &bad = buf.bad;
+    compare(D, D, nan, CMP_NE);
+    compare(D, Scalar(0), neg, CMP_LT);
+    compare(D, Scalar(INVALID_DISPARITY), bad, CMP_NE);
+    bitwise_and(neg, bad, neg);
+    compare(D, Scalar(width), bad, CMP_GE);
+    bitwise_or(bad, neg, bad);
+    bitwise_or(bad, nan, bad);
+    return countNonZero(bad) == 0;
 }
 
 } // namespace detail

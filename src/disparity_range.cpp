@@ -1,6 +1,6 @@
 // This file is part of the stereoview module.
 // "Model only what the scene requires": the disparity range from a coarse pass.
-#include "disparity_estimation.hpp"
+#include "plane_sweep.hpp"
 
 namespace cv {
 namespace stereoview {

@@ -1,10 +1,40 @@
 // This file is part of the stereoview module.
 // Disparity refinement: optional 3x3 median (paper 3.3, on by default).
-#include "precomp.hpp"
-#include "ocl_chain.hpp"
+#include "disparity_selection.hpp"
 
 namespace cv {
 namespace stereoview {
+namespace detail {
+
+// ---- OpenCL host code (kernel median3x3 in src/opencl/disparity_selection.cl) --------------
+
+//! This stage's device buffer, per thread (see deviceScratch()).
+struct RefinementDeviceBuffers
+{
+    UMat source; // copy of an in-place call's input (the median reads neighbours)
+};
+
+bool deviceMedian3x3(const UMat& src, UMat& dst)
+{
+    return devicePlanePass("median3x3", ocl::stereoview::disparity_selection_oclsrc, "-D NPACK=1", src, dst);
+}
+
+//! refineDisparityMedian() on UMat.
+static bool ocl_refineDisparityMedian(InputArray _disparity, OutputArray _refined)
+{
+    UMat src = _disparity.getUMat();
+    _refined.create(src.size(), CV_32FC1);
+    UMat dst = _refined.getUMat();
+    if (dst.u == src.u)
+    {
+        UMat& copy = deviceScratch<RefinementDeviceBuffers>().source;
+        src.copyTo(copy);
+        return deviceMedian3x3(copy, dst);
+    }
+    return deviceMedian3x3(src, dst);
+}
+
+} // namespace detail
 
 void refineDisparityMedian(InputArray disparity, OutputArray refined)
 {

@@ -4,7 +4,6 @@
 #if defined(__AVX2__)
 #include <immintrin.h>
 #endif
-#include "ocl_chain.hpp"
 
 namespace cv {
 namespace stereoview {
@@ -42,6 +41,24 @@ void wtaUpdateRow(const float* cost, float d, float* bestCost, float* bestDisp, 
             bestCost[x] = cost[x];
             bestDisp[x] = d;
         }
+}
+
+// ---- OpenCL host code (kernels: src/opencl/disparity_selection.cl) -------------------------
+
+bool deviceWtaUpdate(const UMat& cost, int npack, int d0, int nvalid, bool first, UMat& best, UMat& disp)
+{
+    Launch l("wta_update", ocl::stereoview::disparity_selection_oclsrc, format("-D NPACK=%d", npack));
+    return l.args(KA::ReadOnlyNoSize(cost), KA::ReadWriteNoSize(best), KA::ReadWrite(disp), d0, nvalid, first ? 1 : 0)
+        .run(cost.cols, cost.rows);
+}
+
+//! selectWinnerTakesAll() on UMat: the running-minimum update in place.
+static bool ocl_selectWinnerTakesAll(InputArray _cost, int disparity, InputOutputArray _best, InputOutputArray _disp)
+{
+    if (!_best.isUMat() || !_disp.isUMat())
+        return false;
+    UMat cost = _cost.getUMat(), best = _best.getUMat(), disp = _disp.getUMat();
+    return deviceWtaUpdate(cost, 1, disparity, 1, false, best, disp);
 }
 
 } // namespace detail

@@ -1,12 +1,78 @@
 // This file is part of the stereoview module.
 // Forward warping (paper section 3.4.1): single-pixel splat in occlusion-compatible order.
-#include "precomp.hpp"
-#include "ocl_chain.hpp"
+#include "warping.hpp"
 
 #include <cstring>
 
 namespace cv {
 namespace stereoview {
+namespace detail {
+
+// ---- OpenCL host code (kernels: src/opencl/forward_warping.cl) ------------------------------
+
+namespace {
+//! This stage's device buffers, per thread (see deviceScratch()).
+struct ForwardDeviceBuffers
+{
+    UMat from, viewDisparity;
+};
+} // namespace
+
+bool forwardWarpDevice(const UMat& left, const UMat& right, const UMat& D, double s, int source, UMat& view, UMat& hole,
+                       UMat& vdisp)
+{
+    const bool fromLeft = source == ForwardWarper::FROM_LEFT;
+    const UMat& src = fromLeft ? left : right;
+    const Size size = src.size();
+    view.create(size, src.type());
+    hole.create(size, CV_8UC1);
+    vdisp.create(size, CV_32FC1);
+    UMat& from = deviceScratch<ForwardDeviceBuffers>().from;
+    from.create(size, CV_32SC1);
+    const bool fp64 = deviceHasFp64();
+    String opts = format("-D CN=%d -D SRC_T=%s -D FROM_LEFT=%d", src.channels(),
+                         src.depth() == CV_8U ? "uchar" : "float", fromLeft ? 1 : 0);
+    if (fp64)
+        opts += " -D USE_DOUBLE";
+    Launch l("forward_splat", ocl::stereoview::forward_warping_oclsrc, opts);
+    const double k = fromLeft ? s : 1.0 - s;
+    if (!l.ok())
+        return false;
+    if (fp64)
+        l.args(KA::ReadOnlyNoSize(src), KA::ReadOnlyNoSize(D), KA::WriteOnlyNoSize(view), KA::WriteOnlyNoSize(hole),
+               KA::WriteOnlyNoSize(vdisp), KA::WriteOnlyNoSize(from), size.height, size.width, k);
+    else
+        l.args(KA::ReadOnlyNoSize(src), KA::ReadOnlyNoSize(D), KA::WriteOnlyNoSize(view), KA::WriteOnlyNoSize(hole),
+               KA::WriteOnlyNoSize(vdisp), KA::WriteOnlyNoSize(from), size.height, size.width, (float)k);
+    return l.run(size.height, 0);
+}
+
+//! ForwardWarper::warp() on the device (`source`: ForwardWarper::Source).
+bool ocl_forwardWarp(InputArray left, InputArray right, InputArray disparity, double s, int source,
+                     OutputArray _view, OutputArray _holeMask, OutputArray _viewDisparity)
+{
+    UMat D = disparity.getUMat();
+    if (!deviceDisparityLooksValid(D, left.cols()))
+        return false; // the CPU path raises the proper error (or converts CV_16S)
+    const UMat I0 = left.getUMat(), I1 = right.getUMat();
+    const UMat& src = source == ForwardWarper::FROM_LEFT ? I0 : I1;
+    _view.create(src.size(), src.type());
+    _holeMask.create(src.size(), CV_8UC1);
+    UMat view = _view.getUMat(), hole = _holeMask.getUMat();
+    if (view.u == src.u || view.u == D.u)
+        return false; // aliasing: the CPU path copies
+    UMat vdisp;
+    if (_viewDisparity.needed())
+    {
+        _viewDisparity.create(src.size(), CV_32FC1);
+        vdisp = _viewDisparity.getUMat();
+    }
+    else
+        vdisp = deviceScratch<ForwardDeviceBuffers>().viewDisparity;
+    return forwardWarpDevice(I0, I1, D, s, source, view, hole, vdisp);
+}
+
+} // namespace detail
 
 namespace {
 

@@ -34,8 +34,7 @@
 //   pixel of it: all lookups go to that image (at x itself), so the end views are exact.
 // Cost: one read-only scan of mask and disparity per row (validation, runs, Bw), then work
 // only at hole pixels (O(1) each).
-#include "precomp.hpp"
-#include "ocl_chain.hpp"
+#include "hole_handling.hpp"
 
 #include <cstdint>
 #include <cstring>
@@ -43,6 +42,79 @@
 
 namespace cv {
 namespace stereoview {
+namespace detail {
+
+// ---- OpenCL host code (kernels: src/opencl/hole_handling.cl) --------------------------------
+
+namespace {
+//! This stage's device buffers, per thread (see deviceScratch()).
+struct HoleDeviceBuffers
+{
+    UMat rowMax, rowBad, borderWidth, disparityBefore;
+};
+} // namespace
+
+bool handleHolesDevice(const UMat& left, const UMat& right, double s, UMat& view, const UMat& hole, UMat& vdisp,
+                       int borderWidth, double gap, bool validate, int* lastBorderWidth)
+{
+    const Size size = left.size();
+    const int rows = size.height, cols = size.width;
+    HoleDeviceBuffers& buf = deviceScratch<HoleDeviceBuffers>();
+    UMat &rowMax = buf.rowMax, &rowBad = buf.rowBad, &bwOut = buf.borderWidth, &disp0 = buf.disparityBefore;
+    rowMax.create(1, rows, CV_32F);
+    rowBad.create(1, rows, CV_32S);
+    bwOut.create(1, 1, CV_32S);
+    const bool fp64 = deviceHasFp64();
+    String opts = format("-D CN=%d -D T=%s", left.channels(), left.depth() == CV_8U ? "uchar -D T_UCHAR" : "float");
+    if (fp64)
+        opts += " -D USE_DOUBLE";
+    Launch scan("hole_scan", ocl::stereoview::hole_handling_oclsrc, opts);
+    if (!scan.args(KA::ReadOnlyNoSize(hole), KA::ReadOnlyNoSize(vdisp), KA::PtrWriteOnly(rowMax),
+                   KA::PtrWriteOnly(rowBad), rows, cols)
+             .run(rows, 0))
+        return false;
+    if (validate)
+    {
+        Mat bad = rowBad.getMat(ACCESS_READ);
+        for (int y = 0; y < rows; y++)
+            if (bad.at<int>(y) >= 0)
+                return false; // the CPU path raises the error with the position
+    }
+    vdisp.copyTo(disp0); // confidence is decided on the disparities before the fill
+    Launch fill("hole_fill", ocl::stereoview::hole_handling_oclsrc, opts);
+    if (!fill.ok())
+        return false;
+#define HOLE_FILL_ARGS(sv)                                                                                           \
+    fill.args(KA::ReadOnlyNoSize(left), KA::ReadOnlyNoSize(right), KA::ReadWriteNoSize(view), KA::ReadOnlyNoSize(hole), \
+              KA::ReadOnlyNoSize(disp0), KA::ReadWriteNoSize(vdisp), KA::PtrReadOnly(rowMax), KA::PtrWriteOnly(bwOut),  \
+              rows, cols, sv, (float)gap, borderWidth)
+    if (fp64)
+        HOLE_FILL_ARGS(s);
+    else
+        HOLE_FILL_ARGS((float)s);
+#undef HOLE_FILL_ARGS
+    if (!fill.run(rows, 0))
+        return false;
+    if (lastBorderWidth)
+        *lastBorderWidth = bwOut.getMat(ACCESS_READ).at<int>(0);
+    return true;
+}
+
+//! HoleHandler::handle() in place on UMat view / viewDisparity.
+bool ocl_handleHoles(InputArray left, InputArray right, double s, InputOutputArray _view, InputArray _holeMask,
+                     InputOutputArray _viewDisparity, int borderWidth, double gapThreshold, int* lastBorderWidth)
+{
+    if (!_view.isUMat() || !_viewDisparity.isUMat())
+        return false;
+    UMat I0 = left.getUMat(), I1 = right.getUMat(), H = _holeMask.getUMat();
+    UMat& V = _view.getUMatRef();
+    UMat& D = _viewDisparity.getUMatRef();
+    if (V.u == I0.u || V.u == I1.u)
+        return false; // aliasing: the CPU path clones
+    return handleHolesDevice(I0, I1, s, V, H, D, borderWidth, gapThreshold, true, lastBorderWidth);
+}
+
+} // namespace detail
 
 namespace {
 

@@ -1,12 +1,51 @@
 // This file is part of the stereoview module.
 // Inverse warping (paper section 3.4.2, eq. 20) with photometric hole detection (eq. 21).
-#include "precomp.hpp"
-#include "ocl_chain.hpp"
+#include "warping.hpp"
 
 #include <type_traits>
 
 namespace cv {
 namespace stereoview {
+namespace detail {
+
+// ---- OpenCL host code (kernels: src/opencl/inverse_warping.cl) ------------------------------
+
+bool inverseWarpDevice(const DeviceImages& im, const UMat& D, double s, double l, UMat& view, UMat& hole)
+{
+    const Size size = im.left.size();
+    const int cn = im.left.channels(), depth = im.left.depth();
+    view.create(size, im.left.type());
+    hole.create(size, CV_8UC1);
+    String opts = format("-D CN=%d -D DST_T=%s", cn, depth == CV_8U ? "uchar -D DST_UCHAR" : "float");
+    Launch k("inverse_warp", ocl::stereoview::inverse_warping_oclsrc, opts);
+    return k.args(KA::ReadOnlyNoSize(im.leftPix), KA::ReadOnlyNoSize(im.rightPix), KA::ReadOnlyNoSize(D),
+                  KA::WriteOnlyNoSize(view), KA::WriteOnlyNoSize(hole), size.height, size.width, (float)s, (float)l)
+        .run(size.width, size.height);
+}
+
+//! InverseWarper::warp() on the device, with hole detection (threshold l).
+bool ocl_inverseWarp(InputArray left, InputArray right, InputArray disparity, double s, double l,
+                     OutputArray _view, OutputArray _holeMask, OutputArray _viewDisparity)
+{
+    UMat D = disparity.getUMat();
+    if (!deviceDisparityLooksValid(D, left.cols()))
+        return false;
+    DeviceImages im;
+    if (!im.init(left, right))
+        return false;
+    _view.create(left.size(), left.type());
+    _holeMask.create(left.size(), CV_8UC1);
+    UMat view = _view.getUMat(), hole = _holeMask.getUMat();
+    if (view.u == im.left.u || view.u == im.right.u || view.u == D.u)
+        return false;
+    if (!inverseWarpDevice(im, D, s, l, view, hole))
+        return false;
+    if (_viewDisparity.needed())
+        D.copyTo(_viewDisparity);
+    return true;
+}
+
+} // namespace detail
 
 namespace {
 

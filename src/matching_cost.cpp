@@ -1,7 +1,6 @@
 // This file is part of the stereoview module.
 // Matching cost: truncated absolute difference, paper eq. 5-6.
-#include "precomp.hpp"
-#include "ocl_chain.hpp"
+#include "matching_cost.hpp"
 
 namespace cv {
 namespace stereoview {
@@ -90,6 +89,122 @@ void tadCostRow(const ImagePlanes& left, const ImagePlanes& right, int y, int d,
     (void)interpL; (void)interpR;
     for (; x < W; x++)
         cost[x] = scalarAt(x);
+}
+
+
+// ---- OpenCL host code (kernels: src/opencl/matching_cost.cl) --------------------------------
+
+namespace {
+
+//! The device buffers of this stage, per thread (see deviceScratch()).
+struct CostBuffers
+{
+    UMat leftPix, rightPix, latticeLeft, latticeRight;
+};
+
+//! The (integer, fraction) split of a sample offset, in double like tadCostRow().
+inline void splitOffset(double offset, int& i, float& f)
+{
+    const Shift sh(offset);
+    i = sh.i;
+    f = sh.f;
+}
+
+} // namespace
+
+bool toPixels(const UMat& src, UMat& dst)
+{
+    const int cn = src.channels(), depth = src.depth();
+    if (!((cn == 1 || cn == 3) && (depth == CV_8U || depth == CV_32F)))
+        return false;
+    dst.create(src.size(), cn == 3 ? CV_32FC4 : CV_32FC1);
+    const String opts = format("-D CN=%d -D SRC_T=%s -D NPACK=1", cn, depth == CV_8U ? "uchar" : "float");
+    Launch l("to_pixels", ocl::stereoview::matching_cost_oclsrc, opts);
+    return l.args(KA::ReadOnlyNoSize(src), KA::WriteOnly(dst)).run(src.cols, src.rows);
+}
+
+DeviceImages::DeviceImages()
+    : leftPix(deviceScratch<CostBuffers>().leftPix), rightPix(deviceScratch<CostBuffers>().rightPix)
+{
+}
+
+bool DeviceImages::init(InputArray l, InputArray r)
+{
+    left = l.getUMat();
+    right = r.getUMat();
+    return toPixels(left, leftPix) && toPixels(right, rightPix);
+}
+
+CostLattice::CostLattice()
+    : left(deviceScratch<CostBuffers>().latticeLeft), right(deviceScratch<CostBuffers>().latticeRight)
+{
+}
+
+bool CostLattice::init(const UMat& leftPix, const UMat& rightPix, int cn, double s, int np)
+{
+    if (s == 0.0) { q = 1; la = 0; rb = 1; }
+    else if (s == 1.0) { q = 1; la = 1; rb = 0; }
+    else if (s == 0.5) { q = 2; la = 1; rb = 1; }
+    else return false;
+    npack = np;
+    return build(leftPix, cn, left) && build(rightPix, cn, right);
+}
+
+String CostLattice::opts(int cn) const
+{
+    return format("-D CN=%d -D SRC_T=float -D NPACK=%d -D LATTICE -D Q=%d -D LA=%d -D RB=%d", cn, npack, q, la, rb);
+}
+
+bool CostLattice::build(const UMat& pix, int cn, UMat& lat) const
+{
+    lat.create(pix.rows * cn, q * pix.cols + 2 * (npack + 1), CV_32FC1);
+    Launch l("build_lattice", ocl::stereoview::matching_cost_oclsrc, opts(cn));
+    return l.args(KA::ReadOnlyNoSize(pix), KA::WriteOnlyNoSize(lat), pix.rows, pix.cols)
+        .run((pix.cols + 3) / 4 + 1, pix.rows);
+}
+
+bool tadCostPacked(const UMat& L, const UMat& R, int cn, int d0, int npack, double s, int truncation,
+                   const CostLattice* lattice, UMat& cost)
+{
+    CV_Assert(npack == 1 || npack == kPack); // one plane, or the sweep's eight lanes (int8 / float8)
+    cost.create(L.size(), CV_32FC(npack));
+    const float scale = 255.f / truncation, trunc = (float)truncation;
+    if (lattice)
+    {
+        Launch l("tad_cost_lattice", ocl::stereoview::matching_cost_oclsrc, lattice->opts(cn));
+        return l.args(KA::ReadOnlyNoSize(lattice->left), KA::ReadOnlyNoSize(lattice->right), KA::WriteOnly(cost), d0,
+                      scale, trunc)
+            .run(L.cols, L.rows);
+    }
+    Vec<int, kPack> iL, iR;
+    Vec<float, kPack> fL, fR;
+    for (int k = 0; k < npack; k++)
+    {
+        splitOffset(s * (d0 + k), iL[k], fL[k]);
+        splitOffset(-(1.0 - s) * (d0 + k), iR[k], fR[k]);
+    }
+    const String opts = format("-D CN=%d -D SRC_T=float -D NPACK=%d", cn, npack);
+    if (npack == 1)
+    {
+        Launch l("tad_cost", ocl::stereoview::matching_cost_oclsrc, opts);
+        return l.args(KA::ReadOnlyNoSize(L), KA::ReadOnlyNoSize(R), KA::WriteOnly(cost), iL[0], fL[0], iR[0], fR[0],
+                      scale, trunc)
+            .run(L.cols, L.rows);
+    }
+    Launch l("tad_cost_x4", ocl::stereoview::matching_cost_oclsrc, opts);
+    return l.args(KA::ReadOnlyNoSize(L), KA::ReadOnlyNoSize(R), KA::WriteOnly(cost), iL, fL, iR, fR, scale, trunc)
+        .run((L.cols + 3) / 4, L.rows);
+}
+
+//! TruncatedAbsoluteDifference::compute() on the device: one cost plane (CV_32FC1 UMat).
+static bool ocl_tadCost(InputArray left, InputArray right, int disparity, double s, int truncation, OutputArray _cost)
+{
+    DeviceImages im;
+    if (!im.init(left, right))
+        return false;
+    _cost.create(left.size(), CV_32FC1);
+    UMat cost = _cost.getUMat();
+    return tadCostPacked(im.leftPix, im.rightPix, left.channels(), disparity, 1, s, truncation, nullptr, cost);
 }
 
 } // namespace detail

@@ -1,12 +1,49 @@
 // This file is part of the stereoview module.
 // The functional chain of the paper's Fig. 2 in one object, and the one-call synthesize().
+// One driver (runChain) takes the stages in order on either path: the CPU path (Mat, through
+// the stage objects) or the device path (UMat, the data kept in device buffers from the input
+// images to the views).
 #include "disparity_estimation.hpp"
-#include "ocl_chain.hpp"
+#include "aggregation.hpp" // readAggregator / writeAggregator
+#include "warping.hpp"
+#include "hole_handling.hpp"
 
 namespace cv {
 namespace stereoview {
 namespace detail {
 namespace {
+
+/** The chain over a set of views, on either path: forward mode estimates D0 once (s = 0) and
+renders every view from it; inverse mode estimates Ds on each view's lattice. `Path` gives
+frontEnd(s) (into its disparity) and render(i, s) (view i from that disparity, then hole
+handling); false from either stops the chain (the device path then falls back to the CPU). */
+template <class Path>
+bool runChain(Path& path, const std::vector<double>& positions, bool forward)
+{
+    if (forward && !path.frontEnd(0.0)) // D0 once, reused by every view
+        return false;
+    for (size_t i = 0; i < positions.size(); i++)
+    {
+        if (!forward && !path.frontEnd(positions[i])) // Ds on the view's lattice
+            return false;
+        if (!path.render((int)i, positions[i]))
+            return false;
+    }
+    return true;
+}
+
+inline double elapsedMs(int64 since)
+{
+    return (getTickCount() - since) * 1000.0 / getTickFrequency();
+}
+
+inline void addFrontEndTimes(const FrontEndTimes& ft, StageTimes& st)
+{
+    st.cost += ft.cost;
+    st.aggregation += ft.aggregation;
+    st.selection += ft.selection;
+    st.refinement += ft.refinement;
+}
 
 class ViewSynthesizerImpl CV_FINAL : public FrontEndParams<ViewSynthesizer>
 {
@@ -27,20 +64,24 @@ public:
         checkViewPosition(s);
         times_ = StageTimes();
         prepare(left, right);
-        if (!onDevice(view.isUMat(),
-                      [&] { return ocl_synthesize(*this, left, right, s, view, disparity, holeMask, times_); }))
+        const std::vector<double> positions(1, s);
+        if (!onDevice(view.isUMat(), [&] {
+                DevicePath path(*this, left, right, holeMask);
+                if (!path.init() || !path.addView(view.getUMatRef()) || !runChain(path, positions, forward()))
+                    return false;
+                if (disparity.needed())
+                    path.disparity().copyTo(disparity);
+                path.commitTimes(times_);
+                return true;
+            }))
         {
-            // Forward: D0 (s = 0) splatted to s; inverse: Ds estimated on the view's lattice.
-            Mat d, v, h;
-            frontEnd(left, right, mode_ == FORWARD_WARPING ? 0.0 : s, d);
-            renderView(left, right, s, d, v, h);
-            v.copyTo(view);
+            CpuPath path(*this, left, right, 1, holeMask);
+            runChain(path, positions, forward());
+            path.views[0].copyTo(view);
             if (disparity.needed())
-                d.copyTo(disparity);
-            if (holeMask.needed())
-                h.copyTo(holeMask);
+                path.D.copyTo(disparity);
         }
-        times_.total = (getTickCount() - t0) * 1000.0 / getTickFrequency();
+        times_.total = elapsedMs(t0);
     }
 
     void synthesizeViews(InputArray left, InputArray right, const std::vector<double>& positions,
@@ -56,26 +97,32 @@ public:
         prepare(left, right);
         // std::vector<UMat> views: the whole chain on the device (D0 once in forward mode);
         // other output kinds (std::vector<Mat>, also with UMat inputs) take the CPU path.
-        if (!onDevice(views.kind() == _InputArray::STD_VECTOR_UMAT,
-                      [&] { return ocl_synthesizeViews(*this, left, right, positions, views, times_); }))
+        if (!onDevice(views.kind() == _InputArray::STD_VECTOR_UMAT, [&] {
+                DevicePath path(*this, left, right, noArray());
+                if (!path.init())
+                    return false;
+                // Every output first, so that a view aliasing an input is found before anything
+                // is written (the CPU path computes all views before it copies them out).
+                const int n = (int)positions.size(), type = left.type();
+                views.create(n, 1, type);
+                for (int i = 0; i < n; i++)
+                {
+                    views.create(left.size(), type, i);
+                    if (!path.addView(views.getUMatRef(i)))
+                        return false;
+                }
+                if (!runChain(path, positions, forward()))
+                    return false;
+                path.commitTimes(times_);
+                return true;
+            }))
         {
-            std::vector<Mat> out(positions.size());
-            Mat d0;
-            if (mode_ == FORWARD_WARPING)
-                frontEnd(left, right, 0.0, d0); // D0 once, reused by every view
-            for (size_t i = 0; i < positions.size(); i++)
-            {
-                Mat d, h;
-                if (mode_ == FORWARD_WARPING)
-                    d = d0;
-                else
-                    frontEnd(left, right, positions[i], d);
-                renderView(left, right, positions[i], d, out[i], h);
-            }
-            views.create((int)out.size(), 1, left.type());
-            views.assign(out); // copies into a std::vector<Mat> or std::vector<UMat>
+            CpuPath path(*this, left, right, (int)positions.size(), noArray());
+            runChain(path, positions, forward());
+            views.create((int)positions.size(), 1, left.type());
+            views.assign(path.views); // copies into a std::vector<Mat> or std::vector<UMat>
         }
-        times_.total = (getTickCount() - t0) * 1000.0 / getTickFrequency();
+        times_.total = elapsedMs(t0);
     }
 
     StageTimes getLastStageTimes() const CV_OVERRIDE { return times_; }
@@ -100,10 +147,8 @@ public:
         fs << "name" << getDefaultName() << "mode" << mode_ << "numDisparities" << numDisparities_
            << "truncation" << truncation_ << "medianFilter" << (int)median_
            << "colorThreshold" << getColorThreshold() << "borderWidth" << getBorderWidth()
-           << "gapThreshold" << getGapThreshold() << "aggregator" << aggregator_->getShortName()
-           << "aggregatorParams" << "{";
-        aggregator_->write(fs);
-        fs << "}";
+           << "gapThreshold" << getGapThreshold();
+        writeAggregator(fs, "aggregator", *aggregator_);
     }
     void read(const FileNode& fn) CV_OVERRIDE
     {
@@ -116,10 +161,7 @@ public:
         setColorThreshold((double)fn["colorThreshold"]);
         setBorderWidth((int)fn["borderWidth"]);
         setGapThreshold((double)fn["gapThreshold"]);
-        Ptr<CostAggregator> a = createCostAggregator((String)fn["aggregator"]);
-        if (!fn["aggregatorParams"].empty())
-            a->read(fn["aggregatorParams"]);
-        aggregator_ = a;
+        aggregator_ = readAggregator(fn["aggregator"]);
     }
     String getDefaultName() const CV_OVERRIDE { return "StereoView.ViewSynthesizer"; }
 
@@ -149,34 +191,124 @@ private:
         const int64 t = getTickCount();
         S_ = numDisparities_ > 0 ? numDisparities_ : estimateDisparityRange(left, right);
         lastNumDisparities_ = S_;
-        times_.rangeEstimation = (getTickCount() - t) * 1000.0 / getTickFrequency();
+        times_.rangeEstimation = elapsedMs(t);
     }
 
-    void frontEnd(InputArray left, InputArray right, double s, Mat& d)
-    {
-        FrontEndTimes ft;
-        estimateFrontEnd(left, right, s, S_, truncation_, *aggregator_, median_, d, &ft);
-        times_.cost += ft.cost;
-        times_.aggregation += ft.aggregation;
-        times_.selection += ft.selection;
-        times_.refinement += ft.refinement;
-    }
+    bool forward() const { return mode_ == FORWARD_WARPING; }
 
-    void renderView(InputArray left, InputArray right, double s, const Mat& d, Mat& view, Mat& holeMask)
+    /** The CPU path: the stages through their objects on Mat, the times summed into the
+    synthesizer's. Views are kept until the caller copies them out. */
+    struct CpuPath
     {
-        const double tick = 1000.0 / getTickFrequency();
-        int64 t = getTickCount();
-        Mat viewDisparity;
-        if (mode_ == FORWARD_WARPING)
-            forward_->warp(left, right, d, s, view, holeMask, viewDisparity);
-        else
-            inverse_->warp(left, right, d, s, view, holeMask, viewDisparity);
-        int64 t1 = getTickCount();
-        times_.warping += (t1 - t) * tick;
-        Mat filledDisparity = viewDisparity; // hole handling writes inferred disparities here
-        holes_->handle(left, right, s, view, holeMask, filledDisparity);
-        times_.holeHandling += (getTickCount() - t1) * tick;
-    }
+        ViewSynthesizerImpl& vs;
+        InputArray left, right;
+        OutputArray holesBefore; // of view 0, when needed
+        Mat D;
+        std::vector<Mat> views;
+
+        CpuPath(ViewSynthesizerImpl& owner, InputArray l, InputArray r, int n, OutputArray holes)
+            : vs(owner), left(l), right(r), holesBefore(holes), views(n)
+        {
+        }
+        bool frontEnd(double s)
+        {
+            FrontEndTimes ft;
+            estimateFrontEnd(left, right, s, vs.S_, vs.truncation_, *vs.aggregator_, vs.median_, D, &ft);
+            addFrontEndTimes(ft, vs.times_);
+            return true;
+        }
+        bool render(int i, double s)
+        {
+            int64 t = getTickCount();
+            Mat hole, viewDisparity;
+            if (vs.forward())
+                vs.forward_->warp(left, right, D, s, views[i], hole, viewDisparity);
+            else
+                vs.inverse_->warp(left, right, D, s, views[i], hole, viewDisparity);
+            vs.times_.warping += elapsedMs(t);
+            t = getTickCount();
+            if (i == 0 && holesBefore.needed())
+                hole.copyTo(holesBefore);
+            vs.holes_->handle(left, right, s, views[i], hole, viewDisparity); // fills viewDisparity too
+            vs.times_.holeHandling += elapsedMs(t);
+            return true;
+        }
+    };
+
+    //! This path's device buffers, per thread (see deviceScratch()).
+    struct ChainDeviceBuffers
+    {
+        UMat D, hole, viewDisparity;
+    };
+
+    /** The device path: the pair converted once, the stages' device functions on buffers kept
+    per thread, stage boundaries synchronised so that the times are real. Its times reach the
+    synthesizer only on success (commitTimes), so a CPU fallback starts clean. */
+    struct DevicePath
+    {
+        const ViewSynthesizerImpl& vs;
+        InputArray left, right;
+        OutputArray holesBefore;
+        DeviceImages im;
+        ChainDeviceBuffers& buf;
+        std::vector<UMat> views; // headers of the caller's outputs
+        StageTimes st;
+
+        DevicePath(const ViewSynthesizerImpl& owner, InputArray l, InputArray r, OutputArray holes)
+            : vs(owner), left(l), right(r), holesBefore(holes), buf(deviceScratch<ChainDeviceBuffers>())
+        {
+            st.rangeEstimation = vs.times_.rangeEstimation; // from prepare()
+        }
+        bool init() { return im.init(left, right); }
+        //! The next output view (created here); false when it aliases an input (the CPU path copies).
+        bool addView(UMat& view)
+        {
+            view.create(im.left.size(), im.left.type());
+            if (view.u == im.left.u || view.u == im.right.u)
+                return false;
+            views.push_back(view);
+            return true;
+        }
+        const UMat& disparity() const { return buf.D; }
+        bool frontEnd(double s)
+        {
+            FrontEndTimes ft;
+            buf.D.create(im.left.size(), CV_32FC1);
+            if (!frontEndDevice(im, left, s, vs.S_, vs.truncation_, *vs.aggregator_, vs.median_, buf.D, &ft))
+                return false;
+            addFrontEndTimes(ft, st);
+            return true;
+        }
+        bool render(int i, double s)
+        {
+            int64 t = getTickCount();
+            UMat& view = views[i];
+            if (vs.forward())
+            {
+                if (!forwardWarpDevice(im.left, im.right, buf.D, s, ForwardWarper::FROM_LEFT, view, buf.hole,
+                                       buf.viewDisparity))
+                    return false;
+            }
+            else
+            {
+                if (!inverseWarpDevice(im, buf.D, s, vs.getColorThreshold(), view, buf.hole))
+                    return false;
+                buf.D.copyTo(buf.viewDisparity);
+            }
+            ocl::finish();
+            st.warping += elapsedMs(t);
+            t = getTickCount();
+            if (i == 0 && holesBefore.needed())
+                buf.hole.copyTo(holesBefore);
+            if (!handleHolesDevice(im.left, im.right, s, view, buf.hole, buf.viewDisparity, vs.getBorderWidth(),
+                                   vs.getGapThreshold(), false, nullptr))
+                return false;
+            ocl::finish();
+            st.holeHandling += elapsedMs(t);
+            return true;
+        }
+        void commitTimes(StageTimes& times) const { times = st; }
+    };
 
     int mode_ = INVERSE_WARPING, S_ = 0;
     Ptr<ForwardWarper> forward_;

@@ -2,7 +2,7 @@
 // reference driven by the aggregator's own boundary map, the boundary map on simple guides,
 // persistence, parameter checks, and the front end on the synthetic scene.
 #include "test_common.hpp"
-#include "precomp.hpp" // detail::bandAggregation: drive bands directly
+#include "aggregation.hpp" // detail::bandAggregation: drive bands directly
 #include <functional>
 
 namespace {

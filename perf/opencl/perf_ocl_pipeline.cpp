@@ -17,7 +17,7 @@
 namespace cv {
 namespace stereoview {
 namespace detail {
-// From src/ocl_chain.hpp (internal; the perf target does not see src/). The warpers' and the
+// From src/ocl_runtime.hpp, src/warping.hpp, src/hole_handling.hpp (internal; the perf target does not see src/). The warpers' and the
 // hole handler's public entry points reach these through their CV_OCL_RUN hooks.
 int64 oclKernelLaunches();
 bool ocl_forwardWarp(InputArray left, InputArray right, InputArray disparity, double s, int source,

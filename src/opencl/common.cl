@@ -1,6 +1,6 @@
 // Definitions every stereoview program shares. OpenCV's cl2cpp embeds each .cl file as its own
 // source and OpenCL C has no #include of embedded text, so the host puts this file in front
-// of every kernel file it builds (programSource() in ocl_chain.cpp), and disparity_selection.cl
+// of every kernel file it builds (programSource() in ocl_runtime.cpp), and disparity_selection.cl
 // as well for a last aggregation pass fused with the WTA (-D FUSE_WTA).
 //
 // Build options read here: -D CN=1|3 (pixel channels), -D T=<type> (plane element type),

@@ -3,7 +3,9 @@
 #define STEREOVIEW_TEST_OCL_COMMON_HPP
 
 #include "test_common.hpp"
-#include "ocl_chain.hpp" // cv::stereoview::detail::oclKernelLaunches() and the stage functions
+#include "ocl_runtime.hpp" // cv::stereoview::detail::oclKernelLaunches()
+#include "warping.hpp"     // ocl_forwardWarp, ocl_inverseWarp
+#include "hole_handling.hpp" // ocl_handleHoles
 #include <opencv2/core/ocl.hpp>
 #include <cstdlib>
 

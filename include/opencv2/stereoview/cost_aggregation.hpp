@@ -3,6 +3,7 @@
 #define OPENCV_STEREOVIEW_COST_AGGREGATION_HPP
 
 #include <opencv2/core.hpp>
+#include <vector>
 
 namespace cv {
 namespace stereoview {
@@ -164,6 +165,10 @@ public:
 @param name "sq", "sh", "bo", "tr" or "aw" (also "square", "shiftable", "boundary",
 "truncated", "adaptive"). */
 CV_EXPORTS_W Ptr<CostAggregator> createCostAggregator(const String& name);
+
+/** @brief The short names createCostAggregator() accepts, in the paper's order ("sq", "sh",
+"bo", "tr", "aw"): what a program offers its users, or loops over to compare them. */
+CV_EXPORTS_W std::vector<String> getCostAggregatorNames();
 
 //! @}
 

@@ -1,0 +1,57 @@
+// This file is part of the stereoview module.
+// Matching cost (paper eq. 5-6), internal: the CPU cost row the plane sweep reads, and the
+// device form of the input images and of the packed cost planes (src/opencl/matching_cost.cl).
+#ifndef OPENCV_STEREOVIEW_SRC_MATCHING_COST_HPP
+#define OPENCV_STEREOVIEW_SRC_MATCHING_COST_HPP
+
+#include "precomp.hpp"
+#include "ocl_runtime.hpp"
+
+namespace cv {
+namespace stereoview {
+namespace detail {
+
+/** One TAD cost row: cost[x] for x in [0, W) of image row y, disparity d, view position s.
+Shared by TruncatedAbsoluteDifference::compute() and the estimator's plane sweep. */
+void tadCostRow(const ImagePlanes& left, const ImagePlanes& right, int y, int d, double s,
+                int truncation, float* cost);
+
+//! Interleaved image -> float (CN=1) or float4 B,G,R,0 (CN=3) pixels (to_pixels).
+bool toPixels(const UMat& src, UMat& dst);
+
+//! The input pair on the device, as given and as to_pixels() output (kept per thread).
+struct DeviceImages
+{
+    UMat left, right;
+    UMat& leftPix;
+    UMat& rightPix;
+    DeviceImages();
+    //! Uploads (or views) the pair and converts it; false when the kernels do not take it.
+    bool init(InputArray left, InputArray right);
+};
+
+/** The sample lattice of s in {0, 0.5, 1} (tad_cost_lattice in matching_cost.cl): every sample
+x + s*d, x - (1-s)*d lies on a lattice of step 1/q. Built once per frame from the pixels. */
+struct CostLattice
+{
+    int q = 0, la = 0, rb = 0, npack = 0;
+    UMat& left;
+    UMat& right;
+    CostLattice();
+    //! False (nothing built) for other s: the cost then takes tad_cost_x4.
+    bool init(const UMat& leftPix, const UMat& rightPix, int cn, double s, int npack);
+    String opts(int cn) const;
+
+private:
+    bool build(const UMat& pix, int cn, UMat& lat) const;
+};
+
+/** Cost of disparities d0 .. d0+npack-1 into `cost` (CV_32FC(npack)); lanes whose disparity
+is beyond the range are computed anyway (the WTA ignores them). With a lattice (s = 0, 0.5, 1)
+one vector load per lane group and channel; otherwise four pixels per work-item. */
+bool tadCostPacked(const UMat& L, const UMat& R, int cn, int d0, int npack, double s, int truncation,
+                   const CostLattice* lattice, UMat& cost);
+
+} // namespace detail
+}} // namespace cv::stereoview
+#endif

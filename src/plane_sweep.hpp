@@ -1,0 +1,43 @@
+// This file is part of the stereoview module.
+// The plane sweep of the front end, internal: the CPU sweep over bands of rows and the device
+// sweep over packed planes, with the median, for DisparityEstimator, ViewSynthesizer and the
+// range estimate.
+#ifndef OPENCV_STEREOVIEW_PLANE_SWEEP_HPP
+#define OPENCV_STEREOVIEW_PLANE_SWEEP_HPP
+#include "precomp.hpp"
+#include "matching_cost.hpp"
+
+namespace cv {
+namespace stereoview {
+namespace detail {
+
+//! Milliseconds spent per front-end stage by the last plane sweep (wall time, split by share).
+struct FrontEndTimes
+{
+    double cost = 0, aggregation = 0, selection = 0, refinement = 0;
+};
+
+/** The plane sweep: for d in 0..S-1, per band of rows: TAD cost rows, aggregation, WTA
+update. Memory: a few band buffers per worker, independent of S. `aggregator` must have its
+guide set (when it uses one). Writes the raw WTA disparity (CV_32F). */
+void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double s, int numDisparities,
+                      int truncation, const CostAggregator& aggregator, Mat& disparity, FrontEndTimes* times);
+
+/** Full front end on already validated input: guide, sweep, optional median. */
+void estimateFrontEnd(InputArray left, InputArray right, double s, int numDisparities, int truncation,
+                      CostAggregator& aggregator, bool median, Mat& disparity, FrontEndTimes* times);
+
+/** The front end on the device from the pair `im` (`leftArg`: the left image as the caller
+gave it, for a guide prepared on the host): guide preparation, the packed plane sweep (eight
+disparities per float8: cost -> aggregation -> WTA), median. False: the CPU path must run. */
+bool frontEndDevice(const DeviceImages& im, InputArray leftArg, double s, int numDisparities, int truncation,
+                    CostAggregator& aggregator, bool median, UMat& disparity, FrontEndTimes* times);
+
+//! DisparityEstimator::compute() on the device (validated input, UMat output).
+bool ocl_estimateFrontEnd(InputArray left, InputArray right, double s, int numDisparities, int truncation,
+                          CostAggregator& aggregator, bool median, OutputArray disparity,
+                          FrontEndTimes* times = nullptr);
+
+} // namespace detail
+}} // namespace cv::stereoview
+#endif

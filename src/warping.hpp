@@ -1,0 +1,33 @@
+// This file is part of the stereoview module.
+// View warping (paper 3.4.1-3.4.2), internal: the device forms of the forward and inverse
+// warpers (src/forward_warping.cpp, src/inverse_warping.cpp; kernels in src/opencl/) that the
+// public warpers and the chain driver call.
+#ifndef OPENCV_STEREOVIEW_SRC_WARPING_HPP
+#define OPENCV_STEREOVIEW_SRC_WARPING_HPP
+#include "precomp.hpp"
+#include "matching_cost.hpp" // DeviceImages
+
+namespace cv {
+namespace stereoview {
+namespace detail {
+
+/** Forward splat of D (validated CV_32FC1) from `left` (source FROM_LEFT) or `right` to s:
+view, hole mask and projected disparity (all of the image size, allocated here). */
+bool forwardWarpDevice(const UMat& left, const UMat& right, const UMat& D, double s, int source, UMat& view,
+                       UMat& hole, UMat& viewDisparity);
+
+//! ForwardWarper::warp() on UMat (`source`: ForwardWarper::Source); false: the CPU path runs.
+bool ocl_forwardWarp(InputArray left, InputArray right, InputArray disparity, double s, int source,
+                     OutputArray view, OutputArray holeMask, OutputArray viewDisparity);
+
+//! Inverse warping of the pair `im` through Ds = D with photometric hole detection (threshold l).
+bool inverseWarpDevice(const DeviceImages& im, const UMat& D, double s, double colorThreshold, UMat& view,
+                       UMat& hole);
+
+//! InverseWarper::warp() on UMat with hole detection; false: the CPU path runs.
+bool ocl_inverseWarp(InputArray left, InputArray right, InputArray disparity, double s, double colorThreshold,
+                     OutputArray view, OutputArray holeMask, OutputArray viewDisparity);
+
+} // namespace detail
+}} // namespace cv::stereoview
+#endif
