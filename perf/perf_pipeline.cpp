@@ -11,7 +11,6 @@ namespace stereoview_perf {
 using namespace cv;
 using namespace cv::stereoview;
 
-static const char* kAggregators[] = { "sq", "sh", "bo", "tr", "aw" };
 static const char* kScenes[] = { "teddy", "conesH", "synth1080" };
 
 //! Iteration policy per scene; STEREOVIEW_PERF_TIME_SCALE scales the minimum times.
@@ -52,7 +51,7 @@ void registerPipeline()
     for (const char* sn : kScenes)
     {
         const std::string scn = sn;
-        for (const char* an : kAggregators)
+        for (const String& an : getCostAggregatorNames()) // the module's registry
         {
             const std::string a = an;
             for (int mode : { FORWARD_WARPING, INVERSE_WARPING })
@@ -133,7 +132,7 @@ void registerPipeline()
             const int d = sc.numDisparities / 2 + 1; // odd: interpolated samples at s = 0.5
             timedLoop(st, [&] { tad->compute(sc.left, sc.right, d, sc.s, cost); }, (double)sc.left.total());
         }), scn);
-        for (const char* an : kAggregators)
+        for (const String& an : getCostAggregatorNames()) // the module's registry
         {
             const std::string a = an;
             applyTime(reg("Stage/aggregate/" + scn + "/" + a, [scn, a](benchmark::State& st) {

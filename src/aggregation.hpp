@@ -106,6 +106,13 @@ public:
                                                       int guideChannels) const = 0;
 };
 
+//! `pass` when its per-frame preparation succeeded, else empty (the CPU path runs).
+template <class Pass>
+Ptr<DeviceAggregationPass> preparedPass(const Ptr<Pass>& pass, bool prepared)
+{
+    return prepared ? Ptr<DeviceAggregationPass>(pass) : Ptr<DeviceAggregationPass>();
+}
+
 //! Device side of a module aggregator (nullptr for foreign ones, which run on the CPU).
 const DeviceAggregation* deviceAggregation(const CostAggregator* aggregator);
 

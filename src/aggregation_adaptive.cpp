@@ -209,9 +209,7 @@ public:
         if (guidePixels.empty() || guidePixels.size() != size)
             return Ptr<DeviceAggregationPass>(); // the public aggregate() has its own hook below
         Ptr<AdaptiveWeightsDevicePass> pass = makePtr<AdaptiveWeightsDevicePass>(radius(), npack);
-        if (!pass->makeWeights(guidePixels, guideChannels, gs_, gp_))
-            return Ptr<DeviceAggregationPass>();
-        return pass;
+        return preparedPass(pass, pass->makeWeights(guidePixels, guideChannels, gs_, gp_));
     }
     String getShortName() const CV_OVERRIDE { return "aw"; }
     String getDefaultName() const CV_OVERRIDE { return "StereoView.AdaptiveWeightsAggregator"; }

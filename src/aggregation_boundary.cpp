@@ -394,9 +394,7 @@ public:
         if (boundary_.empty() || boundary_.size() != size || boundary_.type() != CV_8UC1)
             return Ptr<DeviceAggregationPass>();
         Ptr<BoundaryGuidedDevicePass> pass = makePtr<BoundaryGuidedDevicePass>(iterations(), npack);
-        if (!pass->makeCodes(boundary_))
-            return Ptr<DeviceAggregationPass>();
-        return pass;
+        return preparedPass(pass, pass->makeCodes(boundary_));
     }
     String getShortName() const CV_OVERRIDE { return "bo"; }
     String getDefaultName() const CV_OVERRIDE { return "StereoView.BoundaryGuidedAggregator"; }

@@ -2,7 +2,6 @@
 // DisparityEstimator: the stereo front end (paper Fig. 2, left half) as one object, over
 // the plane sweep of plane_sweep.cpp (CPU and device).
 #include "disparity_estimation.hpp"
-#include "aggregation.hpp" // readAggregator / writeAggregator
 
 namespace cv {
 namespace stereoview {
@@ -33,23 +32,8 @@ public:
         disparity.copyTo(_disparity);
     }
 
-    void write(FileStorage& fs) const CV_OVERRIDE
-    {
-        writeFormat(fs);
-        fs << "name" << getDefaultName() << "numDisparities" << numDisparities_ << "truncation" << truncation_
-           << "medianFilter" << (int)median_;
-        writeAggregator(fs, "aggregator", *aggregator_);
-    }
-    void read(const FileNode& fn) CV_OVERRIDE
-    {
-        if ((String)fn["name"] != getDefaultName())
-            CV_Error(Error::StsBadArg, "stereoview: FileNode does not hold a StereoView.DisparityEstimator");
-        setNumDisparities((int)fn["numDisparities"]);
-        setTruncation((int)fn["truncation"]);
-        median_ = (int)fn["medianFilter"] != 0;
-        if (!fn["aggregator"].empty())
-            aggregator_ = readAggregator(fn["aggregator"]);
-    }
+    void write(FileStorage& fs) const CV_OVERRIDE { writeFrontEnd(fs); }
+    void read(const FileNode& fn) CV_OVERRIDE { readFrontEnd(fn); }
     String getDefaultName() const CV_OVERRIDE { return "StereoView.DisparityEstimator"; }
 
 };

@@ -4,6 +4,7 @@
 #define OPENCV_STEREOVIEW_DISPARITY_ESTIMATION_HPP
 #include "precomp.hpp"
 #include "plane_sweep.hpp"
+#include "aggregation.hpp" // writeAggregator / readAggregator
 
 namespace cv {
 namespace stereoview {
@@ -48,6 +49,27 @@ public:
     }
 
 protected:
+    //! "name" and the front-end parameters with the aggregator: one format for both holders.
+    void writeFrontEnd(FileStorage& fs) const
+    {
+        this->writeFormat(fs);
+        fs << "name" << this->getDefaultName() << "numDisparities" << numDisparities_ << "truncation" << truncation_
+           << "medianFilter" << (int)median_;
+        writeAggregator(fs, "aggregator", *aggregator_);
+    }
+    //! Checks "name" and reads what writeFrontEnd() wrote (a missing aggregator keeps the current one).
+    void readFrontEnd(const FileNode& fn)
+    {
+        const String name = this->getDefaultName();
+        if ((String)fn["name"] != name)
+            CV_Error_(Error::StsBadArg, ("stereoview: FileNode does not hold a %s", name.c_str()));
+        setNumDisparities((int)fn["numDisparities"]);
+        setTruncation((int)fn["truncation"]);
+        median_ = (int)fn["medianFilter"] != 0;
+        if (!fn["aggregator"].empty())
+            aggregator_ = readAggregator(fn["aggregator"]);
+    }
+
     Ptr<CostAggregator> aggregator_;
     int numDisparities_ = 0, truncation_ = 32, lastNumDisparities_ = 0;
     bool median_ = true;

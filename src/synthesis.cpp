@@ -4,7 +4,6 @@
 // the stage objects) or the device path (UMat, the data kept in device buffers from the input
 // images to the views).
 #include "disparity_estimation.hpp"
-#include "aggregation.hpp" // readAggregator / writeAggregator
 #include "warping.hpp"
 #include "hole_handling.hpp"
 
@@ -143,25 +142,17 @@ public:
 
     void write(FileStorage& fs) const CV_OVERRIDE
     {
-        writeFormat(fs);
-        fs << "name" << getDefaultName() << "mode" << mode_ << "numDisparities" << numDisparities_
-           << "truncation" << truncation_ << "medianFilter" << (int)median_
-           << "colorThreshold" << getColorThreshold() << "borderWidth" << getBorderWidth()
+        writeFrontEnd(fs);
+        fs << "mode" << mode_ << "colorThreshold" << getColorThreshold() << "borderWidth" << getBorderWidth()
            << "gapThreshold" << getGapThreshold();
-        writeAggregator(fs, "aggregator", *aggregator_);
     }
     void read(const FileNode& fn) CV_OVERRIDE
     {
-        if ((String)fn["name"] != getDefaultName())
-            CV_Error(Error::StsBadArg, "stereoview: FileNode does not hold a StereoView.ViewSynthesizer");
+        readFrontEnd(fn);
         setMode((int)fn["mode"]);
-        setNumDisparities((int)fn["numDisparities"]);
-        setTruncation((int)fn["truncation"]);
-        median_ = (int)fn["medianFilter"] != 0;
         setColorThreshold((double)fn["colorThreshold"]);
         setBorderWidth((int)fn["borderWidth"]);
         setGapThreshold((double)fn["gapThreshold"]);
-        aggregator_ = readAggregator(fn["aggregator"]);
     }
     String getDefaultName() const CV_OVERRIDE { return "StereoView.ViewSynthesizer"; }
 

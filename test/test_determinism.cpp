@@ -58,13 +58,12 @@ Output run(ViewSynthesizer& vs, const Pair& p, double s)
     return o;
 }
 
-const char* const kAggregators[] = { "sq", "sh", "bo", "tr", "aw" };
 
 // Repeated calls on one instance, and a fresh instance: the same bits.
 TEST(Determinism_Repeat, sameInstanceAndFreshInstance)
 {
     const Pair p = scenePair();
-    for (const char* name : kAggregators)
+    for (const String& name : getCostAggregatorNames())
         for (int mode : { FORWARD_WARPING, INVERSE_WARPING })
         {
             SCOPED_TRACE(cv::format("%s mode %d", name, mode));
@@ -86,7 +85,7 @@ TEST(Determinism_Threads, oneVersusTwoAndMore)
 {
     ThreadCountGuard guard;
     const Pair p = scenePair(Size(160, 240)); // tall enough for several bands per thread
-    for (const char* name : kAggregators)
+    for (const String& name : getCostAggregatorNames())
         for (int mode : { FORWARD_WARPING, INVERSE_WARPING })
         {
             SCOPED_TRACE(cv::format("%s mode %d", name, mode));
@@ -109,7 +108,7 @@ TEST(Determinism_Threads, stagesOneVersusTwo)
     RNG rng(5);
     Mat cost(p.left.size(), CV_32F);
     rng.fill(cost, RNG::UNIFORM, 0, 255);
-    for (const char* name : kAggregators)
+    for (const String& name : getCostAggregatorNames())
     {
         SCOPED_TRACE(name);
         Ptr<CostAggregator> a = createCostAggregator(name);

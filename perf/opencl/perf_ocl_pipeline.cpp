@@ -35,7 +35,6 @@ using namespace cv::stereoview;
 
 namespace svd = cv::stereoview::detail;
 
-const char* kAggregatorsOcl[] = { "sq", "sh", "bo", "tr", "aw" };
 
 //! OpenCV ignores PoCL (a CPU device) unless asked; set before OpenCV initialises OpenCL.
 bool oclReady(benchmark::State& st)
@@ -111,7 +110,7 @@ double processCpuMs()
    and the best process CPU time of each path, and their ratios (device / CPU). */
 void registerComparison(const std::string& scn)
 {
-    for (const char* an : kAggregatorsOcl)
+    for (const String& an : getCostAggregatorNames())
         for (int mode : { FORWARD_WARPING, INVERSE_WARPING })
         {
             const std::string a = an, m = mode == FORWARD_WARPING ? "forward" : "inverse";
@@ -154,7 +153,7 @@ void registerOpenCL()
 {
     const std::string scn = "teddy";
     registerComparison(scn);
-    for (const char* an : kAggregatorsOcl)
+    for (const String& an : getCostAggregatorNames())
     {
         const std::string a = an;
         for (int mode : { FORWARD_WARPING, INVERSE_WARPING })

@@ -159,9 +159,15 @@ inline std::vector<std::string> splitList(const std::string& s)
     return out;
 }
 
+//! The module's aggregators (its registry, cv::stereoview::getCostAggregatorNames()).
 inline const std::vector<std::string>& aggregatorNames()
 {
-    static const std::vector<std::string> names = {"sq", "sh", "bo", "tr", "aw"};
+    static const std::vector<std::string> names = [] {
+        std::vector<std::string> n;
+        for (const cv::String& a : cv::stereoview::getCostAggregatorNames())
+            n.push_back(a);
+        return n;
+    }();
     return names;
 }
 
