@@ -1,6 +1,6 @@
 // Front end: WTA tie rule, median, the band-wise plane sweep against the plain per-plane
 // chain, synthetic scenes with exact ground truth, and the disparity range estimate.
-#include "test_common.hpp"
+#include "test_validation_common.hpp"
 
 namespace {
 using namespace cv;
@@ -192,3 +192,157 @@ TEST(DisparityRange, CoversMiddleburyRanges)
     }
 }
 } // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Input validation (Validation_*, helpers in test_validation_common.hpp) and numerical extremes
+// (Extremes_*); each extremes test states its tolerance.
+namespace stereoview_test {
+namespace {
+
+using namespace cv;
+using namespace cv::stereoview;
+
+TEST(Validation_Disparity, estimator)
+{
+    EXPECT_CV_ERROR(DisparityEstimator::create(Ptr<CostAggregator>(), -1), "numDisparities = -1", "0 (estimate) or positive");
+    EXPECT_CV_ERROR(DisparityEstimator::create(Ptr<CostAggregator>(), 16, 0), "truncation = 0", "1..255");
+    EXPECT_CV_ERROR(DisparityEstimator::create(Ptr<CostAggregator>(), 16, 256), "truncation = 256", "1..255");
+    Ptr<DisparityEstimator> est = DisparityEstimator::create(SquareWindowAggregator::create(5), 8);
+    EXPECT_CV_ERROR(est->setNumDisparities(-5), "numDisparities = -5", "0 (estimate) or positive");
+    EXPECT_CV_ERROR(est->setTruncation(-1), "truncation = -1", "1..255");
+    EXPECT_CV_ERROR(est->setAggregator(Ptr<CostAggregator>()), "aggregator must not be empty");
+    EXPECT_EQ(est->getNumDisparities(), 8);
+    EXPECT_EQ(est->getTruncation(), 32);
+
+    Mat d;
+    checkPairRejected([&](const Mat& l, const Mat& r) { est->compute(l, r, d, 0.0); }, "DisparityEstimator");
+    Mat l = randomImage(Size(32, 24), CV_8UC3, 1), r = randomImage(Size(32, 24), CV_8UC3, 2);
+    checkPositionRejected([&](double s) { est->compute(l, r, d, s); }, "DisparityEstimator");
+    for (int n : { 32, 33, 1000 })
+    {
+        est->setNumDisparities(n);
+        EXPECT_CV_ERROR(est->compute(l, r, d), "numDisparities = ", "1..width-1 = 31");
+    }
+    est->setNumDisparities(8);
+    for (const Ptr<CostAggregator>& a : { createCostAggregator("sq"), createCostAggregator("sh"),
+                                          createCostAggregator("bo"), createCostAggregator("tr"),
+                                          createCostAggregator("aw") })
+    {
+        // Windows of the paper (11..33) on a 32x24 image: larger than the image height or width.
+        SCOPED_TRACE(a->getShortName());
+        est->setAggregator(a);
+        if (a->getWindowSize() > 24)
+            EXPECT_CV_ERROR(est->compute(l, r, d), "windowSize = ", "larger than the image");
+        else
+            EXPECT_NO_THROW(est->compute(l, r, d));
+        Mat nl = randomImage(Size(20, 10), CV_8UC1, 1), nr = randomImage(Size(20, 10), CV_8UC1, 2);
+        EXPECT_CV_ERROR(est->compute(nl, nr, d), "windowSize = ", "larger than the image");
+    }
+}
+
+TEST(Validation_Disparity, estimateDisparityRangeAndOneCall)
+{
+    checkPairRejected([&](const Mat& l, const Mat& r) { estimateDisparityRange(l, r); }, "estimateDisparityRange");
+    for (int w : { 1, 2 })
+    {
+        Mat l = randomImage(Size(w, 8), CV_8UC1, 1);
+        EXPECT_CV_ERROR(estimateDisparityRange(l, l), "disparity range", "at least 3");
+    }
+    Mat d;
+    checkPairRejected([&](const Mat& l, const Mat& r) { estimateDisparity(l, r, d, "sq", 8); }, "estimateDisparity");
+    Mat l = randomImage(Size(32, 24), CV_8UC3, 1), r = randomImage(Size(32, 24), CV_8UC3, 2);
+    checkPositionRejected([&](double s) { estimateDisparity(l, r, d, "sq", 8, s); }, "estimateDisparity");
+    EXPECT_CV_ERROR(estimateDisparity(l, r, d, "xx", 8), "aggregator 'xx' is unknown", "accepted: sq");
+    EXPECT_CV_ERROR(estimateDisparity(l, r, d, "sq", -1), "numDisparities = -1", "0 (estimate) or positive");
+    EXPECT_CV_ERROR(estimateDisparity(l, r, d, "sq", 32), "numDisparities = 32", "1..width-1 = 31");
+    EXPECT_CV_ERROR(estimateDisparity(l, r, d, "tr", 8), "windowSize = 33", "larger than the image");
+}
+
+TEST(Validation_Disparity, selectionAndRefinement)
+{
+    const Size sz(16, 8);
+    Mat cost = randomCost(sz, 1), best(sz, CV_32F, Scalar(FLT_MAX)), disp(sz, CV_32F, Scalar(0));
+    EXPECT_CV_ERROR(selectWinnerTakesAll(Mat(), 0, best, disp), "cost must be a non-empty CV_32FC1");
+    EXPECT_CV_ERROR(selectWinnerTakesAll(Mat(sz, CV_8U, Scalar(0)), 0, best, disp), "cost must be a non-empty CV_32FC1");
+    EXPECT_CV_ERROR(selectWinnerTakesAll(cost, -1, best, disp), "disparity = -1", ">= 0");
+    Mat bestSmall(Size(15, 8), CV_32F, Scalar(FLT_MAX));
+    EXPECT_CV_ERROR(selectWinnerTakesAll(cost, 0, bestSmall, disp), "bestCost must be CV_32FC1 of the cost's size");
+    Mat bestInt(sz, CV_32S, Scalar(0));
+    EXPECT_CV_ERROR(selectWinnerTakesAll(cost, 0, bestInt, disp), "bestCost must be CV_32FC1 of the cost's size");
+    Mat dispSmall(Size(16, 7), CV_32F, Scalar(0)), dispShort(sz, CV_16S, Scalar(0));
+    EXPECT_CV_ERROR(selectWinnerTakesAll(cost, 0, best, dispSmall), "bestDisparity must be CV_32FC1 of the cost's size");
+    EXPECT_CV_ERROR(selectWinnerTakesAll(cost, 0, best, dispShort), "bestDisparity must be CV_32FC1 of the cost's size");
+    EXPECT_NO_THROW(selectWinnerTakesAll(cost, 3, best, disp));
+
+    Mat refined;
+    EXPECT_CV_ERROR(refineDisparityMedian(Mat(), refined), "disparity must be a non-empty CV_32FC1");
+    EXPECT_CV_ERROR(refineDisparityMedian(Mat(sz, CV_16SC1, Scalar(0)), refined), "disparity must be a non-empty CV_32FC1");
+    EXPECT_CV_ERROR(refineDisparityMedian(Mat(sz, CV_32FC3, Scalar(0)), refined), "disparity must be a non-empty CV_32FC1");
+}
+
+TEST(Validation_Disparity, convertDisparity)
+{
+    const Size sz(16, 8);
+    Mat out;
+    EXPECT_CV_ERROR(convertDisparity(Mat(), out), "disparity is empty");
+    for (int t : { CV_8UC1, CV_32SC1, CV_64FC1, CV_32FC2, CV_16UC1 })
+        EXPECT_CV_ERROR(convertDisparity(Mat(sz, t, Scalar(1)), out), "disparity has type",
+                        "accepted: CV_32FC1 (pixels) or CV_16SC1");
+    for (float bad : { -2.f, -0.5f, (float)kNaN, (float)kInf, -(float)kInf })
+    {
+        SCOPED_TRACE(bad);
+        Mat d(sz, CV_32F, Scalar(3));
+        d.at<float>(2, 5) = bad;
+        EXPECT_CV_ERROR(convertDisparity(d, out), "disparity(5, 2)", "finite and >= 0");
+    }
+    Mat ok(sz, CV_32F, Scalar(3));
+    ok.at<float>(1, 1) = INVALID_DISPARITY;
+    EXPECT_NO_THROW(convertDisparity(ok, out));
+    Mat s16(sz, CV_16S, Scalar(-16));
+    EXPECT_NO_THROW(convertDisparity(s16, out));
+    EXPECT_EQ(out.at<float>(0, 0), INVALID_DISPARITY);
+}
+
+// NaN must not pass silently through the public WTA and median.
+TEST(Validation_NaN, WinnerTakesAllAndMedianRejectNaN)
+{
+    cv::Mat cost(4, 4, CV_32F, cv::Scalar(1)), best(4, 4, CV_32F, cv::Scalar(FLT_MAX)), disp(4, 4, CV_32F, cv::Scalar(0));
+    cost.at<float>(2, 2) = std::numeric_limits<float>::quiet_NaN();
+    EXPECT_THROW(cv::stereoview::selectWinnerTakesAll(cost, 0, best, disp), cv::Exception);
+    cv::Mat d(5, 5, CV_32F, cv::Scalar(3)), out;
+    d.at<float>(1, 1) = std::numeric_limits<float>::quiet_NaN();
+    try
+    {
+        cv::stereoview::refineDisparityMedian(d, out);
+        ADD_FAILURE() << "no exception";
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_NE(e.err.find("disparity"), std::string::npos);
+        EXPECT_NE(e.err.find("NaN"), std::string::npos);
+    }
+}
+
+TEST(Extremes_Truncation, estimatorAtOneAnd255)
+{
+    const Scene sc = frontoParallelScene(3, Size(96, 72), 3, 10);
+    Mat L, R, dl, dr;
+    sc.render(0.0, L, dl);
+    sc.render(1.0, R, dr);
+    for (int t : { 1, 255 })
+    {
+        SCOPED_TRACE(t);
+        Mat d;
+        DisparityEstimator::create(SquareWindowAggregator::create(7), 16, t)->compute(L, R, d);
+        ASSERT_TRUE(allFinite(d));
+        double mn, mx;
+        minMaxLoc(d, &mn, &mx);
+        EXPECT_GE(mn, 0.0);
+        EXPECT_LE(mx, 15.0);
+        // Textured scene: even t = 1 (a census-like 0/255 cost) finds most disparities.
+        EXPECT_LT(badRate(d, dl), 0.25);
+    }
+}
+
+} // namespace
+} // namespace stereoview_test

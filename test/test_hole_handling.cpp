@@ -1,5 +1,5 @@
 // Unified hole handling (paper 3.4.3) on both warping paths.
-#include "test_common.hpp"
+#include "test_validation_common.hpp"
 
 #include <opencv2/calib3d.hpp>
 #include <iostream>
@@ -381,3 +381,171 @@ TEST(HoleHandling, WriteReadRoundTrip)
     EXPECT_EQ(back->getBorderWidth(), 37);
     EXPECT_EQ(back->getGapThreshold(), 3.5);
 }
+
+// ---------------------------------------------------------------------------------------------
+// Input validation (Validation_*, helpers in test_validation_common.hpp) and numerical extremes
+// (Extremes_*); each extremes test states its tolerance.
+namespace stereoview_test {
+namespace {
+
+using namespace cv;
+using namespace cv::stereoview;
+
+TEST(Validation_HoleHandling, handle)
+{
+    for (double g : { 0.0, -1.0, kNaN, kInf })
+    {
+        EXPECT_CV_ERROR(HoleHandler::create(-1, g), "gapThreshold = ", "finite and > 0");
+        EXPECT_CV_ERROR(HoleHandler::create()->setGapThreshold(g), "gapThreshold = ", "finite and > 0");
+    }
+    const Size sz(32, 24);
+    Ptr<HoleHandler> hh = HoleHandler::create();
+    Mat l = randomImage(sz, CV_8UC3, 1), r = randomImage(sz, CV_8UC3, 2);
+    Mat view = l.clone(), mask(sz, CV_8U, Scalar(0)), vd(sz, CV_32F, Scalar(3));
+    mask(Rect(10, 5, 4, 3)).setTo(255);
+    checkPairRejected([&](const Mat& a, const Mat& b) {
+        Mat v = a.empty() ? Mat() : a.clone(), d = vd.clone();
+        hh->handle(a, b, 0.5, v, mask, d);
+    }, "handle");
+    checkPositionRejected([&](double s) {
+        Mat v = view.clone(), d = vd.clone();
+        hh->handle(l, r, s, v, mask, d);
+    }, "handle");
+    {
+        Mat v, d = vd.clone();
+        EXPECT_CV_ERROR(hh->handle(l, r, 0.5, v, mask, d), "view is empty");
+        Mat vs = randomImage(Size(31, 24), CV_8UC3, 3), vt = randomImage(sz, CV_8UC1, 3);
+        EXPECT_CV_ERROR(hh->handle(l, r, 0.5, vs, mask, d), "view is 31x24", "size and type of the inputs");
+        EXPECT_CV_ERROR(hh->handle(l, r, 0.5, vt, mask, d), "view is 32x24", "size and type of the inputs");
+    }
+    {
+        Mat v = view.clone(), d = vd.clone();
+        EXPECT_CV_ERROR(hh->handle(l, r, 0.5, v, Mat(), d), "holeMask must be CV_8UC1 of the image size");
+        EXPECT_CV_ERROR(hh->handle(l, r, 0.5, v, Mat(Size(32, 23), CV_8U, Scalar(0)), d),
+                        "holeMask must be CV_8UC1 of the image size 32x24");
+        EXPECT_CV_ERROR(hh->handle(l, r, 0.5, v, Mat(sz, CV_32F, Scalar(0)), d),
+                        "holeMask must be CV_8UC1 of the image size 32x24");
+    }
+    {
+        Mat v = view.clone(), empty, small(Size(33, 24), CV_32F, Scalar(1)), s16(sz, CV_16S, Scalar(16));
+        EXPECT_CV_ERROR(hh->handle(l, r, 0.5, v, mask, empty), "viewDisparity must be CV_32FC1 of the image size");
+        EXPECT_CV_ERROR(hh->handle(l, r, 0.5, v, mask, small), "viewDisparity must be CV_32FC1 of the image size");
+        EXPECT_CV_ERROR(hh->handle(l, r, 0.5, v, mask, s16), "viewDisparity must be CV_32FC1 of the image size");
+    }
+    for (float bad : { -2.f, (float)kNaN, (float)kInf, 32.f, 1e9f })
+    {
+        SCOPED_TRACE(bad);
+        Mat v = view.clone(), d = vd.clone();
+        d.at<float>(4, 6) = bad;
+        EXPECT_CV_ERROR(hh->handle(l, r, 0.5, v, mask, d), "viewDisparity(6, 4)", "finite, >= 0");
+    }
+    Mat v = view.clone(), d = vd.clone();
+    d.at<float>(0, 0) = INVALID_DISPARITY;
+    EXPECT_NO_THROW(hh->handle(l, r, 0.5, v, mask, d));
+}
+
+// A large scene, uniform background disparity 8 and a box at 40, s = 0.5. The holes handed to
+// HoleHandler are exactly the view pixels not visible in both inputs plus runs inside the
+// background and the box, so every branch runs: left border band (left image), right border
+// band (right image), occlusion with the background on the left (left image) and on the right
+// (right image), no-gap colour matching, runs from a border into the centre (one side only)
+// and a row without a confident pixel. The true view is
+// known; every fill samples a surface point that the chosen image shows, so the fill must be
+// exact up to 8-bit rounding: |diff| <= 1 on every hole pixel of the branches above, and the
+// inferred disparity must be the true one (background 8) within 0.5.
+TEST(Extremes_HoleHandling, everyBranchOnALargeUniformScene)
+{
+    const int W = 512, Hh = 384;
+    for (int channels : { 3, 1 })
+    {
+        SCOPED_TRACE(channels);
+        const Scene sc = frontoParallelScene(channels, Size(W, Hh), 8, 40);
+        const double s = 0.5;
+        Mat L, R, V, dl, dr, dv;
+        sc.render(0.0, L, dl);
+        sc.render(1.0, R, dr);
+        sc.render(s, V, dv);
+        Mat mask(V.size(), CV_8U, Scalar(0));
+        enum Branch { NONE, LEFT_ONLY, RIGHT_ONLY, MATCH_RUN, ONE_SIDED };
+        Mat branch(V.size(), CV_8U, Scalar(NONE));
+        for (int y = 0; y < Hh; y++)
+            for (int x = 0; x < W; x++)
+            {
+                const float d = dv.at<float>(y, x);
+                const int x0 = (int)std::lround(x + s * d), x1 = (int)std::lround(x - (1 - s) * d);
+                const bool inL = x0 >= 0 && x0 < W && dl.at<float>(y, x0) == d;
+                const bool inR = x1 >= 0 && x1 < W && dr.at<float>(y, x1) == d;
+                ASSERT_TRUE(inL || inR);
+                if (!(inL && inR))
+                {
+                    mask.at<uchar>(y, x) = 255;
+                    branch.at<uchar>(y, x) = inL ? LEFT_ONLY : RIGHT_ONLY;
+                }
+            }
+        // No-gap runs: 6 pixels inside the background (row 20) and inside the box (row Hh/2).
+        for (int y : { 20, Hh / 2 })
+        {
+            const int x0 = y == 20 ? W / 2 : (int)(0.45 * W);
+            mask(Rect(x0, y, 6, 1)).setTo(255);
+            branch(Rect(x0, y, 6, 1)).setTo(MATCH_RUN);
+        }
+        // Runs from an image border into the centre (past the 20-px band): one side only.
+        mask(Rect(0, 10, 30, 1)).setTo(255);
+        branch(Rect(20, 10, 10, 1)).setTo(ONE_SIDED);
+        mask(Rect(W - 30, 12, 30, 1)).setTo(255);
+        branch(Rect(W - 30, 12, 10, 1)).setTo(ONE_SIDED);
+        const int emptyRow = Hh - 3; // a row without any confident pixel
+        mask.row(emptyRow).setTo(255);
+        branch.row(emptyRow).setTo(NONE);
+
+        Mat view = V.clone(), disp = dv.clone();
+        view.setTo(Scalar::all(0), mask);
+        disp.setTo(INVALID_DISPARITY, mask);
+        Ptr<HoleHandler> hh = HoleHandler::create();
+        hh->handle(L, R, s, view, mask, disp);
+        EXPECT_EQ(hh->getLastBorderWidth(), 40);
+
+        int counts[5] = { 0, 0, 0, 0, 0 }, bad[5] = { 0, 0, 0, 0, 0 }, badD = 0, leftBand = 0, rightBand = 0;
+        for (int y = 0; y < Hh; y++)
+            for (int x = 0; x < W; x++)
+            {
+                const int b = branch.at<uchar>(y, x);
+                if (b == NONE)
+                    continue;
+                counts[b]++;
+                leftBand += x < 20;
+                rightBand += x >= W - 20;
+                double m = 0;
+                for (int c = 0; c < channels; c++)
+                    m = std::max(m, std::abs((double)view.ptr<uchar>(y)[x * channels + c] - V.ptr<uchar>(y)[x * channels + c]));
+                bad[b] += m > 1;
+                badD += std::abs(disp.at<float>(y, x) - dv.at<float>(y, x)) > 0.5f;
+            }
+        EXPECT_GT(counts[LEFT_ONLY], 1000);
+        EXPECT_GT(counts[RIGHT_ONLY], 1000);
+        EXPECT_EQ(counts[MATCH_RUN], 12);
+        EXPECT_EQ(counts[ONE_SIDED], 20);
+        EXPECT_EQ(bad[ONE_SIDED], 0);
+        EXPECT_GT(leftBand, 0);
+        EXPECT_GT(rightBand, 0);
+        EXPECT_EQ(bad[LEFT_ONLY], 0);
+        EXPECT_EQ(bad[RIGHT_ONLY], 0);
+        EXPECT_EQ(bad[MATCH_RUN], 0);
+        EXPECT_EQ(badD, 0);
+        // The empty row: disparity 0 everywhere, colours finite (8-bit anyway).
+        EXPECT_EQ(countNonZero(disp.row(emptyRow)), 0);
+
+        // End to end on the same scene with the true D0: forward splat + hole handling gives
+        // the true view up to rounding: at most 0.5 % of the pixels off by more than 1.
+        Mat fv, fh, fd;
+        ForwardWarper::create()->warp(L, R, dl, s, fv, fh, fd);
+        EXPECT_GT(countNonZero(fh), 0);
+        hh->handle(L, R, s, fv, fh, fd);
+        double off = 0, meanAbs = 0;
+        compareImages(fv, V, 1.0, off, meanAbs);
+        EXPECT_LE(off, 0.005);
+    }
+}
+
+} // namespace
+} // namespace stereoview_test

@@ -1,5 +1,5 @@
 // Matching cost: the TAD value (eq. 5-6) against hand-computed pixels and a plain reference.
-#include "test_common.hpp"
+#include "test_validation_common.hpp"
 
 namespace {
 using namespace cv;
@@ -122,3 +122,80 @@ TEST(MatchingCost, RejectsBadParameters)
 }
 
 } // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Input validation (Validation_*, helpers in test_validation_common.hpp) and numerical extremes
+// (Extremes_*); each extremes test states its tolerance.
+namespace stereoview_test {
+namespace {
+
+using namespace cv;
+using namespace cv::stereoview;
+
+TEST(Validation_MatchingCost, truncation)
+{
+    for (int t : { 0, -1, 256, 1000, std::numeric_limits<int>::min() })
+    {
+        EXPECT_CV_ERROR(TruncatedAbsoluteDifference::create(t), "truncation = ", "1..255");
+        Ptr<TruncatedAbsoluteDifference> tad = TruncatedAbsoluteDifference::create();
+        EXPECT_CV_ERROR(tad->setTruncation(t), "truncation = ", "1..255");
+        EXPECT_EQ(tad->getTruncation(), 32); // unchanged after a rejected value
+    }
+    EXPECT_NO_THROW(TruncatedAbsoluteDifference::create(1));
+    EXPECT_NO_THROW(TruncatedAbsoluteDifference::create(255));
+}
+
+TEST(Validation_MatchingCost, compute)
+{
+    Ptr<TruncatedAbsoluteDifference> tad = TruncatedAbsoluteDifference::create();
+    Mat cost;
+    checkPairRejected([&](const Mat& l, const Mat& r) { tad->compute(l, r, 1, 0.0, cost); }, "TAD compute");
+    Mat l = randomImage(Size(32, 24), CV_8UC3, 1), r = randomImage(Size(32, 24), CV_8UC3, 2);
+    checkPositionRejected([&](double s) { tad->compute(l, r, 1, s, cost); }, "TAD compute");
+    for (int d : { -1, 32, 33, -1000 })
+        EXPECT_CV_ERROR(tad->compute(l, r, d, 0.0, cost), "disparity = ", "0..width-1 = 31");
+    EXPECT_NO_THROW(tad->compute(l, r, 31, 0.5, cost));
+}
+
+// Truncation 1 and 255 against the formula evaluated in double: |C - Cref| <= 1e-3 (0..255).
+TEST(Extremes_Truncation, oneAnd255MatchTheFormula)
+{
+    const Size sz(40, 6);
+    for (int type : { CV_8UC1, CV_8UC3, CV_32FC1, CV_32FC3 })
+        for (int t : { 1, 255 })
+            for (int d : { 0, 3, 39 })
+            {
+                SCOPED_TRACE(cv::format("%s t = %d d = %d", typeToString(type).c_str(), t, d));
+                Mat l = randomImage(sz, type, 11), r = randomImage(sz, type, 12);
+                // Equal pixels somewhere, to see the zero cost as well.
+                l.row(2).copyTo(r.row(2));
+                Mat cost;
+                TruncatedAbsoluteDifference::create(t)->compute(l, r, d, 0.0, cost);
+                ASSERT_EQ(cost.type(), CV_32FC1);
+                const int cn = CV_MAT_CN(type);
+                Mat lf, rf;
+                l.convertTo(lf, CV_64F);
+                r.convertTo(rf, CV_64F);
+                const double g3[3] = { 0.114, 0.587, 0.299 }, g1[1] = { 1.0 };
+                const double* g = cn == 1 ? g1 : g3;
+                double maxErr = 0;
+                for (int y = 0; y < sz.height; y++)
+                    for (int x = 0; x < sz.width; x++)
+                    {
+                        const int xr = std::max(0, x - d);
+                        double sum = 0;
+                        for (int c = 0; c < cn; c++)
+                            sum += g[c] * std::abs(lf.ptr<double>(y)[x * cn + c] - rf.ptr<double>(y)[xr * cn + c]);
+                        const double ref = 255.0 / t * std::min(sum, (double)t);
+                        maxErr = std::max(maxErr, std::abs(ref - cost.at<float>(y, x)));
+                    }
+                EXPECT_LE(maxErr, 1e-3);
+                double mn, mx;
+                minMaxLoc(cost, &mn, &mx);
+                EXPECT_GE(mn, 0.0);
+                EXPECT_LE(mx, 255.0);
+            }
+}
+
+} // namespace
+} // namespace stereoview_test

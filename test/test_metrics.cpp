@@ -1,5 +1,5 @@
 // Evaluation measures: NRMSE (Baker et al.), PSNR, nonocc mask, bad-pixel rate.
-#include "test_common.hpp"
+#include "test_validation_common.hpp"
 
 #include <limits>
 
@@ -156,3 +156,101 @@ TEST(Metrics, NonOccludedMaskMatchesTheScene)
     bad.at<float>(0, 0) = -3.f;
     EXPECT_THROW(computeNonOccludedMask(bad, D1, 0.5, mask), cv::Exception);
 }
+
+// ---------------------------------------------------------------------------------------------
+// Input validation (Validation_*, helpers in test_validation_common.hpp) and numerical extremes
+// (Extremes_*); each extremes test states its tolerance.
+namespace stereoview_test {
+namespace {
+
+using namespace cv;
+using namespace cv::stereoview;
+
+TEST(Validation_Metrics, imagesAndMasks)
+{
+    const Size sz(32, 24);
+    Mat a = randomImage(sz, CV_8UC3, 1), b = randomImage(sz, CV_8UC3, 2);
+    for (int k = 0; k < 2; k++)
+    {
+        auto metric = [k](InputArray x, InputArray y, InputArray m) {
+            return k == 0 ? computeNRMSE(x, y, m) : computePSNR(x, y, m);
+        };
+        SCOPED_TRACE(k == 0 ? "NRMSE" : "PSNR");
+        EXPECT_CV_ERROR(metric(Mat(), b, noArray()), "synthesized is empty");
+        EXPECT_CV_ERROR(metric(a, Mat(), noArray()), "truth is empty");
+        EXPECT_CV_ERROR(metric(a, randomImage(Size(32, 23), CV_8UC3, 1), noArray()),
+                        "synthesized (32x24) and truth (32x23) must have the same size");
+        EXPECT_CV_ERROR(metric(a, randomImage(sz, CV_8UC1, 1), noArray()), "must have the same type");
+        EXPECT_CV_ERROR(metric(Mat(sz, CV_16UC3, Scalar(1)), Mat(sz, CV_16UC3, Scalar(1)), noArray()),
+                        "synthesized has type", kAcceptedTypes);
+        Mat f = randomImage(sz, CV_32FC1, 3), fn = f.clone();
+        fn.at<float>(2, 2) = (float)kNaN;
+        EXPECT_CV_ERROR(metric(fn, f, noArray()), "synthesized holds NaN or Inf");
+        EXPECT_CV_ERROR(metric(f, fn, noArray()), "truth holds NaN or Inf");
+        EXPECT_CV_ERROR(metric(a, b, Mat(Size(31, 24), CV_8U, Scalar(255))), "mask must be empty or CV_8UC1 of size 32x24");
+        EXPECT_CV_ERROR(metric(a, b, Mat(sz, CV_32F, Scalar(1))), "mask must be empty or CV_8UC1 of size 32x24");
+        EXPECT_NO_THROW(metric(a, b, Mat(sz, CV_8U, Scalar(255))));
+    }
+}
+
+TEST(Validation_Metrics, disparities)
+{
+    const Size sz(32, 24);
+    Mat d0(sz, CV_32F, Scalar(4)), d1(sz, CV_32F, Scalar(4)), mask;
+    checkPositionRejected([&](double s) { computeNonOccludedMask(d0, d1, s, mask); }, "computeNonOccludedMask");
+    EXPECT_CV_ERROR(computeNonOccludedMask(Mat(), d1, 0.5, mask), "leftDisparity is empty");
+    EXPECT_CV_ERROR(computeNonOccludedMask(d0, Mat(), 0.5, mask), "rightDisparity is empty");
+    EXPECT_CV_ERROR(computeNonOccludedMask(d0, Mat(Size(31, 24), CV_32F, Scalar(1)), 0.5, mask),
+                    "rightDisparity is 31x24 but the images are 32x24");
+    EXPECT_CV_ERROR(computeNonOccludedMask(Mat(sz, CV_8U, Scalar(1)), d1, 0.5, mask), "leftDisparity has type",
+                    "accepted: CV_32FC1 (pixels) or CV_16SC1");
+    Mat bad = d1.clone();
+    bad.at<float>(1, 2) = (float)kNaN;
+    EXPECT_CV_ERROR(computeNonOccludedMask(d0, bad, 0.5, mask), "rightDisparity(2, 1)", "finite and >= 0");
+
+    for (double t : { -1.0, kNaN, kInf })
+        EXPECT_CV_ERROR(computeBadPixelRate(d0, d1, t), "threshold = ", "finite and >= 0");
+    EXPECT_CV_ERROR(computeBadPixelRate(Mat(), d1), "disparity is empty");
+    EXPECT_CV_ERROR(computeBadPixelRate(d0, Mat()), "truth is empty");
+    EXPECT_CV_ERROR(computeBadPixelRate(d0, Mat(Size(32, 25), CV_32F, Scalar(1))), "truth is 32x25 but the images are 32x24");
+    EXPECT_CV_ERROR(computeBadPixelRate(d0, bad), "truth(2, 1)", "finite and >= 0");
+    EXPECT_CV_ERROR(computeBadPixelRate(bad, d0), "disparity(2, 1)", "finite and >= 0");
+    EXPECT_CV_ERROR(computeBadPixelRate(d0, d1, 1.0, Mat(Size(32, 23), CV_8U, Scalar(1))),
+                    "mask must be empty or CV_8UC1 of size 32x24");
+    EXPECT_NEAR(computeBadPixelRate(d0, d1), 0.0, 0.0);
+}
+
+// Tiny images (see the table in test_common.hpp).
+TEST(Extremes_Tiny, backEndAndMetrics)
+{
+    for (Size sz : { Size(1, 1), Size(1, 7), Size(7, 1) })
+        for (int type : { CV_8UC1, CV_32FC3 })
+        {
+            SCOPED_TRACE(cv::format("%dx%d %s", sz.width, sz.height, typeToString(type).c_str()));
+            Mat l = randomImage(sz, type, 1), r = randomImage(sz, type, 2);
+            Mat D(sz, CV_32F, Scalar(0)), view, holes, vd;
+            ForwardWarper::create()->warp(l, r, D, 0.5, view, holes, vd);
+            EXPECT_EQ(maxAbsDiff(view, l), 0.0);
+            EXPECT_EQ(countNonZero(holes), 0);
+            InverseWarper::create()->warp(l, r, D, 0.5, view, holes, vd);
+            ASSERT_EQ(view.size(), sz);
+            // Everything a hole: the handler still fills (disparity 0 on rows without a confident pixel).
+            Mat mask(sz, CV_8U, Scalar(255)), v = view.clone(), dd(sz, CV_32F, Scalar(INVALID_DISPARITY));
+            HoleHandler::create()->handle(l, r, 0.5, v, mask, dd);
+            EXPECT_EQ(countNonZero(dd), 0);
+            Mat vf;
+            v.convertTo(vf, CV_32F);
+            EXPECT_TRUE(allFinite(vf));
+            EXPECT_EQ(computeNRMSE(l, l), 0.0);
+            EXPECT_TRUE(std::isinf(computePSNR(l, l)));
+            Mat d1;
+            refineDisparityMedian(D, d1);
+            EXPECT_EQ(countNonZero(d1), 0);
+            Mat nonocc;
+            computeNonOccludedMask(D, D, 0.5, nonocc);
+            EXPECT_EQ(nonocc.size(), sz);
+        }
+}
+
+} // namespace
+} // namespace stereoview_test

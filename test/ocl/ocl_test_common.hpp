@@ -47,11 +47,6 @@ inline double differingFraction(const cv::Mat& a, const cv::Mat& b, double tol =
     return (double)cv::countNonZero(d > tol) / (double)a.total();
 }
 
-inline double maxAbsDiff(const cv::Mat& a, const cv::Mat& b)
-{
-    return cv::norm(a, b, cv::NORM_INF);
-}
-
 //! The standard pair of the tests: layered scene, left (s = 0) and right (s = 1) views.
 struct Pair
 {

@@ -1,6 +1,7 @@
 // The whole chain on the device (ViewSynthesizer::synthesize with UMat in and out): every
 // aggregator x warping mode against the CPU path, and the fallback with OpenCL disabled.
 #include "ocl_test_common.hpp"
+#include "test_validation_common.hpp"
 
 namespace stereoview_test {
 namespace {
@@ -108,6 +109,39 @@ TEST(OCL_Fallback, NoRebuildPerCall)
         best = std::min(best, (getTickCount() - t) * 1000.0 / getTickFrequency());
     }
     EXPECT_LT(best, 150.0) << "ms per call: looks like a per-call program build";
+}
+
+// ---------------------------------------------------------------------------------------------
+// UMat arguments (the OpenCL path when it is active, see test/ocl) are validated the same way,
+// before any kernel runs.
+TEST(Validation_UMat, sameChecksAsMat)
+{
+    const Size sz(32, 24);
+    UMat l = randomImage(sz, CV_8UC3, 1).getUMat(ACCESS_READ), r = randomImage(sz, CV_8UC3, 2).getUMat(ACCESS_READ);
+    Mat nanImg = randomImage(sz, CV_32FC3, 3);
+    nanImg.at<Vec3f>(4, 4)[1] = (float)kNaN;
+    UMat nanU = nanImg.getUMat(ACCESS_READ), rf = randomImage(sz, CV_32FC3, 4).getUMat(ACCESS_READ);
+    UMat small = randomImage(Size(31, 24), CV_8UC3, 5).getUMat(ACCESS_READ);
+    UMat view, disp, holes, cost;
+    Ptr<ViewSynthesizer> vs = ViewSynthesizer::create(SquareWindowAggregator::create(5), INVERSE_WARPING, 8);
+    EXPECT_CV_ERROR(vs->synthesize(l, small, 0.5, view, disp, holes), "must have the same size");
+    EXPECT_CV_ERROR(vs->synthesize(nanU, rf, 0.5, view, disp, holes), "left holds NaN or Inf");
+    EXPECT_CV_ERROR(vs->synthesize(l, r, kNaN, view, disp, holes), "s = ", "is outside [0, 1]");
+    vs->setNumDisparities(32);
+    EXPECT_CV_ERROR(vs->synthesize(l, r, 0.5, view), "numDisparities = 32", "1..width-1 = 31");
+    Ptr<DisparityEstimator> est = DisparityEstimator::create(SquareWindowAggregator::create(5), 8);
+    EXPECT_CV_ERROR(est->compute(l, UMat(), disp), "right is empty");
+    EXPECT_CV_ERROR(est->compute(l, r, disp, 1.5), "s = ", "is outside [0, 1]");
+    est->setAggregator(createCostAggregator("tr"));
+    EXPECT_CV_ERROR(est->compute(l, r, disp), "windowSize = 33", "larger than the image");
+    Ptr<TruncatedAbsoluteDifference> tad = TruncatedAbsoluteDifference::create();
+    EXPECT_CV_ERROR(tad->compute(l, r, 32, 0.0, cost), "disparity = 32", "0..width-1 = 31");
+    EXPECT_CV_ERROR(tad->compute(nanU, rf, 1, 0.0, cost), "left holds NaN or Inf");
+    Mat D(sz, CV_32F, Scalar(40));
+    EXPECT_CV_ERROR(ForwardWarper::create()->warp(l, r, D.getUMat(ACCESS_READ), 0.5, view, holes),
+                    "beyond the disparity range 0..32");
+    EXPECT_CV_ERROR(InverseWarper::create()->warp(l, r, D.getUMat(ACCESS_READ), 0.5, view, holes),
+                    "beyond the disparity range 0..32");
 }
 
 } // namespace
