@@ -11,6 +11,8 @@ namespace {
 using cv::Mat;
 using cv::Ptr;
 using namespace cv::stereoview;
+using stereoview_test::maxAbsDiff;
+using stereoview_test::uniformCost;
 
 //! Guide channel c at (y, x) as a double, from CV_8U or CV_32F, 1 or 3 channels.
 double guideAt(const Mat& g, int y, int x, int c)
@@ -69,14 +71,6 @@ Mat referenceAW(const Mat& cost, const Mat& guide, int windowSize, double gs, do
     return out;
 }
 
-Mat randomCost(cv::Size size, uint64 seed)
-{
-    Mat c(size, CV_32F);
-    cv::RNG rng(seed);
-    rng.fill(c, cv::RNG::UNIFORM, 0.f, 255.f);
-    return c;
-}
-
 //! A guide with structure (blocks) and noise, so the weights vary strongly.
 Mat randomGuide(cv::Size size, int type, uint64 seed)
 {
@@ -94,8 +88,6 @@ Mat randomGuide(cv::Size size, int type, uint64 seed)
     g.convertTo(out, type);
     return out;
 }
-
-double maxAbsDiff(const Mat& a, const Mat& b) { return cv::norm(a, b, cv::NORM_INF); }
 
 // Tolerance: 1e-3 absolute on the 0..255 cost (float weights and sums vs double loops).
 const double kTol = 1e-3;
@@ -124,7 +116,7 @@ TEST(AdaptiveWeights, MatchesBruteForceReference)
     {
         SCOPED_TRACE(cv::format("%dx%d type %d window %d gs %g gp %g", c.size.width, c.size.height, c.guideType,
                                 c.windowSize, c.gs, c.gp));
-        const Mat guide = randomGuide(c.size, c.guideType, seed++), cost = randomCost(c.size, seed++);
+        const Mat guide = randomGuide(c.size, c.guideType, seed++), cost = uniformCost(c.size, seed++);
         Ptr<AdaptiveWeightsAggregator> agg = AdaptiveWeightsAggregator::create(c.windowSize, c.gs, c.gp);
         agg->setGuideImage(guide);
         Mat out;
@@ -176,7 +168,7 @@ TEST(AdaptiveWeights, LongRowsAndColumns)
     for (const cv::Size sz : { cv::Size(4096, 33), cv::Size(33, 4096) })
     {
         SCOPED_TRACE(cv::format("%dx%d", sz.width, sz.height));
-        const Mat guide = randomGuide(sz, CV_8UC3, 21), cost = randomCost(sz, 22);
+        const Mat guide = randomGuide(sz, CV_8UC3, 21), cost = uniformCost(sz, 22);
         Ptr<AdaptiveWeightsAggregator> agg = AdaptiveWeightsAggregator::create();
         agg->setGuideImage(guide);
         Mat out;
@@ -188,7 +180,7 @@ TEST(AdaptiveWeights, LongRowsAndColumns)
 TEST(AdaptiveWeights, BandsGiveSameResultAsOneBand)
 {
     const cv::Size sz(90, 180);
-    const Mat guide = randomGuide(sz, CV_8UC3, 5), cost = randomCost(sz, 6);
+    const Mat guide = randomGuide(sz, CV_8UC3, 5), cost = uniformCost(sz, 6);
     Ptr<AdaptiveWeightsAggregator> agg = AdaptiveWeightsAggregator::create();
     agg->setGuideImage(guide);
     Mat multi, single;
@@ -219,7 +211,7 @@ TEST(AdaptiveWeights, ConstantPlaneStaysConstant)
 TEST(AdaptiveWeights, ParameterChangesRecomputeWeights)
 {
     const cv::Size sz(50, 40);
-    const Mat guide = randomGuide(sz, CV_8UC3, 13), cost = randomCost(sz, 14);
+    const Mat guide = randomGuide(sz, CV_8UC3, 13), cost = uniformCost(sz, 14);
     Ptr<AdaptiveWeightsAggregator> agg = AdaptiveWeightsAggregator::create();
     agg->setGuideImage(guide);
     agg->setWindowSize(11);
@@ -234,7 +226,7 @@ TEST(AdaptiveWeights, GuideRequiredAndSizeChecked)
 {
     Ptr<AdaptiveWeightsAggregator> agg = AdaptiveWeightsAggregator::create();
     EXPECT_TRUE(agg->usesGuideImage());
-    const Mat cost = randomCost(cv::Size(50, 40), 1);
+    const Mat cost = uniformCost(cv::Size(50, 40), 1);
     Mat out;
     try
     {
@@ -304,12 +296,7 @@ TEST(AdaptiveWeights, BadParametersThrow)
 TEST(AdaptiveWeights, SyntheticSceneEndToEnd)
 {
     // Measured bad-pixel rate (> 1 px, visible pixels): 0.0024. Threshold: measured + 0.02.
-    const stereoview_test::Scene sc = stereoview_test::layeredScene();
-    Mat left, right, dl, dr, disp;
-    sc.render(0.0, left, dl);
-    sc.render(1.0, right, dr);
-    DisparityEstimator::create(AdaptiveWeightsAggregator::create(), 32)->compute(left, right, disp, 0.0);
-    const double rate = stereoview_test::badRate(disp, dl, sc.leftVisibleInRight());
+    const double rate = stereoview_test::layeredSceneBadRate(AdaptiveWeightsAggregator::create());
     std::printf("[ AW scene ] bad pixels: %.4f\n", rate);
     EXPECT_LT(rate, 0.0024 + 0.02);
 }

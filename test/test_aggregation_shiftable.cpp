@@ -141,13 +141,7 @@ TEST(ShiftableWindow, RejectsBadParameters)
 
 TEST(ShiftableWindow, EndToEndLayeredScene)
 {
-    const stereoview_test::Scene sc = stereoview_test::layeredScene();
-    Mat left, right, dl, dr, disp;
-    sc.render(0.0, left, dl);
-    sc.render(1.0, right, dr);
-    auto est = DisparityEstimator::create(ShiftableWindowAggregator::create(), 32);
-    est->compute(left, right, disp);
-    const double bad = stereoview_test::badRate(disp, dl, sc.leftVisibleInRight());
+    const double bad = stereoview_test::layeredSceneBadRate(ShiftableWindowAggregator::create());
     // Measured: 0.0289 (192x144 layeredScene, S = 32, median on); threshold = measured + 0.02.
     EXPECT_LT(bad, 0.05) << "bad-pixel rate " << bad;
     std::cout << "[ sh ] layeredScene bad-pixel rate (>1 px, visible pixels): " << bad << std::endl;

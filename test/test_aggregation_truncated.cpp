@@ -11,6 +11,8 @@ namespace {
 using cv::Mat;
 using cv::Ptr;
 using namespace cv::stereoview;
+using stereoview_test::maxAbsDiff;
+using stereoview_test::uniformCost;
 
 /** Plain reference: the four quadrant windows by double loops over the clipped window,
 explicit weights exp(-|u|/D) exp(-|v|/D) with D = g r (or g when inPixels), each divided by
@@ -54,16 +56,6 @@ Mat referenceTR(const Mat& cost, int windowSize, double g, double a, double b, b
     return out;
 }
 
-Mat randomCost(cv::Size size, uint64 seed)
-{
-    Mat c(size, CV_32F);
-    cv::RNG rng(seed);
-    rng.fill(c, cv::RNG::UNIFORM, 0.f, 255.f);
-    return c;
-}
-
-double maxAbsDiff(const Mat& a, const Mat& b) { return cv::norm(a, b, cv::NORM_INF); }
-
 struct TrCase
 {
     cv::Size size;
@@ -95,7 +87,7 @@ TEST(TruncatedWindows, MatchesBruteForceReference)
         SCOPED_TRACE(cv::format("%dx%d window %d g %g a %g b %g px %d", c.size.width, c.size.height, c.windowSize,
                                 c.g, c.a, c.b, (int)c.inPixels));
         Ptr<TruncatedWindowsAggregator> agg = TruncatedWindowsAggregator::create(c.windowSize, c.g, c.a, c.b, c.inPixels);
-        const Mat cost = randomCost(c.size, seed++);
+        const Mat cost = uniformCost(c.size, seed++);
         Mat out;
         agg->aggregate(cost, out);
         ASSERT_EQ(out.type(), CV_32FC1);
@@ -107,7 +99,7 @@ TEST(TruncatedWindows, MatchesBruteForceReference)
 TEST(TruncatedWindows, BandsGiveSameResultAsOneBand)
 {
     // Bands depend on the thread count: with one thread the plane may be a single band.
-    const Mat cost = randomCost(cv::Size(90, 180), 7);
+    const Mat cost = uniformCost(cv::Size(90, 180), 7);
     Ptr<TruncatedWindowsAggregator> agg = TruncatedWindowsAggregator::create();
     Mat multi, single;
     agg->aggregate(cost, multi);
@@ -127,7 +119,7 @@ TEST(TruncatedWindows, LongRowsAndColumnsDoNotDrift)
         for (const cv::Size sz : { cv::Size(4096, 33), cv::Size(33, 4096) })
         {
             SCOPED_TRACE(cv::format("%dx%d inPixels %d", sz.width, sz.height, (int)inPixels));
-            const Mat cost = randomCost(sz, 99);
+            const Mat cost = uniformCost(sz, 99);
             Ptr<TruncatedWindowsAggregator> agg = TruncatedWindowsAggregator::create(33, 0.5, 0.04, 0.02, inPixels);
             Mat out;
             agg->aggregate(cost, out);
@@ -140,7 +132,7 @@ TEST(TruncatedWindows, LongRowsAndColumnsDoNotDrift)
     for (const cv::Size sz : { cv::Size(4096, 33), cv::Size(33, 4096) })
     {
         SCOPED_TRACE(cv::format("%dx%d g 50", sz.width, sz.height));
-        const Mat cost = randomCost(sz, 5);
+        const Mat cost = uniformCost(sz, 5);
         Ptr<TruncatedWindowsAggregator> agg = TruncatedWindowsAggregator::create(33, 50.0, 0.04, 0.02, false);
         Mat out;
         agg->aggregate(cost, out);
@@ -226,22 +218,12 @@ TEST(TruncatedWindows, BadParametersThrow)
     EXPECT_THROW(agg->aggregate(bytes, out), cv::Exception);
 }
 
-double sceneBadRate(const Ptr<CostAggregator>& agg)
-{
-    const stereoview_test::Scene sc = stereoview_test::layeredScene();
-    Mat left, right, dl, dr, disp;
-    sc.render(0.0, left, dl);
-    sc.render(1.0, right, dr);
-    DisparityEstimator::create(agg, 32)->compute(left, right, disp, 0.0);
-    return stereoview_test::badRate(disp, dl, sc.leftVisibleInRight());
-}
-
 TEST(TruncatedWindows, SyntheticSceneEndToEnd)
 {
     // Measured bad-pixel rates (> 1 px, visible pixels): |u|/r reading (default) 0.0266;
     // u in pixels 0.0516. Threshold: measured + 0.02.
-    const double rate = sceneBadRate(TruncatedWindowsAggregator::create());
-    const double ratePx = sceneBadRate(TruncatedWindowsAggregator::create(33, 0.5, 0.04, 0.02, true));
+    const double rate = stereoview_test::layeredSceneBadRate(TruncatedWindowsAggregator::create());
+    const double ratePx = stereoview_test::layeredSceneBadRate(TruncatedWindowsAggregator::create(33, 0.5, 0.04, 0.02, true));
     std::printf("[ TR scene ] bad pixels: distance |u|/r %.4f, |u| in pixels %.4f\n", rate, ratePx);
     EXPECT_LT(rate, 0.0266 + 0.02);
     EXPECT_LT(ratePx, 0.0516 + 0.02);

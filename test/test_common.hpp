@@ -84,6 +84,14 @@ inline cv::Mat randomImage(cv::Size sz, int type, uint64 seed)
 }
 //! A CV_32FC1 cost plane in [0, 255].
 inline cv::Mat randomCost(cv::Size sz, uint64 seed) { return randomImage(sz, CV_32FC1, seed) * (255.0 / 256.0); }
+//! A CV_32FC1 cost plane, RNG::fill uniform in [0, 255) with float bounds (deterministic per seed).
+inline cv::Mat uniformCost(cv::Size size, uint64 seed)
+{
+    cv::Mat c(size, CV_32F);
+    cv::RNG rng(seed);
+    rng.fill(c, cv::RNG::UNIFORM, 0.f, 255.f);
+    return c;
+}
 
 //! Largest absolute difference of two arrays of the same type (L-inf norm).
 inline double maxAbsDiff(const cv::Mat& a, const cv::Mat& b) { return cv::norm(a, b, cv::NORM_INF); }
@@ -130,6 +138,18 @@ inline std::vector<cv::Ptr<cv::stereoview::CostAggregator>> aggregatorsOfSize(in
              BoundaryGuidedAggregator::create(((w - 1) / 4) * 4 + 1), TruncatedWindowsAggregator::create(w),
              AdaptiveWeightsAggregator::create(w) };
 }
+//! The end-to-end check of one aggregator: disparity (S = 32, s = 0) of layeredScene() and its
+//! bad-pixel rate (> 1 px) on the left pixels visible in the right view.
+inline double layeredSceneBadRate(const cv::Ptr<cv::stereoview::CostAggregator>& agg)
+{
+    const Scene sc = layeredScene();
+    cv::Mat left, right, dl, dr, disp;
+    sc.render(0.0, left, dl);
+    sc.render(1.0, right, dr);
+    cv::stereoview::DisparityEstimator::create(agg, 32)->compute(left, right, disp, 0.0);
+    return badRate(disp, dl, sc.leftVisibleInRight());
+}
+
 //! Every aggregator of the module with the paper's defaults (createCostAggregator).
 inline std::vector<cv::Ptr<cv::stereoview::CostAggregator>> defaultAggregators()
 {

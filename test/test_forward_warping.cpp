@@ -7,7 +7,6 @@ using stereoview_test::Scene;
 
 namespace {
 
-
 int countDiff(const Mat& a, const Mat& b, const Mat& mask = Mat())
 {
     Mat d;

@@ -7,12 +7,6 @@ using namespace cv;
 using namespace cv::stereoview;
 using stereoview_test::Scene;
 
-namespace {
-
-
-
-} // namespace
-
 TEST(InverseWarping, EndpointsGiveTheInputsBack)
 {
     const Scene sc = stereoview_test::layeredScene();
