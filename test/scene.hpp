@@ -106,6 +106,13 @@ struct Scene
             }
     }
 
+    //! The two inputs: the left view (s = 0) and the right view (s = 1), each with its disparity.
+    void renderEnds(cv::Mat& left, cv::Mat& leftDisparity, cv::Mat& right, cv::Mat& rightDisparity) const
+    {
+        render(0.0, left, leftDisparity);
+        render(1.0, right, rightDisparity);
+    }
+
     /** 255 where the pixel of the view at s shows a scene point that the left (fromLeft) or
     right input also shows: same layer (disparity within 0.5) at the rounded input position. */
     cv::Mat visibleFromInput(double s, bool fromLeft) const
@@ -136,8 +143,7 @@ struct Scene
     cv::Mat leftVisibleInRight() const
     {
         cv::Mat l, dl, r, dr;
-        render(0.0, l, dl);
-        render(1.0, r, dr);
+        renderEnds(l, dl, r, dr);
         cv::Mat mask(size, CV_8U, cv::Scalar(0));
         for (int y = 0; y < size.height; y++)
             for (int x = 0; x < size.width; x++)

@@ -144,8 +144,7 @@ inline double layeredSceneBadRate(const cv::Ptr<cv::stereoview::CostAggregator>&
 {
     const Scene sc = layeredScene();
     cv::Mat left, right, dl, dr, disp;
-    sc.render(0.0, left, dl);
-    sc.render(1.0, right, dr);
+    sc.renderEnds(left, dl, right, dr);
     cv::stereoview::DisparityEstimator::create(agg, 32)->compute(left, right, disp, 0.0);
     return badRate(disp, dl, sc.leftVisibleInRight());
 }

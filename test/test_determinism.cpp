@@ -46,8 +46,7 @@ Pair scenePair(Size size = Size(160, 120), int channels = 3)
     const Scene sc = layeredScene(channels, size);
     Pair p;
     Mat d;
-    sc.render(0.0, p.left, d);
-    sc.render(1.0, p.right, d);
+    sc.renderEnds(p.left, d, p.right, d);
     return p;
 }
 

@@ -50,8 +50,7 @@ TEST(DisparityEstimator, BandSweepEqualsPlainChain)
 {
     Scene sc = stereoview_test::layeredScene(3, Size(96, 80));
     Mat L, R, dl, dr;
-    sc.render(0.0, L, dl);
-    sc.render(1.0, R, dr);
+    sc.renderEnds(L, dl, R, dr);
     const int S = 30;
     for (const char* name : { "sq", "sh", "bo", "tr", "aw" })
         for (double s : { 0.0, 0.5 })
@@ -79,8 +78,7 @@ TEST(DisparityEstimator, SyntheticFrontoParallelLayersAreExactAwayFromEdges)
 {
     Scene sc = stereoview_test::frontoParallelScene(3);
     Mat L, R, truth, dr;
-    sc.render(0.0, L, truth);
-    sc.render(1.0, R, dr);
+    sc.renderEnds(L, truth, R, dr);
     Mat visible = sc.leftVisibleInRight();
     Mat d;
     DisparityEstimator::create(SquareWindowAggregator::create(11), 32)->compute(L, R, d, 0.0);
@@ -94,8 +92,7 @@ TEST(DisparityEstimator, ViewDependentDisparityOnTheVirtualLattice)
     // Inverse warping's Ds: the estimate at s = 0.5 matches the disparity seen from s = 0.5.
     Scene sc = stereoview_test::layeredScene(3);
     Mat L, R, C, dl, dr, dc;
-    sc.render(0.0, L, dl);
-    sc.render(1.0, R, dr);
+    sc.renderEnds(L, dl, R, dr);
     sc.render(0.5, C, dc);
     Mat d;
     DisparityEstimator::create(SquareWindowAggregator::create(11), 32)->compute(L, R, d, 0.5);
@@ -108,8 +105,7 @@ TEST(DisparityEstimator, GreyAndColourAndPersistence)
 {
     Scene sc = stereoview_test::frontoParallelScene(1);
     Mat L, R, truth, dr;
-    sc.render(0.0, L, truth);
-    sc.render(1.0, R, dr);
+    sc.renderEnds(L, truth, R, dr);
     auto est = DisparityEstimator::create(SquareWindowAggregator::create(9), 32, 40, true);
     Mat d;
     est->compute(L, R, d);
@@ -134,8 +130,7 @@ TEST(DisparityRange, CoversTheTrueRangeWithoutWastingMuch)
     {
         Scene sc = stereoview_test::frontoParallelScene(3, c.size, c.bg, c.fg);
         Mat L, R, dl, dr;
-        sc.render(0.0, L, dl);
-        sc.render(1.0, R, dr);
+        sc.renderEnds(L, dl, R, dr);
         const int S = estimateDisparityRange(L, R);
         const int needed = (int)c.fg + 1; // disparities 0..fg
         EXPECT_GE(S, needed) << "fg=" << c.fg;
@@ -327,8 +322,7 @@ TEST(Extremes_Truncation, estimatorAtOneAnd255)
 {
     const Scene sc = frontoParallelScene(3, Size(96, 72), 3, 10);
     Mat L, R, dl, dr;
-    sc.render(0.0, L, dl);
-    sc.render(1.0, R, dr);
+    sc.renderEnds(L, dl, R, dr);
     for (int t : { 1, 255 })
     {
         SCOPED_TRACE(t);

@@ -28,8 +28,7 @@ TEST(ForwardWarping, LeftViewAtZeroIsIdentity)
 {
     const Scene sc = stereoview_test::layeredScene();
     Mat I0, D0, I1, D1;
-    sc.render(0.0, I0, D0);
-    sc.render(1.0, I1, D1);
+    sc.renderEnds(I0, D0, I1, D1);
     Ptr<ForwardWarper> fw = ForwardWarper::create(ForwardWarper::FROM_LEFT);
     Mat view, holes, Ds;
     fw->warp(I0, I1, D0, 0.0, view, holes, Ds);
@@ -54,8 +53,7 @@ TEST(ForwardWarping, RightViewAtOneIsIdentity)
 {
     const Scene sc = stereoview_test::layeredScene();
     Mat I0, D0, I1, D1;
-    sc.render(0.0, I0, D0);
-    sc.render(1.0, I1, D1);
+    sc.renderEnds(I0, D0, I1, D1);
     Ptr<ForwardWarper> fw = ForwardWarper::create(ForwardWarper::FROM_RIGHT);
     Mat view, holes, Ds;
     fw->warp(I0, I1, D1, 1.0, view, holes, Ds);
@@ -74,8 +72,7 @@ TEST(ForwardWarping, FrontoParallelCentreViewAndDisocclusionsAreExact)
         SCOPED_TRACE(cv::format("s = %g, bg = %g, fg = %g", c.s, c.bg, c.fg));
         const Scene sc = stereoview_test::frontoParallelScene(3, Size(192, 144), c.bg, c.fg);
         Mat I0, D0, I1, D1, It, Dt;
-        sc.render(0.0, I0, D0);
-        sc.render(1.0, I1, D1);
+        sc.renderEnds(I0, D0, I1, D1);
         sc.render(c.s, It, Dt);
         for (int src = 0; src < 2; src++)
         {
@@ -102,8 +99,7 @@ TEST(ForwardWarping, SlantedSceneMatchesTruthOnNonHoles)
 {
     const Scene sc = stereoview_test::layeredScene();
     Mat I0, D0, I1, D1, It, Dt;
-    sc.render(0.0, I0, D0);
-    sc.render(1.0, I1, D1);
+    sc.renderEnds(I0, D0, I1, D1);
     sc.render(0.5, It, Dt);
     Mat view, holes, Ds;
     ForwardWarper::create()->warp(I0, I1, D0, 0.5, view, holes, Ds);
@@ -158,8 +154,7 @@ TEST(ForwardWarping, GreyFloatAndFixedPointInputs)
 {
     const Scene sc = stereoview_test::frontoParallelScene(1);
     Mat I0, D0, I1, D1;
-    sc.render(0.0, I0, D0);
-    sc.render(1.0, I1, D1);
+    sc.renderEnds(I0, D0, I1, D1);
     Mat v8, h8, d8;
     ForwardWarper::create()->warp(I0, I1, D0, 0.5, v8, h8, d8);
     ASSERT_EQ(v8.type(), CV_8UC1);
@@ -196,8 +191,7 @@ TEST(ForwardWarping, RejectsBadInputs)
 {
     const Scene sc = stereoview_test::frontoParallelScene(3, Size(64, 32));
     Mat I0, D0, I1, D1;
-    sc.render(0.0, I0, D0);
-    sc.render(1.0, I1, D1);
+    sc.renderEnds(I0, D0, I1, D1);
     Ptr<ForwardWarper> fw = ForwardWarper::create();
     Mat v, h, d;
     EXPECT_THROW(fw->warp(Mat(), I1, D0, 0.5, v, h, d), cv::Exception);

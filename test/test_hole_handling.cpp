@@ -30,8 +30,7 @@ struct Rendered
     Mat I0, D0, I1, D1, It, Dt;
     Rendered(const Scene& sc, double s)
     {
-        sc.render(0.0, I0, D0);
-        sc.render(1.0, I1, D1);
+        sc.renderEnds(I0, D0, I1, D1);
         sc.render(s, It, Dt);
     }
 };
@@ -462,8 +461,7 @@ TEST(Extremes_HoleHandling, everyBranchOnALargeUniformScene)
         const Scene sc = frontoParallelScene(channels, Size(W, Hh), 8, 40);
         const double s = 0.5;
         Mat L, R, V, dl, dr, dv;
-        sc.render(0.0, L, dl);
-        sc.render(1.0, R, dr);
+        sc.renderEnds(L, dl, R, dr);
         sc.render(s, V, dv);
         Mat mask(V.size(), CV_8U, Scalar(0));
         enum Branch { NONE, LEFT_ONLY, RIGHT_ONLY, MATCH_RUN, ONE_SIDED };

@@ -11,8 +11,7 @@ TEST(InverseWarping, EndpointsGiveTheInputsBack)
 {
     const Scene sc = stereoview_test::layeredScene();
     Mat I0, D0, I1, D1;
-    sc.render(0.0, I0, D0);
-    sc.render(1.0, I1, D1);
+    sc.renderEnds(I0, D0, I1, D1);
     Ptr<InverseWarper> iw = InverseWarper::create();
     Mat view, holes, Ds;
     iw->warp(I0, I1, D0, 0.0, view, holes, Ds);
@@ -39,8 +38,7 @@ TEST(InverseWarping, TrueViewDisparityGivesTrueViewAndOcclusions)
 {
     const Scene sc = stereoview_test::frontoParallelScene();
     Mat I0, D0, I1, D1, It, Dt;
-    sc.render(0.0, I0, D0);
-    sc.render(1.0, I1, D1);
+    sc.renderEnds(I0, D0, I1, D1);
     sc.render(0.5, It, Dt);
     Mat view, holes, Ds;
     InverseWarper::create(20.0)->warp(I0, I1, Dt, 0.5, view, holes, Ds);
@@ -91,8 +89,7 @@ TEST(InverseWarping, SlantedSceneLinearResampling)
 {
     const Scene sc = stereoview_test::layeredScene();
     Mat I0, D0, I1, D1, It, Dt;
-    sc.render(0.0, I0, D0);
-    sc.render(1.0, I1, D1);
+    sc.renderEnds(I0, D0, I1, D1);
     for (double s : { 0.5, 0.3 })
     {
         SCOPED_TRACE(cv::format("s = %g", s));
@@ -166,8 +163,7 @@ TEST(InverseWarping, GreyAndFixedPointDisparity)
 {
     const Scene sc = stereoview_test::frontoParallelScene(1);
     Mat I0, D0, I1, D1, It, Dt;
-    sc.render(0.0, I0, D0);
-    sc.render(1.0, I1, D1);
+    sc.renderEnds(I0, D0, I1, D1);
     sc.render(0.5, It, Dt);
     Mat D16;
     Dt.convertTo(D16, CV_16S, 16);
@@ -184,8 +180,7 @@ TEST(InverseWarping, RejectsBadInputs)
 {
     const Scene sc = stereoview_test::frontoParallelScene(3, Size(64, 32));
     Mat I0, D0, I1, D1;
-    sc.render(0.0, I0, D0);
-    sc.render(1.0, I1, D1);
+    sc.renderEnds(I0, D0, I1, D1);
     Ptr<InverseWarper> iw = InverseWarper::create();
     Mat v, h;
     EXPECT_THROW(iw->warp(I0, Mat(), D0, 0.5, v, h), cv::Exception);

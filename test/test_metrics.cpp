@@ -119,8 +119,7 @@ TEST(Metrics, NonOccludedMaskMatchesTheScene)
         SCOPED_TRACE(cv::format("s = %g", s));
         const Scene sc = stereoview_test::frontoParallelScene(3, Size(192, 144), 8, 20);
         Mat I, D0, D1;
-        sc.render(0.0, I, D0);
-        sc.render(1.0, I, D1);
+        sc.renderEnds(I, D0, I, D1);
         Mat mask;
         computeNonOccludedMask(D0, D1, s, mask);
         ASSERT_EQ(mask.type(), CV_8UC1);
@@ -137,8 +136,7 @@ TEST(Metrics, NonOccludedMaskMatchesTheScene)
     // edge (measured: 58 pixels of 25077, the right box's trailing edge).
     const Scene sc = stereoview_test::layeredScene();
     Mat I, D0, D1, mask;
-    sc.render(0.0, I, D0);
-    sc.render(1.0, I, D1);
+    sc.renderEnds(I, D0, I, D1);
     computeNonOccludedMask(D0, D1, 0.5, mask);
     const Mat truth = sc.visibleInBoth(0.5);
     const int diff = countNonZero(mask != truth);

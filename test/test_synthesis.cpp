@@ -23,8 +23,7 @@ TEST(Synthesis, SyntheticLayeredSceneCentreView)
 {
     Scene sc = stereoview_test::layeredScene();
     Mat L, R, C, dl, dr, dc;
-    sc.render(0.0, L, dl);
-    sc.render(1.0, R, dr);
+    sc.renderEnds(L, dl, R, dr);
     sc.render(0.5, C, dc);
     for (int m = 0; m < 2; m++)
         for (int a = 0; a < 5; a++)
@@ -49,8 +48,7 @@ TEST(Synthesis, EndViewsGiveBackTheInputs)
 {
     Scene sc = stereoview_test::layeredScene();
     Mat L, R, dl, dr;
-    sc.render(0.0, L, dl);
-    sc.render(1.0, R, dr);
+    sc.renderEnds(L, dl, R, dr);
     for (int m = 0; m < 2; m++)
     {
         Ptr<ViewSynthesizer> synth = ViewSynthesizer::create(createCostAggregator("tr"), kModes[m].mode, 32);
@@ -70,8 +68,7 @@ TEST(Synthesis, ManyViewsForwardReusesOneDisparity)
 {
     Scene sc = stereoview_test::layeredScene();
     Mat L, R, dl, dr;
-    sc.render(0.0, L, dl);
-    sc.render(1.0, R, dr);
+    sc.renderEnds(L, dl, R, dr);
     const std::vector<double> s = { 0.0, 0.25, 0.5, 0.75, 1.0 };
     for (int m = 0; m < 2; m++)
     {
@@ -118,8 +115,7 @@ TEST(Synthesis, AcceptsStereoSGBMStyleRangeEstimate)
     // numDisparities = 0: the range is estimated and reported.
     Scene sc = stereoview_test::frontoParallelScene();
     Mat L, R, dl, dr, C, dc;
-    sc.render(0.0, L, dl);
-    sc.render(1.0, R, dr);
+    sc.renderEnds(L, dl, R, dr);
     sc.render(0.5, C, dc);
     Ptr<ViewSynthesizer> synth = ViewSynthesizer::create(createCostAggregator("tr"), INVERSE_WARPING, 0);
     Mat view;
@@ -252,8 +248,7 @@ TEST(Extremes_ViewPosition, endPositionsGiveTheInputViews)
 {
     const Scene sc = frontoParallelScene(3, Size(160, 120), 4, 16);
     Mat L, R, dl, dr;
-    sc.render(0.0, L, dl);
-    sc.render(1.0, R, dr);
+    sc.renderEnds(L, dl, R, dr);
     for (int mode : { FORWARD_WARPING, INVERSE_WARPING })
         for (double s : { 0.0, 1.0 })
         {
@@ -352,8 +347,7 @@ TEST(Extremes_Range, oneAndWidthMinusOne)
 {
     const Scene sc = frontoParallelScene(3, Size(64, 48), 3, 9);
     Mat L, R, dl, dr;
-    sc.render(0.0, L, dl);
-    sc.render(1.0, R, dr);
+    sc.renderEnds(L, dl, R, dr);
     for (const Ptr<CostAggregator>& a : aggregatorsOfSize(9))
     {
         SCOPED_TRACE(a->getShortName());

@@ -55,8 +55,7 @@ struct Pair
     {
         Scene sc = layeredScene(channels, size);
         cv::Mat dr;
-        sc.render(0.0, left, trueLeftDisparity);
-        sc.render(1.0, right, dr);
+        sc.renderEnds(left, trueLeftDisparity, right, dr);
     }
 };
 

@@ -55,8 +55,7 @@ TEST_P(OCL_Warping, InverseWithHoleDetection)
     const WarpCase p = GetParam();
     Scene sc = layeredScene(p.channels);
     Mat l8, r8, Ds, dl, dr;
-    sc.render(0.0, l8, dl);
-    sc.render(1.0, r8, dr);
+    sc.renderEnds(l8, dl, r8, dr);
     Mat tmp;
     sc.render(p.s, tmp, Ds);
     Mat L, R;
