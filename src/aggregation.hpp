@@ -54,14 +54,10 @@ public:
         for (int p = 0; p < count; p++)
             aggregateBand(cost[p], costRow0, y0, y1, out[p], scratch);
     }
-    /** The whole sweep (cost -> aggregation -> WTA, raw disparities into `disparity`) by a
-    form of this aggregator's own, where it has one for these inputs; false: the sweep runs
-    the band chain. It must give the band chain's disparities (SQ's fused sweep: bit for bit). */
-    virtual bool sweepFused(const ImagePlanes& /*left*/, const ImagePlanes& /*right*/, double /*s*/, int /*S*/,
-                            int /*truncation*/, Mat& /*disparity*/) const
-    {
-        return false;
-    }
+    /** R when aggregateBand() gives exactly boxAggregateBand() of radius R (SQ; SH without
+    shift), -1 otherwise: the plane sweep then runs its fused box sweep where that applies
+    (s = 0, 0.5, 1), bit-identical to the band chain. */
+    virtual int boxRadius() const { return -1; }
 };
 
 //! Runs a BandAggregation over a whole plane (the public CostAggregator::aggregate()).
@@ -186,6 +182,9 @@ private:
         windowSize_ = windowSize;
     }
 };
+
+//! Length of the running-sum blocks of boxSumRow() (the fused box sweep follows them).
+const int kBoxBlock = 32;
 
 /** Clipped (border-renormalised) horizontal box sum of one row: out[x] = sum of in[x-R..x+R]
 inside [0, W). O(1) per pixel for large R, direct SIMD taps for small R. */

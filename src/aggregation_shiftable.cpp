@@ -157,6 +157,8 @@ public:
     }
 
     int supportRadius() const CV_OVERRIDE { return radius() + shiftRadius_; }
+    //! Without shift, SH is SQ: the same box floats (aggregateBand() copies the box rows).
+    int boxRadius() const CV_OVERRIDE { return shiftRadius_ == 0 ? radius() : -1; }
 
     void aggregateBand(const Mat& cost, int costRow0, int y0, int y1, Mat& out,
                        BandScratch& scratch) const CV_OVERRIDE

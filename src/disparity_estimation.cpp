@@ -26,9 +26,10 @@ public:
         const int S = numDisparities_ > 0 ? numDisparities_ : estimateDisparityRange(left, right);
         checkWindowSize(aggregator_->getWindowSize(), "aggregator windowSize", left.size());
         lastNumDisparities_ = S;
-        CV_OCL_RUN(_disparity.isUMat(), ocl_estimateFrontEnd(left, right, s, S, truncation_, *aggregator_, median_, _disparity))
+        CV_OCL_RUN(_disparity.isUMat(),
+                   ocl_estimateFrontEnd(left, right, s, S, truncation_, *aggregator_, median_, subpixel_, _disparity))
         Mat disparity;
-        estimateFrontEnd(left, right, s, S, truncation_, *aggregator_, median_, disparity, nullptr);
+        estimateFrontEnd(left, right, s, S, truncation_, *aggregator_, median_, subpixel_, disparity, nullptr);
         disparity.copyTo(_disparity);
     }
 

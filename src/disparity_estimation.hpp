@@ -40,6 +40,8 @@ public:
     }
     bool getMedianFilter() const CV_OVERRIDE { return median_; }
     void setMedianFilter(bool on) CV_OVERRIDE { median_ = on; }
+    bool getSubpixelRefinement() const CV_OVERRIDE { return subpixel_; }
+    void setSubpixelRefinement(bool on) CV_OVERRIDE { subpixel_ = on; }
     Ptr<CostAggregator> getAggregator() const CV_OVERRIDE { return aggregator_; }
     void setAggregator(const Ptr<CostAggregator>& a) CV_OVERRIDE
     {
@@ -54,7 +56,7 @@ protected:
     {
         this->writeFormat(fs);
         fs << "name" << this->getDefaultName() << "numDisparities" << numDisparities_ << "truncation" << truncation_
-           << "medianFilter" << (int)median_;
+           << "medianFilter" << (int)median_ << "subpixelRefinement" << (int)subpixel_;
         writeAggregator(fs, "aggregator", *aggregator_);
     }
     //! Checks "name" and reads what writeFrontEnd() wrote (a missing aggregator keeps the current one).
@@ -66,6 +68,8 @@ protected:
         setNumDisparities((int)fn["numDisparities"]);
         setTruncation((int)fn["truncation"]);
         median_ = (int)fn["medianFilter"] != 0;
+        if (!fn["subpixelRefinement"].empty()) // absent in files of earlier versions: keep the default
+            subpixel_ = (int)fn["subpixelRefinement"] != 0;
         if (!fn["aggregator"].empty())
             aggregator_ = readAggregator(fn["aggregator"]);
     }
@@ -73,6 +77,7 @@ protected:
     Ptr<CostAggregator> aggregator_;
     int numDisparities_ = 0, truncation_ = 32, lastNumDisparities_ = 0;
     bool median_ = true;
+    bool subpixel_ = false;
 };
 
 } // namespace detail

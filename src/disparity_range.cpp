@@ -29,8 +29,8 @@ int estimateDisparityRange(InputArray left, InputArray right)
     detail::toPlanes(l, L);
     detail::toPlanes(r, R);
     Mat d0, d1;
-    detail::sweepDisparities(L, R, 0.0, Sc, 32, *sq, d0, nullptr); // left lattice
-    detail::sweepDisparities(L, R, 1.0, Sc, 32, *sq, d1, nullptr); // right lattice
+    detail::sweepDisparities(L, R, 0.0, Sc, 32, *sq, false, d0, nullptr); // left lattice
+    detail::sweepDisparities(L, R, 1.0, Sc, 32, *sq, false, d1, nullptr); // right lattice
     // Left-right consistent coarse disparities only: mismatches in occlusions and
     // textureless areas would otherwise inflate the range.
     std::vector<float> good;

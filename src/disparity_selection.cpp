@@ -43,13 +43,69 @@ void wtaUpdateRow(const float* cost, float d, float* bestCost, float* bestDisp, 
         }
 }
 
+void wtaUpdateRowSubpixel(const float* cost, float d, float* bestCost, float* bestDisp, float* costBelow,
+                          float* costAbove, float* prevCost, int W)
+{
+    int x = 0;
+#if CV_SIMD
+    const int VL = v_float32::nlanes;
+    const v_float32 vd = vx_setall_f32(d), vdPrev = vx_setall_f32(d - 1.f), vinf = vx_setall_f32(INFINITY);
+    for (; x <= W - VL; x += VL)
+    {
+        const v_float32 c = vx_load(cost + x), b = vx_load(bestCost + x), bd = vx_load(bestDisp + x);
+        // this plane follows the current winner: its cost is the winner's right neighbour
+        v_float32 above = v_select(bd == vdPrev, c, vx_load(costAbove + x));
+        const v_float32 better = c < b; // strict: ties keep the smaller (earlier) d
+        above = v_select(better, vinf, above);
+        v_store(costBelow + x, v_select(better, vx_load(prevCost + x), vx_load(costBelow + x)));
+        v_store(costAbove + x, above);
+        v_store(bestCost + x, v_select(better, c, b));
+        v_store(bestDisp + x, v_select(better, vd, bd));
+        v_store(prevCost + x, c);
+    }
+#endif
+    for (; x < W; x++)
+    {
+        const float c = cost[x];
+        if (bestDisp[x] == d - 1.f)
+            costAbove[x] = c;
+        if (c < bestCost[x])
+        {
+            bestCost[x] = c;
+            bestDisp[x] = d;
+            costBelow[x] = prevCost[x];
+            costAbove[x] = INFINITY;
+        }
+        prevCost[x] = c;
+    }
+}
+
+void subpixelFitRow(float* disparity, const float* bestCost, const float* costBelow, const float* costAbove, int W)
+{
+    for (int x = 0; x < W; x++)
+        disparity[x] += subpixelOffset(costBelow[x], bestCost[x], costAbove[x]);
+}
+
 // ---- OpenCL host code (kernels: src/opencl/disparity_selection.cl) -------------------------
 
-bool deviceWtaUpdate(const UMat& cost, int npack, int d0, int nvalid, bool first, UMat& best, UMat& disp)
+bool deviceWtaUpdate(const UMat& cost, int npack, const WtaTarget& t)
 {
-    Launch l("wta_update", ocl::stereoview::disparity_selection_oclsrc, format("-D NPACK=%d", npack));
-    return l.args(KA::ReadOnlyNoSize(cost), KA::ReadWriteNoSize(best), KA::ReadWrite(disp), d0, nvalid, first ? 1 : 0)
-        .run(cost.cols, cost.rows);
+    const String opts = format("-D NPACK=%d", npack) + (t.below ? " -D SUBPIXEL" : "");
+    Launch l("wta_update", ocl::stereoview::disparity_selection_oclsrc, opts);
+    l.args(KA::ReadOnlyNoSize(cost), KA::ReadWriteNoSize(*t.best), KA::ReadWrite(*t.disp), t.d0, t.nvalid,
+           t.first ? 1 : 0);
+    if (t.below)
+        l.args(KA::PtrReadWrite(*t.below), KA::PtrReadWrite(*t.above), KA::PtrReadWrite(*t.prev));
+    return l.run(cost.cols, cost.rows);
+}
+
+bool deviceSubpixelFit(const WtaTarget& t)
+{
+    CV_Assert(t.below && t.above);
+    Launch l("subpixel_fit", ocl::stereoview::disparity_selection_oclsrc, "-D NPACK=1");
+    return l.args(KA::ReadOnlyNoSize(*t.best), KA::ReadWrite(*t.disp), KA::PtrReadOnly(*t.below),
+                  KA::PtrReadOnly(*t.above))
+        .run(t.disp->cols, t.disp->rows);
 }
 
 //! selectWinnerTakesAll() on UMat: the running-minimum update in place.
@@ -58,7 +114,8 @@ static bool ocl_selectWinnerTakesAll(InputArray _cost, int disparity, InputOutpu
     if (!_best.isUMat() || !_disp.isUMat())
         return false;
     UMat cost = _cost.getUMat(), best = _best.getUMat(), disp = _disp.getUMat();
-    return deviceWtaUpdate(cost, 1, disparity, 1, false, best, disp);
+    const WtaTarget target = { &best, &disp, disparity, 1, false, nullptr, nullptr, nullptr };
+    return deviceWtaUpdate(cost, 1, target);
 }
 
 } // namespace detail

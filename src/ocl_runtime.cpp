@@ -85,7 +85,8 @@ int64 oclKernelLaunches()
 
 Launch::Launch(const char* name, const ocl::ProgramSource& src, const String& opts, const WtaTarget* wta)
 {
-    ocl::Program p = getProgram(src, wta ? opts + " -D FUSE_WTA" : opts, wta != nullptr);
+    const String o = !wta ? opts : opts + (wta->below ? " -D FUSE_WTA -D SUBPIXEL" : " -D FUSE_WTA");
+    ocl::Program p = getProgram(src, o, wta != nullptr);
     if (p.ptr())
         k.create(name, p);
 }
@@ -94,6 +95,8 @@ Launch& Launch::wta(const WtaTarget* w)
 {
     if (w)
         args(KA::ReadWriteNoSize(*w->best), KA::ReadWriteNoSize(*w->disp), w->d0, w->nvalid, w->first ? 1 : 0);
+    if (w && w->below)
+        args(KA::PtrReadWrite(*w->below), KA::PtrReadWrite(*w->above), KA::PtrReadWrite(*w->prev));
     return *this;
 }
 

@@ -60,6 +60,11 @@ struct WtaTarget
     UMat* disp;
     int d0, nvalid;
     bool first;
+    /** With -D SUBPIXEL (all three given, of best's size and type): the costs beside the
+    running minimum and at the previous plane (wtaUpdateRowSubpixel()); nullptr: integer WTA. */
+    UMat* below;
+    UMat* above;
+    UMat* prev;
 };
 
 /** One kernel launch: the program of `src` (composed as common.cl [+ disparity_selection.cl

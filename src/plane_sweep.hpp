@@ -19,23 +19,25 @@ struct FrontEndTimes
 
 /** The plane sweep: for d in 0..S-1, per band of rows: TAD cost rows, aggregation, WTA
 update. Memory: a few band buffers per worker, independent of S. `aggregator` must have its
-guide set (when it uses one). Writes the raw WTA disparity (CV_32F). */
+guide set (when it uses one). Writes the raw WTA disparity (CV_32F), refined to sub-pixel
+values (subpixelFitRow()) when `subpixel` is set. */
 void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double s, int numDisparities,
-                      int truncation, const CostAggregator& aggregator, Mat& disparity, FrontEndTimes* times);
+                      int truncation, const CostAggregator& aggregator, bool subpixel, Mat& disparity,
+                      FrontEndTimes* times);
 
-/** Full front end on already validated input: guide, sweep, optional median. */
+/** Full front end on already validated input: guide, sweep (sub-pixel or not), optional median. */
 void estimateFrontEnd(InputArray left, InputArray right, double s, int numDisparities, int truncation,
-                      CostAggregator& aggregator, bool median, Mat& disparity, FrontEndTimes* times);
+                      CostAggregator& aggregator, bool median, bool subpixel, Mat& disparity, FrontEndTimes* times);
 
 /** The front end on the device from the pair `im` (`leftArg`: the left image as the caller
 gave it, for a guide prepared on the host): guide preparation, the packed plane sweep (eight
 disparities per float8: cost -> aggregation -> WTA), median. False: the CPU path must run. */
 bool frontEndDevice(const DeviceImages& im, InputArray leftArg, double s, int numDisparities, int truncation,
-                    CostAggregator& aggregator, bool median, UMat& disparity, FrontEndTimes* times);
+                    CostAggregator& aggregator, bool median, bool subpixel, UMat& disparity, FrontEndTimes* times);
 
 //! DisparityEstimator::compute() on the device (validated input, UMat output).
 bool ocl_estimateFrontEnd(InputArray left, InputArray right, double s, int numDisparities, int truncation,
-                          CostAggregator& aggregator, bool median, OutputArray disparity,
+                          CostAggregator& aggregator, bool median, bool subpixel, OutputArray disparity,
                           FrontEndTimes* times = nullptr);
 
 } // namespace detail

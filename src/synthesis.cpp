@@ -204,7 +204,7 @@ private:
         bool frontEnd(double s)
         {
             FrontEndTimes ft;
-            estimateFrontEnd(left, right, s, vs.S_, vs.truncation_, *vs.aggregator_, vs.median_, D, &ft);
+            estimateFrontEnd(left, right, s, vs.S_, vs.truncation_, *vs.aggregator_, vs.median_, vs.subpixel_, D, &ft);
             addFrontEndTimes(ft, vs.times_);
             return true;
         }
@@ -265,7 +265,8 @@ private:
         {
             FrontEndTimes ft;
             buf.D.create(im.left.size(), CV_32FC1);
-            if (!frontEndDevice(im, left, s, vs.S_, vs.truncation_, *vs.aggregator_, vs.median_, buf.D, &ft))
+            if (!frontEndDevice(im, left, s, vs.S_, vs.truncation_, *vs.aggregator_, vs.median_, vs.subpixel_, buf.D,
+                                &ft))
                 return false;
             addFrontEndTimes(ft, st);
             return true;

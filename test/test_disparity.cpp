@@ -74,6 +74,85 @@ TEST(DisparityEstimator, BandSweepEqualsPlainChain)
         }
 }
 
+// Sub-pixel refinement: the sweep (band chain, and SQ's fused sweep at s = 0, 0.5) equals the
+// plain chain of the public stages followed by the parabola fit written out here, bit for bit.
+TEST(DisparityEstimator, SubpixelSweepEqualsPlainChainAndFit)
+{
+    Scene sc = stereoview_test::layeredScene(3, Size(96, 80));
+    Mat L, R, dl, dr;
+    sc.renderEnds(L, dl, R, dr);
+    const int S = 30;
+    for (const String& name : getCostAggregatorNames())
+        for (double s : { 0.0, 0.5, 0.3 })
+        {
+            Ptr<CostAggregator> agg = createCostAggregator(name);
+            agg->setGuideImage(L);
+            auto tad = TruncatedAbsoluteDifference::create(32);
+            std::vector<Mat> planes(S);
+            Mat cost;
+            for (int d = 0; d < S; d++)
+            {
+                tad->compute(L, R, d, s, cost);
+                agg->aggregate(cost, planes[d]);
+            }
+            Mat plain(L.size(), CV_32F);
+            for (int y = 0; y < L.rows; y++)
+                for (int x = 0; x < L.cols; x++)
+                {
+                    int k = 0;
+                    for (int d = 1; d < S; d++)
+                        if (planes[d].at<float>(y, x) < planes[k].at<float>(y, x))
+                            k = d; // strict: ties to the smaller d
+                    float v = (float)k;
+                    if (k > 0 && k < S - 1)
+                    {
+                        const float b = planes[k].at<float>(y, x), l = planes[k - 1].at<float>(y, x),
+                                    a = planes[k + 1].at<float>(y, x);
+                        const float denom = l - 2.f * b + a;
+                        if (denom > 0.f)
+                            v += 0.5f * (l - a) / denom;
+                    }
+                    plain.at<float>(y, x) = v;
+                }
+            Ptr<DisparityEstimator> est = DisparityEstimator::create(agg, S, 32, false);
+            est->setSubpixelRefinement(true);
+            Mat fast;
+            est->compute(L, R, fast, s);
+            EXPECT_EQ(norm(fast, plain, NORM_INF), 0.0) << name << " s=" << s;
+        }
+}
+
+// On a slanted plane (fractional true disparities) the fit brings the disparity closer to the
+// truth than the integer winner.
+TEST(DisparityEstimator, SubpixelRefinesASlantedPlane)
+{
+    Scene sc = stereoview_test::layeredScene(3);
+    Mat L, R, truth, dr;
+    sc.renderEnds(L, truth, R, dr);
+    Mat visible = sc.leftVisibleInRight();
+    // the slanted background only, away from the boxes' edges
+    Mat background = (truth < 11.f) & visible;
+    erode(background, background, Mat(), Point(-1, -1), 6);
+    for (const char* name : { "sq", "tr" })
+    {
+        double err[2];
+        for (int sub = 0; sub < 2; sub++)
+        {
+            Ptr<DisparityEstimator> est = DisparityEstimator::create(createCostAggregator(name), 32);
+            est->setSubpixelRefinement(sub != 0);
+            Mat d;
+            est->compute(L, R, d, 0.0);
+            Mat e;
+            absdiff(d, truth, e);
+            err[sub] = mean(e, background)[0];
+        }
+        std::printf("%s slanted plane mean |d - truth|: integer %.3f, sub-pixel %.3f\n", name, err[0], err[1]);
+        // measured integer 0.272 / 0.273, sub-pixel 0.176 / 0.135 (sq / tr): ratio 0.65 / 0.49;
+        // the fit must keep at least a 20 % gain
+        EXPECT_LT(err[1], 0.8 * err[0]) << name;
+    }
+}
+
 TEST(DisparityEstimator, SyntheticFrontoParallelLayersAreExactAwayFromEdges)
 {
     Scene sc = stereoview_test::frontoParallelScene(3);
@@ -114,9 +193,11 @@ TEST(DisparityEstimator, GreyAndColourAndPersistence)
     EXPECT_EQ(est->getLastNumDisparities(), 32);
 
     auto back = DisparityEstimator::create();
+    est->setSubpixelRefinement(true);
     stereoview_test::readBack(*est, *back);
     EXPECT_EQ(back->getNumDisparities(), 32);
     EXPECT_EQ(back->getTruncation(), 40);
+    EXPECT_TRUE(back->getSubpixelRefinement());
     EXPECT_EQ(back->getAggregator()->getShortName(), "sq");
     EXPECT_EQ(back->getAggregator()->getWindowSize(), 9);
 }

@@ -96,6 +96,7 @@ TEST(Synthesis, PersistsEveryParameter)
     a->setColorThreshold(12.5);
     a->setBorderWidth(30);
     a->setGapThreshold(3.0);
+    a->setSubpixelRefinement(true);
     a->getAggregator()->setWindowSize(21);
     Ptr<ViewSynthesizer> b = ViewSynthesizer::create();
     stereoview_test::readBack(*a, *b);
@@ -106,6 +107,7 @@ TEST(Synthesis, PersistsEveryParameter)
     EXPECT_EQ(b->getColorThreshold(), 12.5);
     EXPECT_EQ(b->getBorderWidth(), 30);
     EXPECT_EQ(b->getGapThreshold(), 3.0);
+    EXPECT_TRUE(b->getSubpixelRefinement());
     EXPECT_EQ(b->getAggregator()->getShortName(), "aw");
     EXPECT_EQ(b->getAggregator()->getWindowSize(), 21);
 }

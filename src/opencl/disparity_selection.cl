@@ -13,12 +13,24 @@
 
 #define ROWF(base, step, off, y) ((__global float*)((base) + (off) + (y) * (step)))
 
+#ifdef SUBPIXEL
+// -D SUBPIXEL: the costs of the planes beside each pixel's running minimum (below: d-1,
+// above: d+1) and its cost at the previous plane, for subpixel_fit; as wtaUpdateRowSubpixel()
+// in disparity_selection.cpp. INFINITY = unknown.
+#define SUBPIXEL_PARAMS , __global uchar* below, __global uchar* above, __global uchar* prev
+#define SUBPIXEL_PASS , below, above, prev
+#else
+#define SUBPIXEL_PARAMS
+#define SUBPIXEL_PASS
+#endif
+
 // Lanes k < nvalid hold disparity d0 + k; a strictly smaller cost wins, so ties keep the
 // smaller (earlier) disparity. first != 0 initialises the running minimum. Also the epilogue
 // of the aggregators' last pass (-D FUSE_WTA: this file is prepended to theirs), which then
-// never writes the aggregated plane.
+// never writes the aggregated plane. The sub-pixel planes share best's step and offset.
 inline void wta_store(CT c, int x, int y, __global uchar* best, int best_step, int best_offset,
-                      __global uchar* disp, int disp_step, int disp_offset, int d0, int nvalid, int first)
+                      __global uchar* disp, int disp_step, int disp_offset, int d0, int nvalid, int first
+                      SUBPIXEL_PARAMS)
 {
     __global float* pb = ROWF(best, best_step, best_offset, y) + x;
     __global float* pd = ROWF(disp, disp_step, disp_offset, y) + x;
@@ -38,10 +50,35 @@ inline void wta_store(CT c, int x, int y, __global uchar* best, int best_step, i
         k = w ? (float)j : k;
     }
     const int win = m < b;
+#ifdef SUBPIXEL
+    __global float* pl = ROWF(below, best_step, best_offset, y) + x;
+    __global float* pa = ROWF(above, best_step, best_offset, y) + x;
+    __global float* pp = ROWF(prev, best_step, best_offset, y) + x;
+    float bl = first ? INFINITY : *pl, ba = first ? INFINITY : *pa;
+    const float pv = first ? INFINITY : *pp;
+    ba = !first && d == (float)(d0 - 1) ? v[0] : ba; // the plane after the winner
+    const int kk = (int)k;
+    bl = win ? (kk > 0 ? v[max(kk - 1, 0)] : pv) : bl;
+    ba = win ? (kk + 1 < nvalid ? v[min(kk + 1, NPACK - 1)] : INFINITY) : ba;
+    *pl = bl;
+    *pa = ba;
+    *pp = nvalid == NPACK ? v[NPACK - 1] : INFINITY;
+#endif
     b = win ? m : b;
     d = win ? (float)d0 + k : d;
 #else
     const int win = c < b;
+#ifdef SUBPIXEL
+    __global float* pl = ROWF(below, best_step, best_offset, y) + x;
+    __global float* pa = ROWF(above, best_step, best_offset, y) + x;
+    __global float* pp = ROWF(prev, best_step, best_offset, y) + x;
+    float bl = first ? INFINITY : *pl, ba = first ? INFINITY : *pa;
+    const float pv = first ? INFINITY : *pp;
+    ba = !first && d == (float)(d0 - 1) ? c : ba;
+    *pl = win ? pv : bl;
+    *pa = win ? INFINITY : ba;
+    *pp = c;
+#endif
     b = win ? c : b;
     d = win ? (float)d0 : d;
 #endif
@@ -50,19 +87,37 @@ inline void wta_store(CT c, int x, int y, __global uchar* best, int best_step, i
 }
 
 #define WTA_ARGS , __global uchar* best, int best_step, int best_offset, \
-                 __global uchar* disp, int disp_step, int disp_offset, int d0, int nvalid, int first
-#define WTA_STORE(c, x, y) wta_store(c, x, y, best, best_step, best_offset, disp, disp_step, disp_offset, d0, nvalid, first)
+                 __global uchar* disp, int disp_step, int disp_offset, int d0, int nvalid, int first SUBPIXEL_PARAMS
+#define WTA_STORE(c, x, y) wta_store(c, x, y, best, best_step, best_offset, disp, disp_step, disp_offset, d0, nvalid, first SUBPIXEL_PASS)
 
 __kernel void wta_update(__global const uchar* cost, int cost_step, int cost_offset,
                          __global uchar* best, int best_step, int best_offset,
                          __global uchar* disp, int disp_step, int disp_offset, int rows, int cols,
-                         int d0, int nvalid, int first)
+                         int d0, int nvalid, int first SUBPIXEL_PARAMS)
 {
     const int x = get_global_id(0), y = get_global_id(1);
     if (x >= cols || y >= rows)
         return;
     const CT c = ((__global const CT*)(cost + cost_offset + y * cost_step))[x];
-    wta_store(c, x, y, best, best_step, best_offset, disp, disp_step, disp_offset, d0, nvalid, first);
+    wta_store(c, x, y, best, best_step, best_offset, disp, disp_step, disp_offset, d0, nvalid, first SUBPIXEL_PASS);
+}
+
+// Sub-pixel refinement: d + the vertex of the parabola through the costs at d-1, d, d+1, as
+// subpixelOffset() in disparity_selection.hpp (an unknown neighbour keeps d integer). The
+// sub-pixel planes share best's step and offset.
+__kernel void subpixel_fit(__global const uchar* best, int best_step, int best_offset,
+                           __global uchar* disp, int disp_step, int disp_offset, int rows, int cols,
+                           __global const uchar* below, __global const uchar* above)
+{
+    const int x = get_global_id(0), y = get_global_id(1);
+    if (x >= cols || y >= rows)
+        return;
+    const float b = ROWF(best, best_step, best_offset, y)[x];
+    const float l = ((__global const float*)(below + best_offset + y * best_step))[x];
+    const float a = ((__global const float*)(above + best_offset + y * best_step))[x];
+    const float denom = l - 2.f * b + a;
+    const float off = denom > 0.f && denom < FLT_MAX ? 0.5f * (l - a) / denom : 0.f;
+    ROWF(disp, disp_step, disp_offset, y)[x] += off;
 }
 
 #define SORT2(a, b) { const float t_ = MINV(a, b); b = MAXV(a, b); a = t_; }

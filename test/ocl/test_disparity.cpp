@@ -55,6 +55,46 @@ INSTANTIATE_TEST_CASE_P(OCL, OCL_Disparity,
                                           FrontCase{ "sq", 1.0, 3, true }, FrontCase{ "tr", 0.3, 3, true },
                                           FrontCase{ "sq", 0.7, 3, false }));
 
+// Sub-pixel refinement on the device (wta_store with -D SUBPIXEL, subpixel_fit) against the CPU:
+// where the integer winner agrees, the sub-pixel values agree to float rounding of the
+// aggregated costs (different summation order); the winners differ only on ties, as above.
+TEST(OCL_Disparity, SubpixelMatchesMat)
+{
+    OCL_REQUIRE_DEVICE();
+    Pair pair(3);
+    double worst = 0;
+    for (const String& name : getCostAggregatorNames())
+        for (double s : { 0.0, 0.5, 0.3 })
+            for (int S : { 32, 13 })
+            {
+                Ptr<DisparityEstimator> est = DisparityEstimator::create(createCostAggregator(name), S, 32, false);
+                est->setSubpixelRefinement(true);
+                Mat ref;
+                est->compute(pair.left, pair.right, ref, s);
+                UMat ud;
+                const int64_t before = launches();
+                est->compute(pair.left.getUMat(ACCESS_READ), pair.right.getUMat(ACCESS_READ), ud, s);
+                EXPECT_GT(launches() - before, 0);
+                const Mat d = ud.getMat(ACCESS_READ);
+                Mat rounded = abs(d - ref) < 0.51; // the same integer winner
+                EXPECT_LT(1.0 - countNonZero(rounded) / (double)d.total(), 0.005) << name << " s=" << s << " S=" << S;
+                Mat diff = abs(d - ref);
+                diff.setTo(0, ~rounded);
+                double mx = 0;
+                minMaxLoc(diff, nullptr, &mx);
+                worst = std::max(worst, mx);
+                // measured worst 1.4e-4 (printed below); margin for float rounding of the aggregated costs
+                EXPECT_LT(mx, 2e-3) << name << " s=" << s << " S=" << S;
+                // and the values are sub-pixel: most winners have a fractional part on the device too
+                int fractional = 0;
+                for (int y = 0; y < d.rows; y++)
+                    for (int x = 0; x < d.cols; x++)
+                        fractional += d.at<float>(y, x) != std::floor(d.at<float>(y, x));
+                EXPECT_GT(fractional, (int)d.total() / 2) << name << " s=" << s << " S=" << S;
+            }
+    std::printf("sub-pixel UMat vs Mat, same winner: max |difference| %.2e\n", worst);
+}
+
 // Numbers of disparities not a multiple of the packing (8 lanes): the spare lanes must not
 // win, on and off the sample lattice.
 TEST(OCL_Disparity, RangeNotMultipleOfPacking)

@@ -21,7 +21,8 @@ processed in bands in parallel (cv::parallel_for_).
 - other `s` give the view-dependent disparity Ds on the lattice of the virtual view, as
   inverse warping needs (a pixel x of the view matches left x + s*d and right x - (1-s)*d).
 
-Output: `CV_32FC1`, integer disparities in pixels (this stage never produces
+Output: `CV_32FC1`, disparities in pixels, integers or, with setSubpixelRefinement(true),
+sub-pixel values (this stage never produces
 #INVALID_DISPARITY). With `numDisparities = 0` the range is estimated from the images
 (see estimateDisparityRange()); getLastNumDisparities() tells what was used.
 */
@@ -46,6 +47,11 @@ public:
     //! 3x3 median refinement (default on).
     CV_WRAP virtual bool getMedianFilter() const = 0;
     CV_WRAP virtual void setMedianFilter(bool enabled) = 0;
+    /** Sub-pixel disparities: d plus the vertex of the parabola through the aggregated costs
+    at d-1, d, d+1 of each pixel's WTA winner (an offset in (-0.5, 0.5]; a winner at either end of
+    the range stays integer), before the median. Off by default. */
+    CV_WRAP virtual bool getSubpixelRefinement() const = 0;
+    CV_WRAP virtual void setSubpixelRefinement(bool enabled) = 0;
     CV_WRAP virtual Ptr<CostAggregator> getAggregator() const = 0;
     CV_WRAP virtual void setAggregator(const Ptr<CostAggregator>& aggregator) = 0;
 

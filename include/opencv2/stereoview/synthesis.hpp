@@ -83,6 +83,11 @@ public:
     CV_WRAP virtual void setTruncation(int truncation) = 0;
     CV_WRAP virtual bool getMedianFilter() const = 0;
     CV_WRAP virtual void setMedianFilter(bool enabled) = 0;
+    /** Sub-pixel disparities: d plus the vertex of the parabola through the aggregated costs
+    at d-1, d, d+1 of each pixel's WTA winner (an offset in (-0.5, 0.5]; a winner at either end of
+    the range stays integer), before the median. Off by default. */
+    CV_WRAP virtual bool getSubpixelRefinement() const = 0;
+    CV_WRAP virtual void setSubpixelRefinement(bool enabled) = 0;
     CV_WRAP virtual double getColorThreshold() const = 0;
     CV_WRAP virtual void setColorThreshold(double colorThreshold) = 0;
     CV_WRAP virtual int getBorderWidth() const = 0;
