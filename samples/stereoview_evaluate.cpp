@@ -40,6 +40,7 @@ static const char* kUsage =
     "                         truth); 0: estimate per pair; N: this range for every scene\n"
     "  --truncation T         TAD truncation of the main grid (default 32)\n"
     "  --median on|off        median refinement of the main grid (default on)\n"
+    "  --subpixel on|off      sub-pixel disparities in every run (default: the module's default)\n"
     "  --repeat N             runs per combination; ms_per_view is the MEDIAN of the N\n"
     "                         end-to-end times of ViewSynthesizer::synthesize (default 3)\n"
     "  --sweeps on|off        run the median and truncation sweeps (default on)\n"
@@ -164,6 +165,7 @@ std::string mdTable(const std::vector<Row>& rows)
 class Evaluator
 {
 public:
+    explicit Evaluator(int subpixel) : subpixel_(subpixel) {}
     Row run(const SceneData& sd, const std::string& agg, int mode, bool median, int truncation, int repeat)
     {
         const Scene& sc = sd.scene;
@@ -175,6 +177,8 @@ public:
         r.truncation = truncation;
         cv::Ptr<sv::ViewSynthesizer> synth =
             sv::ViewSynthesizer::create(sv::createCostAggregator(agg), mode, sd.numDisparities, truncation, median);
+        if (subpixel_ >= 0)
+            synth->setSubpixelRefinement(subpixel_ != 0);
         std::vector<sv::StageTimes> times;
         cv::Mat view, disparity;
         for (int i = 0; i < repeat; i++)
@@ -205,8 +209,12 @@ public:
                 if (mode == sv::FORWARD_WARPING)
                     d0 = disparity; // the forward path's own D0
                 else
-                    sv::DisparityEstimator::create(sv::createCostAggregator(agg), sd.numDisparities, truncation, median)
-                        ->compute(sc.left, sc.right, d0, 0.0);
+                {
+                    cv::Ptr<sv::DisparityEstimator> est =
+                        sv::DisparityEstimator::create(sv::createCostAggregator(agg), sd.numDisparities, truncation, median);
+                    est->setSubpixelRefinement(synth->getSubpixelRefinement());
+                    est->compute(sc.left, sc.right, d0, 0.0);
+                }
                 d0Cache_[key] = d0;
             }
             r.badAll = sv::computeBadPixelRate(d0, sc.trueLeft, 1.0);
@@ -216,6 +224,7 @@ public:
     }
 
 private:
+    int subpixel_; // -1: the module's default, else 0 / 1
     std::map<std::string, cv::Mat> d0Cache_;
 };
 
@@ -504,7 +513,7 @@ std::vector<std::string> parseNameList(const std::string& s, const char* opt, co
 int main(int argc, char** argv)
 {
     return runSample("stereoview_evaluate", [&]() -> int {
-        Args args(argc, argv, {"data", "out", "scenes", "aggregators", "modes", "num-disparities", "truncation", "median",
+        Args args(argc, argv, {"data", "out", "scenes", "aggregators", "modes", "num-disparities", "truncation", "median", "subpixel",
                                "repeat", "sweeps", "sweep-scenes", "sweep-modes", "truncations", "sweep-repeat"});
         if (args.help())
         {
@@ -521,6 +530,7 @@ int main(int argc, char** argv)
             fixedRange = (int)args.integer("num-disparities", 0, 0, 1 << 20);
         const int truncation = (int)args.integer("truncation", 32, 1, 255);
         const bool median = args.onOff("median", true);
+        const int subpixel = args.has("subpixel") ? (args.onOff("subpixel", false) ? 1 : 0) : -1;
         const int repeat = (int)args.integer("repeat", 3, 1, 1000);
         const bool sweeps = args.onOff("sweeps", true);
         const std::vector<std::string> sweepModes = parseNameList(args.str("sweep-modes", "inverse"), "sweep-modes", {"forward", "inverse"});
@@ -605,7 +615,7 @@ int main(int argc, char** argv)
         for (const auto& sd : scenes)
             sceneNames.push_back(sd.scene.name);
 
-        Evaluator ev;
+        Evaluator ev(subpixel);
         const int64 tStart = cv::getTickCount();
         // warm-up (thread pool, allocator), not recorded
         ev.run(scenes[0], aggs[0], parseMode(modes[0]), median, truncation, 1);
