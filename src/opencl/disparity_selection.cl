@@ -51,37 +51,34 @@ inline void wta_store(CT c, int x, int y, __global uchar* best, int best_step, i
     }
     const int win = m < b;
 #ifdef SUBPIXEL
-    __global float* pl = ROWF(below, best_step, best_offset, y) + x;
-    __global float* pa = ROWF(above, best_step, best_offset, y) + x;
-    __global float* pp = ROWF(prev, best_step, best_offset, y) + x;
-    float bl = first ? INFINITY : *pl, ba = first ? INFINITY : *pa;
-    const float pv = first ? INFINITY : *pp;
-    ba = !first && d == (float)(d0 - 1) ? v[0] : ba; // the plane after the winner
+    // this group's first plane, the planes beside a winner among its lanes, its last plane
     const int kk = (int)k;
-    bl = win ? (kk > 0 ? v[max(kk - 1, 0)] : pv) : bl;
-    ba = win ? (kk + 1 < nvalid ? v[min(kk + 1, NPACK - 1)] : INFINITY) : ba;
-    *pl = bl;
-    *pa = ba;
-    *pp = nvalid == NPACK ? v[NPACK - 1] : INFINITY;
+    const float firstPlane = v[0], lastPlane = nvalid == NPACK ? v[NPACK - 1] : INFINITY;
+    const float beside = kk + 1 < nvalid ? v[min(kk + 1, NPACK - 1)] : INFINITY;
+    const int inside = kk > 0;
+    const float before = v[max(kk - 1, 0)];
 #endif
-    b = win ? m : b;
-    d = win ? (float)d0 + k : d;
+    const float newBest = m, newDisp = (float)d0 + k;
 #else
     const int win = c < b;
+#ifdef SUBPIXEL
+    const float firstPlane = c, lastPlane = c, beside = INFINITY, before = 0.f;
+    const int inside = 0;
+#endif
+    const float newBest = c, newDisp = (float)d0;
+#endif
 #ifdef SUBPIXEL
     __global float* pl = ROWF(below, best_step, best_offset, y) + x;
     __global float* pa = ROWF(above, best_step, best_offset, y) + x;
     __global float* pp = ROWF(prev, best_step, best_offset, y) + x;
-    float bl = first ? INFINITY : *pl, ba = first ? INFINITY : *pa;
     const float pv = first ? INFINITY : *pp;
-    ba = !first && d == (float)(d0 - 1) ? c : ba;
-    *pl = win ? pv : bl;
-    *pa = win ? INFINITY : ba;
-    *pp = c;
+    const float ba = !first && d == (float)(d0 - 1) ? firstPlane : (first ? INFINITY : *pa); // the plane after the winner
+    *pl = win ? (inside ? before : pv) : (first ? INFINITY : *pl);
+    *pa = win ? beside : ba;
+    *pp = lastPlane;
 #endif
-    b = win ? c : b;
-    d = win ? (float)d0 : d;
-#endif
+    b = win ? newBest : b;
+    d = win ? newDisp : d;
     *pb = b;
     *pd = d;
 }
