@@ -92,6 +92,20 @@ void checkSource(int source)
    loop is "the largest disparity" of the z-buffer (no ties are possible). The paper's search
    limit dm < s*S only drops disparities outside the search range; the splat takes every
    valid one. The right-view case is the mirror: xs = x1 + round((1 - s) * D1(x1)). */
+//! dst pixel x = src pixel from[x] (n elements of P each), or zero where from[x] < 0.
+template <typename P>
+void copyPixels(const uchar* src, uchar* dst, const int* from, int W, int n)
+{
+    const P* s = (const P*)src;
+    P* d = (P*)dst;
+    for (int x = 0; x < W; x++)
+    {
+        const int x0 = from[x];
+        for (int k = 0; k < n; k++)
+            d[x * n + k] = x0 >= 0 ? s[x0 * n + k] : P(0);
+    }
+}
+
 void warpRow(const uchar* src, const float* disp, int W, size_t esz, double s, bool fromLeft,
              float* zbuf, int* from, uchar* dst, uchar* hole, float* dispOut)
 {
@@ -118,23 +132,11 @@ void warpRow(const uchar* src, const float* disp, int W, size_t esz, double s, b
         hole[x] = from[x] >= 0 ? 0 : 255;
     if (dispOut)
         std::memcpy(dispOut, zbuf, W * sizeof(float));
-    // pixel copies, specialised for the common pixel sizes (8UC1, 8UC3, 32FC1, 32FC3)
-    auto copyPixels = [&](auto tag) {
-        using P = decltype(tag);
-        const P* s = (const P*)src;
-        P* d = (P*)dst;
-        const int n = (int)(esz / sizeof(P));
-        for (int x = 0; x < W; x++)
-        {
-            const int x0 = from[x];
-            for (int k = 0; k < n; k++)
-                d[x * n + k] = x0 >= 0 ? s[x0 * n + k] : P(0);
-        }
-    };
+    // pixel copies, in 32-bit words where the pixel size allows (8UC1, 8UC3, 32FC1, 32FC3)
     if (esz % sizeof(float) == 0)
-        copyPixels(uint32_t());
+        copyPixels<uint32_t>(src, dst, from, W, (int)(esz / sizeof(uint32_t)));
     else
-        copyPixels(uchar());
+        copyPixels<uchar>(src, dst, from, W, (int)esz);
 }
 
 class ForwardWarperImpl CV_FINAL : public ForwardWarper
