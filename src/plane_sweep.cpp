@@ -29,7 +29,8 @@ struct SweepDeviceBuffers
 } // namespace
 
 bool frontEndDevice(const DeviceImages& im, InputArray leftArg, double s, int S, int truncation,
-                    CostAggregator& aggregator, bool median, bool subpixel, UMat& disparity, FrontEndTimes* times)
+                    CostAggregator& aggregator, bool median, bool subpixel, UMat& disparity, FrontEndTimes* times,
+                    Ptr<DeviceAggregationPass>* framePass)
 {
     const double tick = 1000.0 / getTickFrequency();
     int64 t = getTickCount();
@@ -38,16 +39,22 @@ bool frontEndDevice(const DeviceImages& im, InputArray leftArg, double s, int S,
     const DeviceAggregation* device = deviceAggregation(&aggregator);
     if (!device)
         return false; // an aggregator from outside the module: the CPU sweep
-    // Per-image guide data, once per frame from I0: BO keeps its CPU boundary map (uploaded
-    // once); AW weights are computed on the device from the guide pixels.
-    if (aggregator.usesGuideImage() && device->guideOnHost())
-        aggregator.setGuideImage(leftArg);
     // Eight disparity planes per float8 (the paper packed four into an RGBA texel). Measured on
     // PoCL: 8 lanes per work-item fill AVX registers (see doc/opencl.md).
     const int P = kPack;
-    Ptr<DeviceAggregationPass> dev = device->makeDevicePass(size, P, im.leftPix, cn);
+    Ptr<DeviceAggregationPass> dev = framePass ? *framePass : Ptr<DeviceAggregationPass>();
     if (!dev)
-        return false;
+    {
+        // Per-image guide data, once per frame from I0: BO keeps its CPU boundary map (uploaded
+        // once); AW weights are computed on the device from the guide pixels.
+        if (aggregator.usesGuideImage() && device->guideOnHost())
+            aggregator.setGuideImage(leftArg);
+        dev = device->makeDevicePass(size, P, im.leftPix, cn);
+        if (!dev)
+            return false;
+        if (framePass)
+            *framePass = dev; // the next view of this frame reuses it
+    }
     finishIf(times);
     if (times)
         times->aggregation += (getTickCount() - t) * tick;
@@ -621,14 +628,15 @@ void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double 
 }
 
 void estimateFrontEnd(InputArray left, InputArray right, double s, int S, int truncation,
-                      CostAggregator& aggregator, bool median, bool subpixel, Mat& disparity, FrontEndTimes* times)
+                      CostAggregator& aggregator, bool median, bool subpixel, Mat& disparity, FrontEndTimes* times,
+                      bool guideReady)
 {
     const double tick = 1000.0 / getTickFrequency();
     if (times)
         *times = FrontEndTimes();
     int64 t = getTickCount();
     // Per-image data of guided aggregators (AW weights, BO boundary map): once per frame, from I0.
-    if (aggregator.usesGuideImage())
+    if (aggregator.usesGuideImage() && !guideReady)
         aggregator.setGuideImage(left);
     if (times)
         times->aggregation = (getTickCount() - t) * tick;

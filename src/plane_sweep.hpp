@@ -6,6 +6,7 @@
 #define OPENCV_STEREOVIEW_PLANE_SWEEP_HPP
 #include "precomp.hpp"
 #include "matching_cost.hpp"
+#include "aggregation.hpp" // DeviceAggregationPass
 
 namespace cv {
 namespace stereoview {
@@ -25,15 +26,21 @@ void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double 
                       int truncation, const CostAggregator& aggregator, bool subpixel, Mat& disparity,
                       FrontEndTimes* times);
 
-/** Full front end on already validated input: guide, sweep (sub-pixel or not), optional median. */
+/** Full front end on already validated input: guide, sweep (sub-pixel or not), optional median.
+`guideReady`: the aggregator already holds this left image's guide data (a later view of the
+same frame), so setGuideImage() is skipped. */
 void estimateFrontEnd(InputArray left, InputArray right, double s, int numDisparities, int truncation,
-                      CostAggregator& aggregator, bool median, bool subpixel, Mat& disparity, FrontEndTimes* times);
+                      CostAggregator& aggregator, bool median, bool subpixel, Mat& disparity, FrontEndTimes* times,
+                      bool guideReady = false);
 
 /** The front end on the device from the pair `im` (`leftArg`: the left image as the caller
 gave it, for a guide prepared on the host): guide preparation, the packed plane sweep (eight
-disparities per float8: cost -> aggregation -> WTA), median. False: the CPU path must run. */
+disparities per float8: cost -> aggregation -> WTA), median. False: the CPU path must run.
+`framePass` (optional): the aggregator's device pass of this frame (guide data, AW weights),
+made by the first call and reused by later views of the same frame. */
 bool frontEndDevice(const DeviceImages& im, InputArray leftArg, double s, int numDisparities, int truncation,
-                    CostAggregator& aggregator, bool median, bool subpixel, UMat& disparity, FrontEndTimes* times);
+                    CostAggregator& aggregator, bool median, bool subpixel, UMat& disparity, FrontEndTimes* times,
+                    Ptr<DeviceAggregationPass>* framePass = nullptr);
 
 //! DisparityEstimator::compute() on the device (validated input, UMat output).
 bool ocl_estimateFrontEnd(InputArray left, InputArray right, double s, int numDisparities, int truncation,

@@ -196,6 +196,7 @@ private:
         OutputArray holesBefore; // of view 0, when needed
         Mat D;
         std::vector<Mat> views;
+        bool guideReady = false;
 
         CpuPath(ViewSynthesizerImpl& owner, InputArray l, InputArray r, int n, OutputArray holes)
             : vs(owner), left(l), right(r), holesBefore(holes), views(n)
@@ -204,7 +205,10 @@ private:
         bool frontEnd(double s)
         {
             FrontEndTimes ft;
-            estimateFrontEnd(left, right, s, vs.S_, vs.truncation_, *vs.aggregator_, vs.median_, vs.subpixel_, D, &ft);
+            // The left image's guide data (AW weights, BO boundary map) once per frame, not per view.
+            estimateFrontEnd(left, right, s, vs.S_, vs.truncation_, *vs.aggregator_, vs.median_, vs.subpixel_, D, &ft,
+                             guideReady);
+            guideReady = true;
             addFrontEndTimes(ft, vs.times_);
             return true;
         }
@@ -244,6 +248,7 @@ private:
         ChainDeviceBuffers& buf;
         std::vector<UMat> views; // headers of the caller's outputs
         StageTimes st;
+        Ptr<DeviceAggregationPass> framePass; // guide data of this frame, reused by every view
 
         DevicePath(const ViewSynthesizerImpl& owner, InputArray l, InputArray r, OutputArray holes)
             : vs(owner), left(l), right(r), holesBefore(holes), buf(deviceScratch<ChainDeviceBuffers>())
@@ -266,7 +271,7 @@ private:
             FrontEndTimes ft;
             buf.D.create(im.left.size(), CV_32FC1);
             if (!frontEndDevice(im, left, s, vs.S_, vs.truncation_, *vs.aggregator_, vs.median_, vs.subpixel_, buf.D,
-                                &ft))
+                                &ft, &framePass))
                 return false;
             addFrontEndTimes(ft, st);
             return true;

@@ -70,9 +70,12 @@ TEST(Synthesis, ManyViewsForwardReusesOneDisparity)
     Mat L, R, dl, dr;
     sc.renderEnds(L, dl, R, dr);
     const std::vector<double> s = { 0.0, 0.25, 0.5, 0.75, 1.0 };
+    // bo and aw: their guide data is prepared once for all views of the frame, the same data
+    // as one synthesize() per view prepares
+    for (const char* agg : { "sq", "bo", "aw" })
     for (int m = 0; m < 2; m++)
     {
-        Ptr<ViewSynthesizer> synth = ViewSynthesizer::create(createCostAggregator("sq"), kModes[m].mode, 32);
+        Ptr<ViewSynthesizer> synth = ViewSynthesizer::create(createCostAggregator(agg), kModes[m].mode, 32);
         std::vector<Mat> views;
         synth->synthesizeViews(L, R, s, views);
         ASSERT_EQ(views.size(), s.size());
@@ -81,7 +84,7 @@ TEST(Synthesis, ManyViewsForwardReusesOneDisparity)
         {
             Mat one;
             synth->synthesize(L, R, s[i], one);
-            EXPECT_EQ(norm(one, views[i], NORM_INF), 0.0) << kModes[m].name << " s=" << s[i];
+            EXPECT_EQ(norm(one, views[i], NORM_INF), 0.0) << agg << " " << kModes[m].name << " s=" << s[i];
         }
         const StageTimes single = synth->getLastStageTimes();
         EXPECT_GT(many.total, 0.0);
