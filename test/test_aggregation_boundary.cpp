@@ -250,10 +250,6 @@ TEST(BoundaryGuided, PersistsAndNames)
     auto bo = BoundaryGuidedAggregator::create();
     EXPECT_EQ(bo->getWindowSize(), 21);
     EXPECT_EQ(bo->getSmoothingIterations(), 4);
-    EXPECT_EQ(bo->getShortName(), "bo");
-    EXPECT_EQ(bo->getDefaultName(), "StereoView.BoundaryGuidedAggregator");
-    EXPECT_TRUE(bo->usesGuideImage());
-    EXPECT_EQ(createCostAggregator("bo")->getShortName(), "bo");
 
     bo->setWindowSize(13);
     bo->setEdgeThreshold(5.5);

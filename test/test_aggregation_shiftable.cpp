@@ -103,10 +103,6 @@ TEST(ShiftableWindow, PersistsAndNames)
     auto sh = ShiftableWindowAggregator::create();
     EXPECT_EQ(sh->getWindowSize(), 11);
     EXPECT_EQ(sh->getShiftRadius(), 5);
-    EXPECT_EQ(sh->getShortName(), "sh");
-    EXPECT_EQ(sh->getDefaultName(), "StereoView.ShiftableWindowAggregator");
-    EXPECT_FALSE(sh->usesGuideImage());
-    EXPECT_EQ(createCostAggregator("sh")->getShortName(), "sh");
 
     sh->setWindowSize(7);
     sh->setShiftRadius(3);

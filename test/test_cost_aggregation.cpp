@@ -408,6 +408,26 @@ TEST(AggregatorRegistry, NamesCreateTheirAggregators)
     }
 }
 
+// Each aggregator's identity: factory name, FileStorage name, guide use and the paper's window.
+TEST(AggregatorRegistry, NamesGuidesAndDefaultWindows)
+{
+    struct E { const char* shortName; const char* defaultName; bool guided; int window; };
+    const E table[] = { { "sq", "StereoView.SquareWindowAggregator", false, 11 },
+                        { "sh", "StereoView.ShiftableWindowAggregator", false, 11 },
+                        { "bo", "StereoView.BoundaryGuidedAggregator", true, 21 },
+                        { "tr", "StereoView.TruncatedWindowsAggregator", false, 33 },
+                        { "aw", "StereoView.AdaptiveWeightsAggregator", true, 33 } };
+    ASSERT_EQ(getCostAggregatorNames().size(), sizeof(table) / sizeof(table[0]));
+    for (const E& e : table)
+    {
+        Ptr<CostAggregator> a = createCostAggregator(e.shortName);
+        EXPECT_EQ(a->getShortName(), e.shortName);
+        EXPECT_EQ(a->getDefaultName(), e.defaultName);
+        EXPECT_EQ(a->usesGuideImage(), e.guided) << e.shortName;
+        EXPECT_EQ(a->getWindowSize(), e.window) << e.shortName;
+    }
+}
+
 TEST(AggregatorRegistry, OneFormatInEveryHolder)
 {
     for (const String& n : getCostAggregatorNames())

@@ -10,6 +10,32 @@ namespace stereoview {
 //! @addtogroup stereoview
 //! @{
 
+/** @brief The parameters of the stereo front end (paper Fig. 2, left half: matching cost,
+aggregation, winner-takes-all, refinement), shared by DisparityEstimator and ViewSynthesizer. */
+class CV_EXPORTS_W StereoFrontEnd : public Algorithm
+{
+public:
+    //! Disparity range S: disparities 0..S-1; 1 <= S < width, or 0 to estimate it per image pair.
+    CV_WRAP virtual int getNumDisparities() const = 0;
+    CV_WRAP virtual void setNumDisparities(int numDisparities) = 0;
+    //! The range used by the last call (the estimate when numDisparities = 0).
+    CV_WRAP virtual int getLastNumDisparities() const = 0;
+    //! Truncation t of the TAD cost, 1..255.
+    CV_WRAP virtual int getTruncation() const = 0;
+    CV_WRAP virtual void setTruncation(int truncation) = 0;
+    //! 3x3 median refinement (default on).
+    CV_WRAP virtual bool getMedianFilter() const = 0;
+    CV_WRAP virtual void setMedianFilter(bool enabled) = 0;
+    /** Sub-pixel disparities: d plus the vertex of the parabola through the aggregated costs
+    at d-1, d, d+1 of each pixel's WTA winner (an offset in (-0.5, 0.5]; a winner at either end of
+    the range stays integer), before the median. Off by default. */
+    CV_WRAP virtual bool getSubpixelRefinement() const = 0;
+    CV_WRAP virtual void setSubpixelRefinement(bool enabled) = 0;
+    CV_WRAP virtual Ptr<CostAggregator> getAggregator() const = 0;
+    //! The cost aggregator (not empty); see createCostAggregator().
+    CV_WRAP virtual void setAggregator(const Ptr<CostAggregator>& aggregator) = 0;
+};
+
 /** @brief The stereo front end: matching cost -> aggregation -> winner-takes-all -> median.
 
 For every disparity plane d in 0..numDisparities-1 the TAD cost at view position `s` is
@@ -26,7 +52,7 @@ sub-pixel values (this stage never produces
 #INVALID_DISPARITY). With `numDisparities = 0` the range is estimated from the images
 (see estimateDisparityRange()); getLastNumDisparities() tells what was used.
 */
-class CV_EXPORTS_W DisparityEstimator : public Algorithm
+class CV_EXPORTS_W DisparityEstimator : public StereoFrontEnd
 {
 public:
     /** @brief Estimates a disparity map.
@@ -36,24 +62,6 @@ public:
     CV_WRAP virtual void compute(InputArray left, InputArray right, OutputArray disparity,
                                  double s = 0.0) = 0;
 
-    //! Disparity range S: disparities 0..S-1; 1 <= S < width, or 0 to estimate it per image pair.
-    CV_WRAP virtual int getNumDisparities() const = 0;
-    CV_WRAP virtual void setNumDisparities(int numDisparities) = 0;
-    //! The range used by the last compute() (the estimate when numDisparities = 0).
-    CV_WRAP virtual int getLastNumDisparities() const = 0;
-    //! Truncation t of the TAD cost, 1..255.
-    CV_WRAP virtual int getTruncation() const = 0;
-    CV_WRAP virtual void setTruncation(int truncation) = 0;
-    //! 3x3 median refinement (default on).
-    CV_WRAP virtual bool getMedianFilter() const = 0;
-    CV_WRAP virtual void setMedianFilter(bool enabled) = 0;
-    /** Sub-pixel disparities: d plus the vertex of the parabola through the aggregated costs
-    at d-1, d, d+1 of each pixel's WTA winner (an offset in (-0.5, 0.5]; a winner at either end of
-    the range stays integer), before the median. Off by default. */
-    CV_WRAP virtual bool getSubpixelRefinement() const = 0;
-    CV_WRAP virtual void setSubpixelRefinement(bool enabled) = 0;
-    CV_WRAP virtual Ptr<CostAggregator> getAggregator() const = 0;
-    CV_WRAP virtual void setAggregator(const Ptr<CostAggregator>& aggregator) = 0;
 
     CV_WRAP static Ptr<DisparityEstimator> create(const Ptr<CostAggregator>& aggregator = Ptr<CostAggregator>(),
                                                   int numDisparities = 0, int truncation = 32,

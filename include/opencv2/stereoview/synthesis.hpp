@@ -3,6 +3,7 @@
 #define OPENCV_STEREOVIEW_SYNTHESIS_HPP
 
 #include "opencv2/stereoview/cost_aggregation.hpp"
+#include "opencv2/stereoview/disparity.hpp"
 #include <vector>
 
 namespace cv {
@@ -49,7 +50,7 @@ Threads and determinism:
   row bands of the plane sweep do not depend on the thread count). Different CPUs (SIMD
   widths) or the OpenCL path may differ in the last bits of the float arithmetic.
 */
-class CV_EXPORTS_W ViewSynthesizer : public Algorithm
+class CV_EXPORTS_W ViewSynthesizer : public StereoFrontEnd
 {
 public:
     /** @brief Synthesizes the view at `s`.
@@ -74,20 +75,7 @@ public:
 
     CV_WRAP virtual int getMode() const = 0;
     CV_WRAP virtual void setMode(int mode) = 0;
-    CV_WRAP virtual Ptr<CostAggregator> getAggregator() const = 0;
-    CV_WRAP virtual void setAggregator(const Ptr<CostAggregator>& aggregator) = 0;
-    CV_WRAP virtual int getNumDisparities() const = 0;
-    CV_WRAP virtual void setNumDisparities(int numDisparities) = 0;
-    CV_WRAP virtual int getLastNumDisparities() const = 0;
-    CV_WRAP virtual int getTruncation() const = 0;
-    CV_WRAP virtual void setTruncation(int truncation) = 0;
-    CV_WRAP virtual bool getMedianFilter() const = 0;
-    CV_WRAP virtual void setMedianFilter(bool enabled) = 0;
-    /** Sub-pixel disparities: d plus the vertex of the parabola through the aggregated costs
-    at d-1, d, d+1 of each pixel's WTA winner (an offset in (-0.5, 0.5]; a winner at either end of
-    the range stays integer), before the median. Off by default. */
-    CV_WRAP virtual bool getSubpixelRefinement() const = 0;
-    CV_WRAP virtual void setSubpixelRefinement(bool enabled) = 0;
+    // The front end (aggregator, range, truncation, median, sub-pixel): see StereoFrontEnd.
     CV_WRAP virtual double getColorThreshold() const = 0;
     CV_WRAP virtual void setColorThreshold(double colorThreshold) = 0;
     CV_WRAP virtual int getBorderWidth() const = 0;
