@@ -11,7 +11,7 @@ namespace stereoview_perf {
 using namespace cv;
 using namespace cv::stereoview;
 
-static const char* kAggregators[] = { "sq", "sh", "bo", "tr", "aw" };
+static const char* kAggregators[] = { "sq", "sh", "bo", "tr", "aw", "sgm" };
 static const char* kScenes[] = { "teddy", "conesH", "synth1080" };
 
 //! Iteration policy per scene; STEREOVIEW_PERF_TIME_SCALE scales the minimum times.
@@ -136,6 +136,8 @@ void registerPipeline()
         for (const char* an : kAggregators)
         {
             const std::string a = an;
+            if (a == "sgm")
+                continue; // no per-plane aggregate(): it runs inside the front end (Disparity/*/sgm)
             applyTime(reg("Stage/aggregate/" + scn + "/" + a, [scn, a](benchmark::State& st) {
                 const ScenePair& sc = scene(scn);
                 if (!sceneOk(st, sc)) return;

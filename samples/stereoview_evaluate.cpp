@@ -33,7 +33,9 @@ static const char* kUsage =
     "  --scenes a,b           scene directory names under DIR; 'all' = every recognised\n"
     "                         one (default: the paper's tsukuba,venus,teddy,cones where\n"
     "                         present, else all)\n"
-    "  --aggregators list     subset of sq,sh,bo,tr,aw (default all five)\n"
+    "  --aggregators list     subset of sq,sh,bo,tr,aw,sgm (default the paper's five)\n"
+    "  --sgm P1,P2[,g[,paths[,w]]]  parameters of sgm: penalties, P2 gradient scale,\n"
+    "                         4 or 8 paths, cost window (default: its create() defaults)\n"
     "  --modes list           subset of forward,inverse (default both)\n"
     "  --num-disparities R    'truth' (default): the scene's largest true disparity + 1,\n"
     "                         rounded up to a multiple of 16 (estimate when a scene has no\n"
@@ -161,6 +163,31 @@ std::string mdTable(const std::vector<Row>& rows)
 }
 
 // --- one combination ------------------------------------------------------------------------
+//! --sgm P1,P2[,gradientScale[,paths[,windowSize]]]: parameters of the sgm aggregator (empty: its defaults).
+std::vector<std::string> g_sgmParams;
+
+cv::Ptr<sv::CostAggregator> makeAggregator(const std::string& agg)
+{
+    cv::Ptr<sv::CostAggregator> a = sv::createCostAggregator(agg);
+    cv::Ptr<sv::SemiGlobalAggregator> sgm = a.dynamicCast<sv::SemiGlobalAggregator>();
+    if (sgm && !g_sgmParams.empty())
+    {
+        const std::vector<std::string>& p = g_sgmParams;
+        if (p.size() > 1)
+            sgm->setP2(std::stoi(p[1])); // P2 first: P2 >= P1 is checked on every set
+        sgm->setP1(std::stoi(p[0]));
+        if (p.size() > 1)
+            sgm->setP2(std::stoi(p[1]));
+        if (p.size() > 2)
+            sgm->setGradientScale(std::stod(p[2]));
+        if (p.size() > 3)
+            sgm->setNumPaths(std::stoi(p[3]));
+        if (p.size() > 4)
+            sgm->setWindowSize(std::stoi(p[4]));
+    }
+    return a;
+}
+
 class Evaluator
 {
 public:
@@ -174,7 +201,7 @@ public:
         r.median = median;
         r.truncation = truncation;
         cv::Ptr<sv::ViewSynthesizer> synth =
-            sv::ViewSynthesizer::create(sv::createCostAggregator(agg), mode, sd.numDisparities, truncation, median);
+            sv::ViewSynthesizer::create(makeAggregator(agg), mode, sd.numDisparities, truncation, median);
         std::vector<sv::StageTimes> times;
         cv::Mat view, disparity;
         for (int i = 0; i < repeat; i++)
@@ -205,7 +232,7 @@ public:
                 if (mode == sv::FORWARD_WARPING)
                     d0 = disparity; // the forward path's own D0
                 else
-                    sv::DisparityEstimator::create(sv::createCostAggregator(agg), sd.numDisparities, truncation, median)
+                    sv::DisparityEstimator::create(makeAggregator(agg), sd.numDisparities, truncation, median)
                         ->compute(sc.left, sc.right, d0, 0.0);
                 d0Cache_[key] = d0;
             }
@@ -222,20 +249,21 @@ private:
 // --- plots ----------------------------------------------------------------------------------
 const std::vector<cv::Scalar>& aggColors()
 {
-    // BGR: blue, orange, green, red, purple (matplotlib's tab10 order)
-    static const std::vector<cv::Scalar> c = {{180, 119, 31}, {14, 127, 255}, {44, 160, 44}, {40, 39, 214}, {189, 103, 148}};
+    // BGR: blue, orange, green, red, purple, brown (matplotlib's tab10 order)
+    static const std::vector<cv::Scalar> c = {{180, 119, 31}, {14, 127, 255}, {44, 160, 44}, {40, 39, 214}, {189, 103, 148},
+                                              {75, 86, 140}};
     return c;
 }
 int aggIndex(const std::string& a)
 {
     const auto& n = aggregatorNames();
-    return (int)(std::find(n.begin(), n.end(), a) - n.begin()) % 5;
+    return (int)((std::find(n.begin(), n.end(), a) - n.begin()) % (int)aggColors().size());
 }
 std::string aggLabel(const std::string& a)
 {
     static const std::map<std::string, std::string> m = {{"sq", "SQ square"}, {"sh", "SH shiftable"},
                                                          {"bo", "BO boundary"}, {"tr", "TR truncated"},
-                                                         {"aw", "AW adaptive"}};
+                                                         {"aw", "AW adaptive"}, {"sgm", "SGM semi-global"}};
     auto it = m.find(a);
     return it == m.end() ? a : it->second;
 }
@@ -524,6 +552,8 @@ int main(int argc, char** argv)
         const int repeat = (int)args.integer("repeat", 3, 1, 1000);
         const bool sweeps = args.onOff("sweeps", true);
         const std::vector<std::string> sweepModes = parseNameList(args.str("sweep-modes", "inverse"), "sweep-modes", {"forward", "inverse"});
+        if (args.has("sgm"))
+            g_sgmParams = splitList(args.str("sgm"));
         const std::vector<int> truncs = parseIntList(args.str("truncations", "4,8,16,32,64,128,255"), "truncations", 1, 255);
         const int sweepRepeat = (int)args.integer("sweep-repeat", 1, 1, 1000);
         const fs::path dataDir = args.str("data"), outDir = args.str("out");

@@ -1,6 +1,6 @@
 // This file is part of the stereoview module.
 // Cost aggregation (paper 3.3): the factory by short name. The aggregators are in
-// aggregation_square / _shiftable / _boundary / _truncated / _adaptive .cpp.
+// aggregation_square / _shiftable / _boundary / _truncated / _adaptive / _semiglobal .cpp.
 #include "precomp.hpp"
 
 namespace cv {
@@ -13,7 +13,8 @@ Ptr<CostAggregator> createCostAggregator(const String& name)
     if (name == "bo" || name == "boundary") return BoundaryGuidedAggregator::create();
     if (name == "tr" || name == "truncated") return TruncatedWindowsAggregator::create();
     if (name == "aw" || name == "adaptive") return AdaptiveWeightsAggregator::create();
-    CV_Error_(Error::StsBadArg, ("stereoview: aggregator '%s' is unknown; accepted: sq, sh, bo, tr, aw", name.c_str()));
+    if (name == "sgm" || name == "semiglobal") return SemiGlobalAggregator::create();
+    CV_Error_(Error::StsBadArg, ("stereoview: aggregator '%s' is unknown; accepted: sq, sh, bo, tr, aw, sgm", name.c_str()));
 }
 
 }} // namespace cv::stereoview

@@ -4,6 +4,7 @@
 #include "disparity_estimation.hpp"
 #include "disparity_selection.hpp"
 #include "ocl_chain.hpp"
+#include "aggregation_semiglobal.hpp"
 
 #include <atomic>
 
@@ -27,6 +28,15 @@ void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double 
     disparity.create(H, W, CV_32F);
     const BandAggregation* band = bandAggregation(&aggregator);
     const double tick = 1000.0 / getTickFrequency();
+    if (const VolumeAggregation* volume = volumeAggregation(&aggregator))
+    {
+        // SGM: the whole range at once (aggregation_semiglobal.cpp), cost included.
+        const int64 tv = getTickCount();
+        volume->estimateWinners(left, right, s, S, truncation, disparity);
+        if (times)
+            times->aggregation += (getTickCount() - tv) * tick;
+        return;
+    }
 
     if (!band)
     {
@@ -202,7 +212,8 @@ public:
                                               { "StereoView.ShiftableWindowAggregator", "sh" },
                                               { "StereoView.BoundaryGuidedAggregator", "bo" },
                                               { "StereoView.TruncatedWindowsAggregator", "tr" },
-                                              { "StereoView.AdaptiveWeightsAggregator", "aw" } };
+                                              { "StereoView.AdaptiveWeightsAggregator", "aw" },
+                                              { "StereoView.SemiGlobalAggregator", "sgm" } };
             const String n = (String)an["name"];
             for (auto& e : names)
                 if (n == e[0])

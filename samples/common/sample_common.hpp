@@ -161,7 +161,7 @@ inline std::vector<std::string> splitList(const std::string& s)
 
 inline const std::vector<std::string>& aggregatorNames()
 {
-    static const std::vector<std::string> names = {"sq", "sh", "bo", "tr", "aw"};
+    static const std::vector<std::string> names = {"sq", "sh", "bo", "tr", "aw", "sgm"};
     return names;
 }
 

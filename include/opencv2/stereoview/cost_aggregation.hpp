@@ -39,7 +39,7 @@ public:
     //! True when aggregate() needs setGuideImage() first.
     CV_WRAP virtual bool usesGuideImage() const = 0;
 
-    //! Short name: "sq", "sh", "bo", "tr" or "aw".
+    //! Short name: "sq", "sh", "bo", "tr", "aw" or "sgm".
     CV_WRAP virtual String getShortName() const = 0;
 };
 
@@ -160,9 +160,53 @@ public:
                                                          double gammaProximity = 40.0);
 };
 
+/** @brief Semi-global aggregation (SGM) after Hirschmueller 2008, on the module's TAD cost.
+
+Not one of the paper's five aggregators, and not a per-plane filter: it aggregates the whole
+cost volume along `numPaths` scan-line paths r (4: left-right, right-left, top-down,
+bottom-up; 8: plus the four diagonals),
+\f$L_r(p,d) = C(p,d) + \min(L_r(p-r,d),\ L_r(p-r,d\pm 1) + P_1,\ \min_k L_r(p-r,k) + P_2(p)) - \min_k L_r(p-r,k)\f$,
+sums them and takes the same winner-takes-all (ties to the smaller d) and 3x3 median as the
+other aggregators. Paths start at the image border with \f$L_r = C\f$. The cost C is the TAD of
+eq. 5-6 (optionally box-filtered over `windowSize` x `windowSize`, renormalised at the border
+as SQ), rounded to 8 bits (0..255); path costs and their sum are 16-bit integers, exact: each
+\f$L_r \le 255 + P_2\f$, so `P2` <= 7936 keeps the sum of 8 paths within 65535.
+
+P2 adapts to the guide image (the left view I0, luma rounded to 8 bits) along the path:
+\f$P_2(p) = \max(P_1, \lfloor P_2 / (1 + |I(p) - I(p-r)| / \gamma) \rfloor)\f$ with
+\f$\gamma\f$ = `gradientScale` grey levels (Hirschmueller's \f$P_2'/|\Delta I|\f$ is about
+\f$\gamma = 1\f$; larger \f$\gamma\f$ adapt less); `gradientScale` = 0 keeps P2 constant.
+P1, P2 are in units of the 0..255 cost.
+
+Memory: one 16-bit W x H x S' volume (S rounded up to a multiple of 16) plus per-row buffers;
+the module's other aggregators stream plane by plane. aggregate() of a single plane is not
+defined for SGM (it has no neighbouring planes) and raises an error: use it through
+DisparityEstimator, ViewSynthesizer or the one-shot functions. A `UMat` call runs the CPU
+path (no OpenCL kernel). */
+class CV_EXPORTS_W SemiGlobalAggregator : public CostAggregator
+{
+public:
+    //! Penalty of a one-level disparity change along a path, 0..P2.
+    CV_WRAP virtual int getP1() const = 0;
+    CV_WRAP virtual void setP1(int P1) = 0;
+    //! Penalty of a larger change before adaptation, P1..7936.
+    CV_WRAP virtual int getP2() const = 0;
+    CV_WRAP virtual void setP2(int P2) = 0;
+    //! 4 or 8.
+    CV_WRAP virtual int getNumPaths() const = 0;
+    CV_WRAP virtual void setNumPaths(int numPaths) = 0;
+    //! Gamma of the P2 adaptation in grey levels, finite, >= 0 (0: constant P2).
+    CV_WRAP virtual double getGradientScale() const = 0;
+    CV_WRAP virtual void setGradientScale(double gradientScale) = 0;
+    /** @param windowSize odd, >= 1: box pre-filter of the TAD cost (1 = the pixel cost).
+    Defaults chosen on the six Middlebury 2005 scenes (doc/evaluation.md). */
+    CV_WRAP static Ptr<SemiGlobalAggregator> create(int numPaths = 8, int P1 = 16, int P2 = 128,
+                                                    double gradientScale = 0.0, int windowSize = 1);
+};
+
 /** @brief Creates an aggregator at the paper's defaults from its short name.
-@param name "sq", "sh", "bo", "tr" or "aw" (also "square", "shiftable", "boundary",
-"truncated", "adaptive"). */
+@param name "sq", "sh", "bo", "tr", "aw" or "sgm" (also "square", "shiftable", "boundary",
+"truncated", "adaptive", "semiglobal"). */
 CV_EXPORTS_W Ptr<CostAggregator> createCostAggregator(const String& name);
 
 //! @}

@@ -1,0 +1,461 @@
+// This file is part of the stereoview module.
+// Semi-global aggregation (SGM, Hirschmueller 2008) on the module's TAD cost: not one of the
+// paper's aggregators. It cannot stream plane by plane (the path recursion links the
+// disparities of a pixel), so it holds one 16-bit W x H x S' volume and is driven by the front
+// end through VolumeAggregation instead of BandAggregation.
+//
+// Layout: two passes over the rows.
+//  - top to bottom: paths -> (running vector over x), down, down-right, down-left (the
+//    previous row's L per direction in a W x S' row buffer); their sum is stored in the volume;
+//  - bottom to top: paths <-, up, up-left, up-right, added to the volume; the WTA of each
+//    pixel runs as soon as its sum is complete.
+// 4 paths use -> <- and the two vertical ones. The 8-bit cost rows are computed per block of
+// 16 rows (again in the second pass, so that no 8-bit volume is held), in parallel over d for
+// the first block of a pass and, for the others, on a second thread while the paths of the
+// previous block run. Everything after the cost is integer arithmetic (vectorised over d,
+// 16 lanes of 16 bits), so the result does not depend on the thread count.
+#include "aggregation_semiglobal.hpp"
+
+namespace cv {
+namespace stereoview {
+namespace detail {
+
+namespace {
+
+const ushort kInf = 0xFFFF;
+//! Each L_r <= 255 + P2, and 8 * (255 + 7936) = 65528 < 65535: the 16-bit sum never saturates.
+const int kMaxP2 = 7936;
+
+/** One path step at pixel p, vectorised over d:
+cur[d] = C[d] + min(prev[d], prev[d-1] + P1, prev[d+1] + P1, minPrev + P2p) - minPrev.
+`prev`, `cur` point at lane 0 of a slot whose lanes -1 and Sp are kInf; lanes S..Sp-1 are
+forced to kInf by `padMask`, so they never win a minimum. ACC 1: acc = cur, 2: acc += cur.
+Returns min over d of cur. With prev == nullptr the path starts here: cur = C. */
+template <int ACC>
+inline int pathStep(const uchar* C, const ushort* prev, int minPrev, int P1, int P2p, ushort* cur, ushort* acc,
+                    int Sp, const ushort* padMask)
+{
+#if CV_SIMD
+    const int VL = v_uint16::nlanes;
+    v_uint16 vbest = vx_setall_u16(kInf);
+    if (!prev)
+    {
+        for (int d = 0; d < Sp; d += VL)
+        {
+            const v_uint16 l = vx_load_expand(C + d) | vx_load(padMask + d);
+            v_store(cur + d, l);
+            vbest = v_min(vbest, l);
+            if (ACC == 1)
+                v_store(acc + d, l);
+            else if (ACC == 2)
+                v_store(acc + d, vx_load(acc + d) + l);
+        }
+        return (int)v_reduce_min(vbest);
+    }
+    const v_uint16 vP1 = vx_setall_u16((ushort)P1), vMin = vx_setall_u16((ushort)minPrev);
+    const v_uint16 vMinP2 = vx_setall_u16((ushort)(minPrev + P2p));
+    for (int d = 0; d < Sp; d += VL)
+    {
+        const v_uint16 a = vx_load(prev + d);
+        const v_uint16 b = vx_load(prev + d - 1) + vP1; // saturating: kInf + P1 stays kInf
+        const v_uint16 e = vx_load(prev + d + 1) + vP1;
+        const v_uint16 m = v_min(v_min(a, b), v_min(e, vMinP2)); // >= minPrev
+        const v_uint16 l = (vx_load_expand(C + d) + (m - vMin)) | vx_load(padMask + d);
+        v_store(cur + d, l);
+        vbest = v_min(vbest, l);
+        if (ACC == 1)
+            v_store(acc + d, l);
+        else if (ACC == 2)
+            v_store(acc + d, vx_load(acc + d) + l);
+    }
+    return (int)v_reduce_min(vbest);
+#else
+    int best = kInf;
+    for (int d = 0; d < Sp; d++)
+    {
+        int l;
+        if (!prev)
+            l = C[d];
+        else
+        {
+            int m = std::min((int)prev[d], minPrev + P2p);
+            m = std::min(m, std::min((int)prev[d - 1], (int)prev[d + 1]) + P1);
+            l = C[d] + m - minPrev;
+        }
+        if (padMask[d])
+            l = kInf;
+        cur[d] = (ushort)l;
+        best = std::min(best, l);
+        if (ACC == 1)
+            acc[d] = (ushort)l;
+        else if (ACC == 2)
+            acc[d] = (ushort)std::min(65535, acc[d] + l);
+    }
+    return best;
+#endif
+}
+
+//! argmin over d of acc[0..Sp) (lanes >= S hold kInf), ties to the smaller d.
+inline int winner(const ushort* acc, int Sp)
+{
+#if CV_SIMD
+    const int VL = v_uint16::nlanes;
+    ushort iota[v_uint16::nlanes];
+    for (int i = 0; i < VL; i++)
+        iota[i] = (ushort)i;
+    v_uint16 vd = vx_load(iota), vbd = vx_setzero_u16(), vbest = vx_setall_u16(kInf);
+    const v_uint16 vstep = vx_setall_u16((ushort)VL);
+    for (int d = 0; d < Sp; d += VL)
+    {
+        const v_uint16 v = vx_load(acc + d);
+        const v_uint16 less = v < vbest; // strict: the earlier (smaller) d of a lane stays
+        vbest = v_min(vbest, v);
+        vbd = v_select(less, vd, vbd);
+        vd = vd + vstep;
+    }
+    const ushort m = v_reduce_min(vbest);
+    return (int)v_reduce_min(v_select(vbest == vx_setall_u16(m), vbd, vx_setall_u16(kInf)));
+#else
+    int best = 0;
+    for (int d = 1; d < Sp; d++)
+        if (acc[d] < acc[best])
+            best = d;
+    return best;
+#endif
+}
+
+/** The two passes. Row buffers: per vertical/diagonal direction the previous and the current
+row's L (W slots of Sp + 2 lanes, guards at both ends) and minima; the horizontal path a
+running pair of slots. */
+class PathAggregator
+{
+public:
+    PathAggregator(const SgmCostSource& source, const Mat& guide, const SgmParams& p, Mat& volume, Mat& disparity)
+        : src_(source), guide_(guide), p_(p), volume_(volume), disp_(disparity)
+    {
+        H_ = guide.rows;
+        W_ = guide.cols;
+        Sp_ = sgmPaddedRange(p.S);
+        Ls_ = Sp_ + 2;
+        nv_ = p.numPaths == 8 ? 3 : 1;
+        padMask_.assign(Sp_, 0);
+        for (int d = p.S; d < Sp_; d++)
+            padMask_[d] = kInf;
+        for (int g = 0; g < 256; g++)
+        {
+            double v = p.P2;
+            if (p.gradientScale > 0)
+                v = std::floor(p.P2 / (1.0 + g / p.gradientScale));
+            lut_[g] = std::max(p.P1, std::min(p.P2, (int)v));
+        }
+        for (int v = 0; v < 3; v++)
+            for (int b = 0; b < 2; b++)
+            {
+                rowL_[v][b].assign((size_t)W_ * Ls_, kInf);
+                rowMin_[v][b].assign(W_, 0);
+            }
+        for (int b = 0; b < 2; b++)
+            h_[b].assign(Ls_, kInf);
+        B_ = std::max(1, source.blockRows());
+        nb_ = (H_ + B_ - 1) / B_;
+        for (int b = 0; b < 2; b++)
+            block_[b] = Mat::zeros(B_, W_ * Sp_, CV_8U);
+    }
+
+    void run()
+    {
+        pass(true);
+        pass(false);
+    }
+
+private:
+    void pass(bool forward)
+    {
+        auto blockAt = [&](int i) { return forward ? i : nb_ - 1 - i; };
+        src_.computeBlock(blockAt(0), block_[0]);
+        for (int i = 0; i < nb_; i++)
+        {
+            const int k = blockAt(i);
+            Mat& cur = block_[i & 1];
+            if (i + 1 < nb_)
+            {
+                // The next block's cost on a second thread while the paths of this one run.
+                Mat& next = block_[(i + 1) & 1];
+                const int kn = blockAt(i + 1);
+                parallel_for_(Range(0, 2), [&](const Range& r) {
+                    for (int t = r.start; t < r.end; t++)
+                        if (t == 0)
+                            rows(k, cur, forward);
+                        else
+                            src_.computeBlock(kn, next);
+                }, 2);
+            }
+            else
+                rows(k, cur, forward);
+        }
+    }
+
+    void rows(int k, const Mat& block, bool forward)
+    {
+        const int y0 = k * B_, y1 = std::min(H_, y0 + B_);
+        if (forward)
+            for (int y = y0; y < y1; y++)
+                row(y, block.ptr<uchar>(y - y0), true);
+        else
+            for (int y = y1 - 1; y >= y0; y--)
+                row(y, block.ptr<uchar>(y - y0), false);
+    }
+
+    void row(int y, const uchar* Crow, bool forward)
+    {
+        const int W = W_, Sp = Sp_, Ls = Ls_, P1 = p_.P1;
+        const int step = forward ? 1 : -1;
+        const bool firstRow = forward ? y == 0 : y == H_ - 1;
+        const uchar* g = guide_.ptr<uchar>(y);
+        const uchar* gp = firstRow ? nullptr : guide_.ptr<uchar>(y - step);
+        ushort* vol = volume_.ptr<ushort>(y);
+        float* disp = disp_.ptr<float>(y);
+        const ushort* mask = padMask_.data();
+        // prev x of the vertical (0) and the two diagonal directions
+        static const int offsets[3] = { 0, -1, 1 };
+        const int cb = cur_, pb = cur_ ^ 1;
+        int hmin = 0, hb = 0;
+        for (int i = 0; i < W; i++)
+        {
+            const int x = forward ? i : W - 1 - i;
+            const uchar* C = Crow + (size_t)x * Sp;
+            ushort* acc = vol + (size_t)x * Sp;
+            // horizontal: -> in the first pass (stores), <- in the second (adds)
+            {
+                const ushort* prev = i == 0 ? nullptr : h_[hb].data() + 1;
+                ushort* cur = h_[hb ^ 1].data() + 1;
+                const int P2p = i == 0 ? 0 : lut_[std::abs(g[x] - g[x - step])];
+                hmin = forward ? pathStep<1>(C, prev, hmin, P1, P2p, cur, acc, Sp, mask)
+                               : pathStep<2>(C, prev, hmin, P1, P2p, cur, acc, Sp, mask);
+                hb ^= 1;
+            }
+            for (int v = 0; v < nv_; v++)
+            {
+                const int px = x + offsets[v];
+                ushort* cur = rowL_[v][cb].data() + (size_t)x * Ls + 1;
+                if (firstRow || px < 0 || px >= W)
+                    rowMin_[v][cb][x] = pathStep<2>(C, nullptr, 0, P1, 0, cur, acc, Sp, mask);
+                else
+                    rowMin_[v][cb][x] = pathStep<2>(C, rowL_[v][pb].data() + (size_t)px * Ls + 1, rowMin_[v][pb][px], P1,
+                                                    lut_[std::abs(g[x] - gp[px])], cur, acc, Sp, mask);
+            }
+            if (!forward)
+                disp[x] = (float)winner(acc, Sp);
+        }
+        cur_ ^= 1;
+    }
+
+    const SgmCostSource& src_;
+    const Mat& guide_;
+    const SgmParams p_;
+    Mat& volume_;
+    Mat& disp_;
+    int H_ = 0, W_ = 0, Sp_ = 0, Ls_ = 0, nv_ = 1, B_ = 1, nb_ = 0, cur_ = 0;
+    int lut_[256];
+    std::vector<ushort> padMask_;
+    std::vector<ushort> rowL_[3][2], h_[2];
+    std::vector<int> rowMin_[3][2];
+    Mat block_[2];
+};
+
+//! The module's TAD cost (optionally box-filtered), rounded to 8 bits, per block of rows.
+class TadCostSource CV_FINAL : public SgmCostSource
+{
+public:
+    TadCostSource(const ImagePlanes& left, const ImagePlanes& right, double s, int S, int truncation, int radius)
+        : left_(left), right_(right), s_(s), S_(S), t_(truncation), R_(radius)
+    {
+    }
+    int blockRows() const CV_OVERRIDE { return 16; }
+    void computeBlock(int k, Mat& buffer) const CV_OVERRIDE
+    {
+        const int H = left_.rows(), W = left_.cols(), B = blockRows(), R = R_;
+        const int Sp = sgmPaddedRange(S_);
+        const int y0 = k * B, y1 = std::min(H, y0 + B);
+        const int c0 = std::max(0, y0 - R), c1 = std::min(H, y1 + R);
+        // Blocks of 16 disparities per task (fewer shared cache lines between workers).
+        parallel_for_(Range(0, (S_ + 15) / 16), [&](const Range& r) {
+            thread_local Mat fcost, fagg;
+            thread_local BandScratch scratch;
+            if (fcost.rows < B + 2 * R || fcost.cols != W)
+                fcost.create(B + 2 * R, W, CV_32F);
+            if (fagg.rows < B || fagg.cols != W)
+                fagg.create(B, W, CV_32F);
+            for (int d = r.start * 16; d < std::min(S_, r.end * 16); d++)
+            {
+                for (int y = c0; y < c1; y++)
+                    tadCostRow(left_, right_, y, d, s_, t_, fcost.ptr<float>(y - c0));
+                const Mat* src = &fcost; // rows of image rows y0.. at row 0 (c0 == y0 without a window)
+                if (R > 0)
+                {
+                    Mat out = fagg.rowRange(0, y1 - y0);
+                    boxAggregateBand(fcost.rowRange(0, c1 - c0), c0, y0, y1, R, out, scratch);
+                    src = &fagg;
+                }
+                for (int y = y0; y < y1; y++)
+                {
+                    const float* a = src->ptr<float>(y - y0);
+                    uchar* o = buffer.ptr<uchar>(y - y0) + d;
+                    for (int x = 0; x < W; x++)
+                        o[(size_t)x * Sp] = (uchar)std::min(255, (int)(a[x] + 0.5f));
+                }
+            }
+        });
+    }
+
+private:
+    const ImagePlanes& left_;
+    const ImagePlanes& right_;
+    const double s_;
+    const int S_, t_, R_;
+};
+
+class SemiGlobalAggregatorImpl CV_FINAL : public SemiGlobalAggregator, public VolumeAggregation
+{
+public:
+    SemiGlobalAggregatorImpl(int numPaths, int P1, int P2, double gradientScale, int windowSize)
+    {
+        setNumPaths(numPaths);
+        setPenalties(P1, P2);
+        setGradientScale(gradientScale);
+        setWindowSize(windowSize);
+    }
+
+    void setGuideImage(InputArray image) CV_OVERRIDE
+    {
+        checkImage(image, "guide image");
+        Mat luma;
+        toLuma(image, luma);
+        luma.convertTo(guide_, CV_8U); // rounded, saturated
+    }
+    void aggregate(InputArray, OutputArray) const CV_OVERRIDE
+    {
+        CV_Error(Error::StsNotImplemented,
+                 "stereoview: SemiGlobalAggregator (sgm) aggregates the whole cost volume inside the front end "
+                 "(DisparityEstimator, ViewSynthesizer, estimateDisparity, synthesize); aggregate() of one cost "
+                 "plane is not defined for it (no neighbouring disparity planes)");
+    }
+    int getWindowSize() const CV_OVERRIDE { return windowSize_; }
+    void setWindowSize(int windowSize) CV_OVERRIDE
+    {
+        checkWindowSize(windowSize, "windowSize");
+        windowSize_ = windowSize;
+    }
+    bool usesGuideImage() const CV_OVERRIDE { return true; }
+    String getShortName() const CV_OVERRIDE { return "sgm"; }
+    String getDefaultName() const CV_OVERRIDE { return "StereoView.SemiGlobalAggregator"; }
+
+    int getP1() const CV_OVERRIDE { return P1_; }
+    void setP1(int P1) CV_OVERRIDE { setPenalties(P1, P2_); }
+    int getP2() const CV_OVERRIDE { return P2_; }
+    void setP2(int P2) CV_OVERRIDE { setPenalties(P1_, P2); }
+    int getNumPaths() const CV_OVERRIDE { return numPaths_; }
+    void setNumPaths(int numPaths) CV_OVERRIDE
+    {
+        if (numPaths != 4 && numPaths != 8)
+            CV_Error_(Error::StsOutOfRange, ("stereoview: SemiGlobalAggregator numPaths = %d; accepted: 4 or 8", numPaths));
+        numPaths_ = numPaths;
+    }
+    double getGradientScale() const CV_OVERRIDE { return gamma_; }
+    void setGradientScale(double gradientScale) CV_OVERRIDE
+    {
+        if (!(gradientScale >= 0) || !std::isfinite(gradientScale))
+            CV_Error_(Error::StsOutOfRange,
+                      ("stereoview: SemiGlobalAggregator gradientScale = %g must be finite and >= 0 (0: constant P2)",
+                       gradientScale));
+        gamma_ = gradientScale;
+    }
+
+    void write(FileStorage& fs) const CV_OVERRIDE
+    {
+        writeFormat(fs);
+        fs << "name" << getDefaultName() << "windowSize" << windowSize_ << "numPaths" << numPaths_ << "P1" << P1_
+           << "P2" << P2_ << "gradientScale" << gamma_;
+    }
+    void read(const FileNode& fn) CV_OVERRIDE
+    {
+        const String name = (String)fn["name"];
+        if (name != getDefaultName())
+            CV_Error_(Error::StsBadArg, ("stereoview: FileNode holds '%s', expected '%s'", name.c_str(),
+                                         getDefaultName().c_str()));
+        setWindowSize((int)fn["windowSize"]);
+        setNumPaths((int)fn["numPaths"]);
+        setPenalties((int)fn["P1"], (int)fn["P2"]);
+        setGradientScale((double)fn["gradientScale"]);
+    }
+
+    void estimateWinners(const ImagePlanes& left, const ImagePlanes& right, double s, int S, int truncation,
+                         Mat& rawDisparity) const CV_OVERRIDE
+    {
+        CV_INSTRUMENT_REGION();
+        const Size size = left.size();
+        if (guide_.empty())
+            CV_Error(Error::StsError, "stereoview: SemiGlobalAggregator has no guide image; call setGuideImage() "
+                                      "with the left view first");
+        if (guide_.size() != size)
+            CV_Error_(Error::StsUnmatchedSizes,
+                      ("stereoview: SemiGlobalAggregator guide image is %dx%d, the images are %dx%d", guide_.cols,
+                       guide_.rows, size.width, size.height));
+        if (S < 1)
+            CV_Error_(Error::StsOutOfRange, ("stereoview: numDisparities = %d must be >= 1", S));
+        checkWindowSize(windowSize_, "windowSize", size);
+        SgmParams p;
+        p.S = S;
+        p.P1 = P1_;
+        p.P2 = P2_;
+        p.gradientScale = gamma_;
+        p.numPaths = numPaths_;
+        TadCostSource source(left, right, s, S, truncation, windowSize_ / 2);
+        Mat volume;
+        semiGlobalAggregate(source, guide_, p, volume, rawDisparity);
+    }
+
+private:
+    void setPenalties(int P1, int P2)
+    {
+        if (P1 < 0)
+            CV_Error_(Error::StsOutOfRange, ("stereoview: SemiGlobalAggregator P1 = %d must be >= 0", P1));
+        if (P2 < P1)
+            CV_Error_(Error::StsOutOfRange,
+                      ("stereoview: SemiGlobalAggregator P2 = %d must be >= P1 = %d (set P2 first to raise both)", P2, P1));
+        if (P2 > kMaxP2)
+            CV_Error_(Error::StsOutOfRange,
+                      ("stereoview: SemiGlobalAggregator P2 = %d exceeds %d (8 paths x (255 + P2) must fit 16 bits)", P2,
+                       kMaxP2));
+        P1_ = P1;
+        P2_ = P2;
+    }
+
+    int numPaths_ = 8, P1_ = 16, P2_ = 128, windowSize_ = 1;
+    double gamma_ = 0.0;
+    Mat guide_; // CV_8UC1 luma of the guide image
+};
+
+} // namespace
+
+void semiGlobalAggregate(const SgmCostSource& source, const Mat& guide, const SgmParams& p, Mat& volume,
+                         Mat& disparity)
+{
+    CV_Assert(guide.type() == CV_8UC1 && !guide.empty());
+    CV_Assert(p.S >= 1 && (p.numPaths == 4 || p.numPaths == 8) && p.P1 >= 0 && p.P2 >= p.P1 && p.P2 <= kMaxP2);
+    const int H = guide.rows, W = guide.cols, Sp = sgmPaddedRange(p.S);
+    volume.create(H, W * Sp, CV_16U);
+    disparity.create(H, W, CV_32F);
+    PathAggregator agg(source, guide, p, volume, disparity);
+    agg.run();
+}
+
+} // namespace detail
+
+Ptr<SemiGlobalAggregator> SemiGlobalAggregator::create(int numPaths, int P1, int P2, double gradientScale,
+                                                       int windowSize)
+{
+    return makePtr<detail::SemiGlobalAggregatorImpl>(numPaths, P1, P2, gradientScale, windowSize);
+}
+
+}} // namespace cv::stereoview

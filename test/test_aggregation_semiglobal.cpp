@@ -1,0 +1,314 @@
+// Semi-global aggregation (sgm): path sums against a brute-force reference, an untextured
+// plane that the square window cannot resolve, the UMat fallback, parameter checks,
+// determinism across thread counts and persistence.
+#include "test_common.hpp"
+#include "aggregation_semiglobal.hpp" // detail::semiGlobalAggregate: drive the paths directly
+
+#include <opencv2/core/utility.hpp>
+#include <functional>
+
+namespace {
+using namespace cv;
+using namespace cv::stereoview;
+namespace sd = cv::stereoview::detail;
+
+//! A given 8-bit volume (H x W*S, d fastest) as cost source, in blocks of `rows` rows.
+class VolumeSource : public sd::SgmCostSource
+{
+public:
+    VolumeSource(const Mat& cost, int S, int rows) : cost_(cost), S_(S), rows_(rows) {}
+    int blockRows() const override { return rows_; }
+    void computeBlock(int k, Mat& buffer) const override
+    {
+        const int Sp = sd::sgmPaddedRange(S_), W = cost_.cols / S_;
+        for (int y = k * rows_; y < std::min(cost_.rows, (k + 1) * rows_); y++)
+            for (int x = 0; x < W; x++)
+                for (int d = 0; d < S_; d++)
+                    buffer.ptr<uchar>(y - k * rows_)[x * Sp + d] = cost_.ptr<uchar>(y)[x * S_ + d];
+    }
+
+private:
+    Mat cost_;
+    int S_, rows_;
+};
+
+//! Brute force: every path on its own, plain recursion in int, summed.
+std::vector<int> referenceSum(const Mat& cost, const Mat& guide, const sd::SgmParams& p)
+{
+    const int H = guide.rows, W = guide.cols, S = p.S;
+    std::vector<int> sum((size_t)H * W * S, 0);
+    const int dirs8[8][2] = { { 1, 0 }, { -1, 0 }, { 0, 1 }, { 0, -1 }, { 1, 1 }, { -1, 1 }, { 1, -1 }, { -1, -1 } };
+    for (int r = 0; r < p.numPaths; r++)
+    {
+        const int dx = dirs8[r][0], dy = dirs8[r][1];
+        std::vector<int> L((size_t)H * W * S, 0);
+        auto C = [&](int x, int y, int d) { return (int)cost.ptr<uchar>(y)[x * S + d]; };
+        // an order in which p - r comes before p: rows along dy, columns along dx
+        for (int yi = 0; yi < H; yi++)
+            for (int xi = 0; xi < W; xi++)
+            {
+                const int y = dy >= 0 ? yi : H - 1 - yi, x = dx >= 0 ? xi : W - 1 - xi;
+                const int px = x - dx, py = y - dy;
+                int* l = &L[((size_t)y * W + x) * S];
+                if (px < 0 || px >= W || py < 0 || py >= H)
+                {
+                    for (int d = 0; d < S; d++)
+                        l[d] = C(x, y, d);
+                    continue;
+                }
+                const int* q = &L[((size_t)py * W + px) * S];
+                const int mq = *std::min_element(q, q + S);
+                const int g = std::abs((int)guide.at<uchar>(y, x) - (int)guide.at<uchar>(py, px));
+                int P2 = p.P2;
+                if (p.gradientScale > 0)
+                    P2 = std::max(p.P1, (int)std::floor(p.P2 / (1.0 + g / p.gradientScale)));
+                for (int d = 0; d < S; d++)
+                {
+                    int m = std::min(q[d], mq + P2);
+                    if (d > 0)
+                        m = std::min(m, q[d - 1] + p.P1);
+                    if (d + 1 < S)
+                        m = std::min(m, q[d + 1] + p.P1);
+                    l[d] = C(x, y, d) + m - mq;
+                }
+            }
+        for (size_t i = 0; i < sum.size(); i++)
+            sum[i] += L[i];
+    }
+    return sum;
+}
+
+TEST(SemiGlobal, PathSumsMatchBruteForce)
+{
+    RNG rng(12);
+    struct Case { Size size; int S, paths, P1, P2; double gamma; int blockRows, maxCost; };
+    const Case cases[] = {
+        { Size(13, 9), 1, 8, 3, 20, 0.0, 4, 255 },     // S = 1: only the P2-free terms
+        { Size(13, 9), 1, 4, 3, 20, 0.0, 16, 255 },
+        { Size(11, 7), 5, 8, 4, 30, 0.0, 3, 40 },      // small costs: many ties
+        { Size(11, 7), 5, 4, 4, 30, 0.0, 3, 40 },
+        { Size(17, 10), 16, 8, 10, 60, 4.0, 4, 255 },  // exactly one vector of lanes, adaptive P2
+        { Size(17, 10), 17, 8, 0, 0, 0.0, 5, 255 },    // P1 = P2 = 0; two vectors, one lane used
+        { Size(9, 12), 33, 4, 7, 200, 1.0, 16, 255 },
+        { Size(1, 6), 4, 8, 5, 50, 2.0, 2, 255 },      // one column: every diagonal starts at once
+        { Size(7, 1), 4, 8, 5, 50, 2.0, 2, 255 },      // one row
+        { Size(10, 8), 20, 8, 100, 7936, 0.0, 3, 255 } // largest P2: the 16-bit sum must not saturate
+    };
+    for (const Case& c : cases)
+    {
+        const int H = c.size.height, W = c.size.width, S = c.S;
+        Mat cost(H, W * S, CV_8U), guide(c.size, CV_8U);
+        rng.fill(cost, RNG::UNIFORM, 0, c.maxCost + 1);
+        rng.fill(guide, RNG::UNIFORM, 0, 256);
+        if (c.P2 == 7936)
+            cost.setTo(255); // the bound: every L_r = 255 + P2 at worst
+        sd::SgmParams p;
+        p.S = S;
+        p.numPaths = c.paths;
+        p.P1 = c.P1;
+        p.P2 = c.P2;
+        p.gradientScale = c.gamma;
+        VolumeSource src(cost, S, c.blockRows);
+        Mat volume, disp;
+        sd::semiGlobalAggregate(src, guide, p, volume, disp);
+        const std::vector<int> ref = referenceSum(cost, guide, p);
+        const int Sp = sd::sgmPaddedRange(S);
+        int mismatches = 0, dispMismatches = 0;
+        for (int y = 0; y < H; y++)
+            for (int x = 0; x < W; x++)
+            {
+                const int* r = &ref[((size_t)y * W + x) * S];
+                int best = 0;
+                for (int d = 0; d < S; d++)
+                {
+                    mismatches += volume.ptr<ushort>(y)[x * Sp + d] != r[d];
+                    if (r[d] < r[best])
+                        best = d;
+                }
+                dispMismatches += disp.at<float>(y, x) != (float)best;
+            }
+        EXPECT_EQ(mismatches, 0) << c.size << " S=" << S << " paths=" << c.paths;
+        EXPECT_EQ(dispMismatches, 0) << c.size << " S=" << S << " paths=" << c.paths;
+    }
+}
+
+/** A textured background at disparity 3 and a fronto-parallel plane at disparity 14 whose
+interior is one flat colour; only a 6-px textured frame tells its disparity. */
+void untexturedScene(Mat& left, Mat& right, Rect& interior)
+{
+    const Size size(170, 110);
+    const Rect plane(30, 15, 110, 80); // left-image coordinates
+    interior = Rect(plane.x + 6, plane.y + 6, plane.width - 12, plane.height - 12);
+    auto tex = [](uint32_t seed, int x, int y, int c) {
+        const uint32_t h = stereoview_test::Scene::hash(seed + 17u * (uint32_t)c, (uint32_t)(x + 1000), (uint32_t)y);
+        return (uchar)(30 + (h & 0xFF) * 190 / 255);
+    };
+    auto leftAt = [&](int xl, int y, int c) -> uchar {
+        if (plane.contains(Point(xl, y)))
+            return interior.contains(Point(xl, y)) ? (uchar)(c == 0 ? 90 : c == 1 ? 140 : 170) : tex(7, xl, y, c);
+        return tex(3, xl + 0, y, c); // background texture in left coordinates
+    };
+    left.create(size, CV_8UC3);
+    right.create(size, CV_8UC3);
+    for (int y = 0; y < size.height; y++)
+        for (int x = 0; x < size.width; x++)
+            for (int c = 0; c < 3; c++)
+            {
+                left.ptr<uchar>(y)[3 * x + c] = leftAt(x, y, c);
+                // right pixel x shows the plane point xl = x + 14 if it is on the plane, else
+                // the background point xl = x + 3
+                const bool onPlane = plane.contains(Point(x + 14, y));
+                right.ptr<uchar>(y)[3 * x + c] = onPlane ? leftAt(x + 14, y, c) : tex(3, x + 3, y, c);
+            }
+}
+
+double interiorBadRate(const Mat& d, const Rect& interior, float truth)
+{
+    int bad = 0;
+    for (int y = interior.y; y < interior.y + interior.height; y++)
+        for (int x = interior.x; x < interior.x + interior.width; x++)
+            bad += std::abs(d.at<float>(y, x) - truth) > 1.f;
+    return (double)bad / interior.area();
+}
+
+TEST(SemiGlobal, RecoversUntexturedPlaneWhereSquareFails)
+{
+    Mat left, right;
+    Rect interior;
+    untexturedScene(left, right, interior);
+    Mat dsq, dsgm, dsgm4;
+    DisparityEstimator::create(createCostAggregator("sq"), 24)->compute(left, right, dsq, 0.0);
+    DisparityEstimator::create(createCostAggregator("sgm"), 24)->compute(left, right, dsgm, 0.0);
+    DisparityEstimator::create(SemiGlobalAggregator::create(4), 24)->compute(left, right, dsgm4, 0.0);
+    const double bsq = interiorBadRate(dsq, interior, 14.f), bsgm = interiorBadRate(dsgm, interior, 14.f);
+    const double bsgm4 = interiorBadRate(dsgm4, interior, 14.f);
+    std::cout << "untextured interior bad > 1 px: sq " << bsq << ", sgm (8 paths) " << bsgm << ", sgm (4 paths) "
+              << bsgm4 << std::endl;
+    // Measured: sq 0.69, sgm 8 paths 0.00, 4 paths 0.00 (margins: sq > 0.5, sgm < 0.05).
+    EXPECT_GT(bsq, 0.5);
+    EXPECT_LT(bsgm, 0.05);
+    EXPECT_LT(bsgm4, 0.05);
+}
+
+Mat smallPairDisparity(const Ptr<DisparityEstimator>& est, double s, Mat* leftOut = nullptr, Mat* rightOut = nullptr)
+{
+    Mat left, right, d;
+    Rect interior;
+    untexturedScene(left, right, interior);
+    est->compute(left, right, d, s);
+    if (leftOut)
+        *leftOut = left;
+    if (rightOut)
+        *rightOut = right;
+    return d;
+}
+
+TEST(SemiGlobal, UMatFallsBackToTheCpuResult)
+{
+    Ptr<DisparityEstimator> est = DisparityEstimator::create(createCostAggregator("sgm"), 24);
+    Mat left, right;
+    const Mat ref = smallPairDisparity(est, 0.5, &left, &right);
+    UMat ul = left.getUMat(ACCESS_READ), ur = right.getUMat(ACCESS_READ), ud;
+    est->compute(ul, ur, ud, 0.5);
+    EXPECT_EQ(norm(ref, ud.getMat(ACCESS_READ), NORM_INF), 0.0);
+
+    // the whole chain: the UMat view equals the Mat view
+    Ptr<ViewSynthesizer> vs = ViewSynthesizer::create(createCostAggregator("sgm"), INVERSE_WARPING, 24);
+    Mat view;
+    vs->synthesize(left, right, 0.5, view);
+    UMat uview;
+    vs->synthesize(ul, ur, 0.5, uview);
+    EXPECT_EQ(norm(view, uview.getMat(ACCESS_READ), NORM_INF), 0.0);
+}
+
+void expectError(const std::function<void()>& f, const std::vector<std::string>& parts)
+{
+    try
+    {
+        f();
+        ADD_FAILURE() << "no cv::Exception";
+    }
+    catch (const cv::Exception& e)
+    {
+        for (const std::string& p : parts)
+            EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << "'" << p << "' not in: " << e.what();
+    }
+}
+
+TEST(SemiGlobal, RejectsBadParameters)
+{
+    expectError([] { SemiGlobalAggregator::create(8, -1, 10); }, { "P1 = -1", ">= 0" });
+    expectError([] { SemiGlobalAggregator::create(8, 20, 10); }, { "P2 = 10", ">= P1 = 20" });
+    expectError([] { SemiGlobalAggregator::create(8, 20, 8000); }, { "P2 = 8000", "7936" });
+    expectError([] { SemiGlobalAggregator::create(6); }, { "numPaths = 6", "4 or 8" });
+    expectError([] { SemiGlobalAggregator::create(8, 16, 128, -1.0); }, { "gradientScale = -1", ">= 0" });
+    expectError([] { SemiGlobalAggregator::create(8, 16, 128, std::nan("")); }, { "gradientScale", "finite" });
+    expectError([] { SemiGlobalAggregator::create(8, 16, 128, 0.0, 4); }, { "windowSize" });
+    Ptr<SemiGlobalAggregator> a = SemiGlobalAggregator::create();
+    expectError([&] { a->setP1(a->getP2() + 1); }, { "P2 = 128", ">= P1 = 129" });
+    expectError([&] { a->setNumPaths(16); }, { "numPaths = 16" });
+    EXPECT_EQ(a->getP1(), 16); // unchanged after a rejected set
+    EXPECT_EQ(a->getNumPaths(), 8);
+    Mat cost(10, 10, CV_32F, Scalar(1)), out;
+    expectError([&] { a->aggregate(cost, out); }, { "sgm", "whole cost volume", "front end" });
+    EXPECT_THROW(createCostAggregator("sgmx"), cv::Exception);
+    // a guide of another size than the images
+    Mat left, right;
+    Rect interior;
+    untexturedScene(left, right, interior);
+    a->setGuideImage(Mat(20, 20, CV_8UC3, Scalar::all(0)));
+    Ptr<DisparityEstimator> est = DisparityEstimator::create(a, 16);
+    Mat d;
+    est->compute(left, right, d, 0.0); // the front end sets the guide itself: fine
+    EXPECT_EQ(d.size(), left.size());
+}
+
+TEST(SemiGlobal, DeterministicAcrossThreadCounts)
+{
+    const int saved = getNumThreads();
+    std::vector<Mat> results;
+    for (int threads : { 2, 1, 3 }) // 2 first: after 1, TBB may keep one worker
+    {
+        setNumThreads(threads);
+        for (double s : { 0.0, 0.5 })
+            results.push_back(smallPairDisparity(
+                DisparityEstimator::create(SemiGlobalAggregator::create(8, 16, 128, 4.0, 3), 24), s));
+    }
+    setNumThreads(saved);
+    for (size_t i = 2; i < results.size(); i++)
+        EXPECT_EQ(norm(results[i], results[i % 2], NORM_INF), 0.0) << i;
+}
+
+TEST(SemiGlobal, PersistsAndIsFoundByName)
+{
+    Ptr<SemiGlobalAggregator> a = SemiGlobalAggregator::create(4, 9, 300, 2.5, 5);
+    Ptr<SemiGlobalAggregator> b = SemiGlobalAggregator::create();
+    stereoview_test::readBack(*a, *b);
+    EXPECT_EQ(b->getNumPaths(), 4);
+    EXPECT_EQ(b->getP1(), 9);
+    EXPECT_EQ(b->getP2(), 300);
+    EXPECT_EQ(b->getGradientScale(), 2.5);
+    EXPECT_EQ(b->getWindowSize(), 5);
+    EXPECT_EQ(b->getShortName(), "sgm");
+    EXPECT_EQ(b->getDefaultName(), "StereoView.SemiGlobalAggregator");
+    EXPECT_TRUE(b->usesGuideImage());
+    EXPECT_EQ(createCostAggregator("sgm")->getShortName(), "sgm");
+    EXPECT_EQ(createCostAggregator("semiglobal")->getShortName(), "sgm");
+
+    // inside the estimator and the synthesizer
+    Ptr<DisparityEstimator> e = DisparityEstimator::create(a, 32), e2 = DisparityEstimator::create();
+    stereoview_test::readBack(*e, *e2);
+    ASSERT_EQ(e2->getAggregator()->getShortName(), "sgm");
+    Ptr<SemiGlobalAggregator> ea = e2->getAggregator().dynamicCast<SemiGlobalAggregator>();
+    ASSERT_FALSE(ea.empty());
+    EXPECT_EQ(ea->getP2(), 300);
+    Ptr<ViewSynthesizer> v = ViewSynthesizer::create(a, FORWARD_WARPING, 32), v2 = ViewSynthesizer::create();
+    stereoview_test::readBack(*v, *v2);
+    ASSERT_EQ(v2->getAggregator()->getShortName(), "sgm");
+    Ptr<SemiGlobalAggregator> va = v2->getAggregator().dynamicCast<SemiGlobalAggregator>();
+    ASSERT_FALSE(va.empty());
+    EXPECT_EQ(va->getNumPaths(), 4);
+    EXPECT_EQ(va->getWindowSize(), 5);
+}
+
+} // namespace
