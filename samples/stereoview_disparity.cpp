@@ -26,7 +26,7 @@ static const char* kUsage =
     "                       fits in 255, 16-bit otherwise (PNG, PGM, TIFF)\n"
     "  --scale K            K for integer outputs (default 4, the Middlebury quarter-size\n"
     "                       convention: value/4 = disparity)\n"
-    "  --aggregator A       sq | sh | bo | tr | aw (default tr)\n"
+    "  --aggregator A       sq | sh | bo | tr | aw | sgm (default tr)\n"
     "  --num-disparities N  search range 0..N-1, 1 <= N < width; 0 = estimate from the\n"
     "                       images (default 0)\n"
     "  --s S                view position in [0, 1] (default 0: the left-view disparity D0;\n"

@@ -533,7 +533,7 @@ int main(int argc, char** argv)
 {
     return runSample("stereoview_evaluate", [&]() -> int {
         Args args(argc, argv, {"data", "out", "scenes", "aggregators", "modes", "num-disparities", "truncation", "median",
-                               "repeat", "sweeps", "sweep-scenes", "sweep-modes", "truncations", "sweep-repeat"});
+                               "repeat", "sweeps", "sweep-scenes", "sweep-modes", "truncations", "sweep-repeat", "sgm"});
         if (args.help())
         {
             std::printf(kUsage, sceneLayoutsHelp().c_str());

@@ -37,7 +37,7 @@ static const char* kUsage =
     "  --views N            N >= 2 evenly spaced views s = i/(N-1), i = 0..N-1, through\n"
     "                       ViewSynthesizer::synthesizeViews (forward mode estimates D0 once)\n"
     "Chain\n"
-    "  --aggregator A       sq | sh | bo | tr | aw (default tr)\n"
+    "  --aggregator A       sq | sh | bo | tr | aw | sgm (default tr)\n"
     "  --mode M             forward | inverse (default inverse)\n"
     "  --num-disparities N  range 0..N-1, 1 <= N < width; 0 = estimate (default 0)\n"
     "  --truncation T       TAD truncation t, 1..255 (default 32)\n"

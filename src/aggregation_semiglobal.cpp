@@ -10,11 +10,14 @@
 //  - bottom to top: paths <-, up, up-left, up-right, added to the volume; the WTA of each
 //    pixel runs as soon as its sum is complete.
 // 4 paths use -> <- and the two vertical ones. The 8-bit cost rows are computed per block of
-// 16 rows (again in the second pass, so that no 8-bit volume is held), in parallel over d for
-// the first block of a pass and, for the others, on a second thread while the paths of the
-// previous block run. Everything after the cost is integer arithmetic (vectorised over d,
-// 16 lanes of 16 bits), so the result does not depend on the thread count.
+// 16 rows (again in the second pass, so that no 8-bit volume is held), in groups of 16
+// disparities: the groups of the next block run as tasks beside the paths of the current one
+// (one worker runs the paths, the others compute the next block and the first one joins them
+// when its paths are done). Everything after the cost is integer arithmetic (vectorised over
+// d, 16 lanes of 16 bits), so the result does not depend on the thread count.
 #include "aggregation_semiglobal.hpp"
+
+#include <cstring>
 
 namespace cv {
 namespace stereoview {
@@ -172,23 +175,28 @@ private:
     void pass(bool forward)
     {
         auto blockAt = [&](int i) { return forward ? i : nb_ - 1 - i; };
-        src_.computeBlock(blockAt(0), block_[0]);
+        const int parts = std::max(1, src_.blockParts());
+        parallel_for_(Range(0, parts), [&](const Range& r) {
+            for (int t = r.start; t < r.end; t++)
+                src_.computeBlock(blockAt(0), t, block_[0]);
+        });
         for (int i = 0; i < nb_; i++)
         {
             const int k = blockAt(i);
             Mat& cur = block_[i & 1];
             if (i + 1 < nb_)
             {
-                // The next block's cost on a second thread while the paths of this one run.
+                // Task 0: the paths of this block; tasks 1..parts: the next block's cost, taken
+                // by the other workers (and by the first one when its paths are done).
                 Mat& next = block_[(i + 1) & 1];
                 const int kn = blockAt(i + 1);
-                parallel_for_(Range(0, 2), [&](const Range& r) {
+                parallel_for_(Range(0, parts + 1), [&](const Range& r) {
                     for (int t = r.start; t < r.end; t++)
                         if (t == 0)
                             rows(k, cur, forward);
                         else
-                            src_.computeBlock(kn, next);
-                }, 2);
+                            src_.computeBlock(kn, t - 1, next);
+                }, parts + 1);
             }
             else
                 rows(k, cur, forward);
@@ -272,40 +280,52 @@ public:
     {
     }
     int blockRows() const CV_OVERRIDE { return 16; }
-    void computeBlock(int k, Mat& buffer) const CV_OVERRIDE
+    //! Groups of 16 disparities (whole 16-byte lane groups: few shared cache lines).
+    int blockParts() const CV_OVERRIDE { return (S_ + 15) / 16; }
+    void computeBlock(int k, int part, Mat& buffer) const CV_OVERRIDE
     {
         const int H = left_.rows(), W = left_.cols(), B = blockRows(), R = R_;
-        const int Sp = sgmPaddedRange(S_);
+        const int Sp = sgmPaddedRange(S_), G = 16;
         const int y0 = k * B, y1 = std::min(H, y0 + B);
         const int c0 = std::max(0, y0 - R), c1 = std::min(H, y1 + R);
-        // Blocks of 16 disparities per task (fewer shared cache lines between workers).
-        parallel_for_(Range(0, (S_ + 15) / 16), [&](const Range& r) {
-            thread_local Mat fcost, fagg;
-            thread_local BandScratch scratch;
-            if (fcost.rows < B + 2 * R || fcost.cols != W)
-                fcost.create(B + 2 * R, W, CV_32F);
-            if (fagg.rows < B || fagg.cols != W)
-                fagg.create(B, W, CV_32F);
-            for (int d = r.start * 16; d < std::min(S_, r.end * 16); d++)
+        const int d0 = part * G, nd = std::min(S_ - d0, G);
+        // per worker thread, reused: the float rows of 16 planes, then one 16-byte store per pixel
+        thread_local Mat fcost, fagg;
+        thread_local BandScratch scratch;
+        const int nrows = B + 2 * R;
+        if (fcost.rows < G * nrows || fcost.cols != W)
+            fcost.create(G * nrows, W, CV_32F);
+        if (fagg.rows < G * B || fagg.cols != W)
+            fagg.create(G * B, W, CV_32F);
+        const float* rowsOf[16][64];
+        CV_Assert(B <= 64);
+        for (int j = 0; j < nd; j++)
+        {
+            Mat fc = fcost.rowRange(j * nrows, j * nrows + (c1 - c0));
+            for (int y = c0; y < c1; y++)
+                tadCostRow(left_, right_, y, d0 + j, s_, t_, fc.ptr<float>(y - c0));
+            if (R > 0)
             {
-                for (int y = c0; y < c1; y++)
-                    tadCostRow(left_, right_, y, d, s_, t_, fcost.ptr<float>(y - c0));
-                const Mat* src = &fcost; // rows of image rows y0.. at row 0 (c0 == y0 without a window)
-                if (R > 0)
-                {
-                    Mat out = fagg.rowRange(0, y1 - y0);
-                    boxAggregateBand(fcost.rowRange(0, c1 - c0), c0, y0, y1, R, out, scratch);
-                    src = &fagg;
-                }
+                Mat out = fagg.rowRange(j * B, j * B + (y1 - y0));
+                boxAggregateBand(fc, c0, y0, y1, R, out, scratch);
                 for (int y = y0; y < y1; y++)
-                {
-                    const float* a = src->ptr<float>(y - y0);
-                    uchar* o = buffer.ptr<uchar>(y - y0) + d;
-                    for (int x = 0; x < W; x++)
-                        o[(size_t)x * Sp] = (uchar)std::min(255, (int)(a[x] + 0.5f));
-                }
+                    rowsOf[j][y - y0] = out.ptr<float>(y - y0);
             }
-        });
+            else // c0 == y0 without a window
+                for (int y = y0; y < y1; y++)
+                    rowsOf[j][y - y0] = fc.ptr<float>(y - c0);
+        }
+        for (int y = y0; y < y1; y++)
+        {
+            uchar* o = buffer.ptr<uchar>(y - y0) + d0;
+            uchar tmp[16] = { 0 };
+            for (int x = 0; x < W; x++)
+            {
+                for (int j = 0; j < nd; j++)
+                    tmp[j] = (uchar)std::min(255, (int)(rowsOf[j][y - y0][x] + 0.5f));
+                std::memcpy(o + (size_t)x * Sp, tmp, G); // lanes >= S: 0, ignored
+            }
+        }
     }
 
 private:
@@ -431,8 +451,8 @@ private:
         P2_ = P2;
     }
 
-    int numPaths_ = 8, P1_ = 16, P2_ = 128, windowSize_ = 1;
-    double gamma_ = 0.0;
+    int numPaths_ = 8, P1_ = 64, P2_ = 2048, windowSize_ = 5;
+    double gamma_ = 64.0;
     Mat guide_; // CV_8UC1 luma of the guide image
 };
 

@@ -33,8 +33,8 @@ inline const VolumeAggregation* volumeAggregation(const CostAggregator* aggregat
 struct SgmParams
 {
     int S = 1;          //!< disparities 0..S-1
-    int P1 = 16, P2 = 128;
-    double gradientScale = 0.0;
+    int P1 = 64, P2 = 2048;
+    double gradientScale = 64.0;
     int numPaths = 8;
 };
 
@@ -50,8 +50,11 @@ public:
     virtual ~SgmCostSource() {}
     //! Rows per block B.
     virtual int blockRows() const = 0;
-    //! Fills block `k` into `buffer` (B x W*Sp bytes, row y at (y - k*B)).
-    virtual void computeBlock(int k, Mat& buffer) const = 0;
+    //! Independent parts of a block (e.g. groups of disparities), run as separate tasks.
+    virtual int blockParts() const { return 1; }
+    /** Fills part `part` of block `k` into `buffer` (B x W*Sp bytes, row y at (y - k*B)); the
+    parts together fill every lane d < S of the block's rows. */
+    virtual void computeBlock(int k, int part, Mat& buffer) const = 0;
 };
 
 /** Path aggregation and WTA. `guide`: CV_8UC1 H x W. Output: `volume` CV_16UC1

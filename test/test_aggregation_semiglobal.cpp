@@ -18,7 +18,7 @@ class VolumeSource : public sd::SgmCostSource
 public:
     VolumeSource(const Mat& cost, int S, int rows) : cost_(cost), S_(S), rows_(rows) {}
     int blockRows() const override { return rows_; }
-    void computeBlock(int k, Mat& buffer) const override
+    void computeBlock(int k, int, Mat& buffer) const override
     {
         const int Sp = sd::sgmPaddedRange(S_), W = cost_.cols / S_;
         for (int y = k * rows_; y < std::min(cost_.rows, (k + 1) * rows_); y++)
@@ -176,18 +176,27 @@ TEST(SemiGlobal, RecoversUntexturedPlaneWhereSquareFails)
     Mat left, right;
     Rect interior;
     untexturedScene(left, right, interior);
-    Mat dsq, dsgm, dsgm4;
-    DisparityEstimator::create(createCostAggregator("sq"), 24)->compute(left, right, dsq, 0.0);
-    DisparityEstimator::create(createCostAggregator("sgm"), 24)->compute(left, right, dsgm, 0.0);
-    DisparityEstimator::create(SemiGlobalAggregator::create(4), 24)->compute(left, right, dsgm4, 0.0);
-    const double bsq = interiorBadRate(dsq, interior, 14.f), bsgm = interiorBadRate(dsgm, interior, 14.f);
-    const double bsgm4 = interiorBadRate(dsgm4, interior, 14.f);
-    std::cout << "untextured interior bad > 1 px: sq " << bsq << ", sgm (8 paths) " << bsgm << ", sgm (4 paths) "
-              << bsgm4 << std::endl;
-    // Measured: sq 0.69, sgm 8 paths 0.00, 4 paths 0.00 (margins: sq > 0.5, sgm < 0.05).
+    auto bad = [&](const Ptr<CostAggregator>& a) {
+        Mat d;
+        DisparityEstimator::create(a, 24)->compute(left, right, d, 0.0);
+        return interiorBadRate(d, interior, 14.f);
+    };
+    const double bsq = bad(createCostAggregator("sq"));
+    const double bsgm = bad(createCostAggregator("sgm"));              // defaults: 8 paths, P2 adapted
+    const double bsgm4 = bad(SemiGlobalAggregator::create(4));
+    const double bsmall = bad(SemiGlobalAggregator::create(8, 16, 128, 0.0, 1)); // small constant P2
+    const double bconst = bad(SemiGlobalAggregator::create(8, 64, 2048, 0.0, 5)); // large constant P2
+    std::cout << "untextured interior bad > 1 px: sq " << bsq << ", sgm " << bsgm << ", sgm 4 paths " << bsgm4
+              << ", sgm P2 = 128 constant " << bsmall << ", sgm P2 = 2048 constant " << bconst << std::endl;
+    // Measured: sq 0.69, sgm 0.00, 4 paths 0.00, P2 = 128 constant 0.00, P2 = 2048 constant 0.89
+    // (margins: sq > 0.5, sgm < 0.05). Without the adaptation the large P2 keeps the background
+    // disparity across the plane's 6-px textured frame: the gradient at its outline is what lets
+    // the default settings jump there.
     EXPECT_GT(bsq, 0.5);
     EXPECT_LT(bsgm, 0.05);
     EXPECT_LT(bsgm4, 0.05);
+    EXPECT_LT(bsmall, 0.05);
+    EXPECT_GT(bconst, 0.5);
 }
 
 Mat smallPairDisparity(const Ptr<DisparityEstimator>& est, double s, Mat* leftOut = nullptr, Mat* rightOut = nullptr)
@@ -245,9 +254,9 @@ TEST(SemiGlobal, RejectsBadParameters)
     expectError([] { SemiGlobalAggregator::create(8, 16, 128, std::nan("")); }, { "gradientScale", "finite" });
     expectError([] { SemiGlobalAggregator::create(8, 16, 128, 0.0, 4); }, { "windowSize" });
     Ptr<SemiGlobalAggregator> a = SemiGlobalAggregator::create();
-    expectError([&] { a->setP1(a->getP2() + 1); }, { "P2 = 128", ">= P1 = 129" });
+    expectError([&] { a->setP1(a->getP2() + 1); }, { "P2 = 2048", ">= P1 = 2049" });
     expectError([&] { a->setNumPaths(16); }, { "numPaths = 16" });
-    EXPECT_EQ(a->getP1(), 16); // unchanged after a rejected set
+    EXPECT_EQ(a->getP1(), 64); // unchanged after a rejected set
     EXPECT_EQ(a->getNumPaths(), 8);
     Mat cost(10, 10, CV_32F, Scalar(1)), out;
     expectError([&] { a->aggregate(cost, out); }, { "sgm", "whole cost volume", "front end" });

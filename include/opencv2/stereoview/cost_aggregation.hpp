@@ -199,9 +199,12 @@ public:
     CV_WRAP virtual double getGradientScale() const = 0;
     CV_WRAP virtual void setGradientScale(double gradientScale) = 0;
     /** @param windowSize odd, >= 1: box pre-filter of the TAD cost (1 = the pixel cost).
-    Defaults chosen on the six Middlebury 2005 scenes (doc/evaluation.md). */
-    CV_WRAP static Ptr<SemiGlobalAggregator> create(int numPaths = 8, int P1 = 16, int P2 = 128,
-                                                    double gradientScale = 0.0, int windowSize = 1);
+    Defaults chosen on the six Middlebury 2005 scenes, half size, 128 disparities, inverse
+    warping, centre view (doc/evaluation.md): mean NRMSE all / nonocc 2.78 / 1.07. Without the
+    adaptation (gradientScale = 0) the mean is about the same (2.74 / 1.10), but the large P2
+    then keeps a background disparity across a thin textured outline (see the tests). */
+    CV_WRAP static Ptr<SemiGlobalAggregator> create(int numPaths = 8, int P1 = 64, int P2 = 2048,
+                                                    double gradientScale = 64.0, int windowSize = 5);
 };
 
 /** @brief Creates an aggregator at the paper's defaults from its short name.
