@@ -315,15 +315,54 @@ public:
                 for (int y = y0; y < y1; y++)
                     rowsOf[j][y - y0] = fc.ptr<float>(y - c0);
         }
+        thread_local std::vector<float> zeros;
+        zeros.assign(W + 16, 0.f);
         for (int y = y0; y < y1; y++)
         {
             uchar* o = buffer.ptr<uchar>(y - y0) + d0;
-            uchar tmp[16] = { 0 };
-            for (int x = 0; x < W; x++)
+            const float* rp[16];
+            for (int j = 0; j < G; j++) // lanes >= S read zeros (ignored by the paths)
+                rp[j] = j < nd ? rowsOf[j][y - y0] : zeros.data();
+            int x = 0;
+#if CV_SIMD
+            // 16 x 16 tiles: 16 planes x 16 pixels rounded to bytes (floor(c + 0.5), saturated
+            // to 255 by the packs), then transposed by four rounds of byte interleaving, so that
+            // each pixel gets one 16-byte store of its 16 disparity lanes.
+#if CV_SIMD256
+            const v_float32 half = vx_setall_f32(0.5f);
+#endif
+            uchar tile[16][16];
+            for (; x <= W - 16; x += 16)
             {
-                for (int j = 0; j < nd; j++)
-                    tmp[j] = (uchar)std::min(255, (int)(rowsOf[j][y - y0][x] + 0.5f));
-                std::memcpy(o + (size_t)x * Sp, tmp, G); // lanes >= S: 0, ignored
+                for (int j = 0; j < G; j++)
+                {
+#if CV_SIMD256 // two float vectors make the 16 lanes of one v_int16
+                    v_pack_u_store(tile[j], v_pack(v_trunc(vx_load(rp[j] + x) + half), v_trunc(vx_load(rp[j] + x + 8) + half)));
+#else
+                    for (int i = 0; i < 16; i++)
+                        tile[j][i] = (uchar)std::min(255, (int)(rp[j][x + i] + 0.5f));
+#endif
+                }
+                v_uint8x16 t[16], u[16];
+                for (int j = 0; j < 16; j++)
+                    t[j] = v_load(tile[j]);
+                for (int round = 0; round < 4; round++)
+                {
+                    for (int i = 0; i < 8; i++)
+                        v_zip(t[i], t[i + 8], u[2 * i], u[2 * i + 1]);
+                    for (int i = 0; i < 16; i++)
+                        t[i] = u[i];
+                }
+                for (int i = 0; i < 16; i++)
+                    v_store(o + (size_t)(x + i) * Sp, t[i]);
+            }
+#endif
+            for (; x < W; x++)
+            {
+                uchar tmp[16];
+                for (int j = 0; j < G; j++)
+                    tmp[j] = (uchar)std::min(255, (int)(rp[j][x] + 0.5f));
+                std::memcpy(o + (size_t)x * Sp, tmp, G);
             }
         }
     }
