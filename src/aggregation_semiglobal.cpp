@@ -18,6 +18,7 @@
 #include "aggregation_semiglobal.hpp"
 
 #include <cstring>
+#include <mutex>
 
 namespace cv {
 namespace stereoview {
@@ -470,7 +471,12 @@ public:
         p.gradientScale = gamma_;
         p.numPaths = numPaths_;
         TadCostSource source(left, right, s, S, truncation, windowSize_ / 2);
-        Mat volume;
+        // The volume is kept between calls: a fresh 506 MiB volume (1080p, S = 128) cost about
+        // 1.5 s of page faults per call on this VM. A second caller of the same instance at the
+        // same time gets a volume of its own.
+        std::unique_lock<std::mutex> lock(volumeMutex_, std::try_to_lock);
+        Mat local;
+        Mat& volume = lock.owns_lock() ? volume_ : local;
         semiGlobalAggregate(source, guide_, p, volume, rawDisparity);
     }
 
@@ -493,6 +499,8 @@ private:
     int numPaths_ = 8, P1_ = 64, P2_ = 2048, windowSize_ = 5;
     double gamma_ = 64.0;
     Mat guide_; // CV_8UC1 luma of the guide image
+    mutable std::mutex volumeMutex_;
+    mutable Mat volume_; // the summed path costs of the last call, reused
 };
 
 } // namespace
