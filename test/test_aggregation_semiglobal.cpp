@@ -320,4 +320,38 @@ TEST(SemiGlobal, PersistsAndIsFoundByName)
     EXPECT_EQ(va->getWindowSize(), 5);
 }
 
+// Tiny and degenerate inputs: one-row and two-column images, S = 1 and S = width - 1, grey,
+// float and constant images, every view position: no crash, disparities in 0..S-1.
+TEST(SemiGlobal, ExtremeSizesAndInputs)
+{
+    RNG rng(3);
+    for (Size sz : { Size(2, 1), Size(3, 7), Size(17, 1), Size(5, 40), Size(40, 3) })
+        for (int S : { 1, sz.width - 1 })
+            for (int type : { CV_8UC3, CV_8UC1, CV_32FC3 })
+                for (double s : { 0.0, 0.5, 1.0 })
+                {
+                    Mat l(sz, type), r(sz, type), d;
+                    rng.fill(l, RNG::UNIFORM, 0, 255);
+                    rng.fill(r, RNG::UNIFORM, 0, 255);
+                    for (int paths : { 4, 8 })
+                    {
+                        DisparityEstimator::create(SemiGlobalAggregator::create(paths, 10, 100, 8.0, 1), S)
+                            ->compute(l, r, d, s);
+                        ASSERT_EQ(d.size(), sz);
+                        double lo, hi;
+                        minMaxLoc(d, &lo, &hi);
+                        EXPECT_GE(lo, 0.0) << sz << " S=" << S << " s=" << s;
+                        EXPECT_LE(hi, S - 1.0) << sz << " S=" << S << " s=" << s;
+                    }
+                }
+    // constant images: every cost 0, every sum 0, ties to d = 0
+    Mat c(30, 40, CV_8UC3, Scalar(10, 200, 90)), d;
+    DisparityEstimator::create(createCostAggregator("sgm"), 16)->compute(c, c, d, 0.5);
+    EXPECT_EQ(countNonZero(d), 0);
+    // a window larger than the image is refused with its name
+    Mat small(4, 30, CV_8UC3, Scalar::all(0));
+    expectError([&] { DisparityEstimator::create(createCostAggregator("sgm"), 8)->compute(small, small, d, 0.0); },
+                { "windowSize = 5" });
+}
+
 } // namespace
