@@ -290,19 +290,21 @@ public:
         const int y0 = k * B, y1 = std::min(H, y0 + B);
         const int c0 = std::max(0, y0 - R), c1 = std::min(H, y1 + R);
         const int d0 = part * G, nd = std::min(S_ - d0, G);
-        // per worker thread, reused: the float rows of 16 planes, then one 16-byte store per pixel
+        // per worker thread, reused: the B float rows of 16 planes (the box output, or the TAD
+        // rows themselves without a window; the TAD rows of one plane with its margins before
+        // the box), then one 16-byte store per pixel
         thread_local Mat fcost, fagg;
         thread_local BandScratch scratch;
         const int nrows = B + 2 * R;
-        if (fcost.rows < G * nrows || fcost.cols != W)
-            fcost.create(G * nrows, W, CV_32F);
-        if (fagg.rows < G * B || fagg.cols != W)
+        if (fcost.rows < (R > 0 ? nrows : G * B) || fcost.cols != W)
+            fcost.create(R > 0 ? nrows : G * B, W, CV_32F);
+        if (R > 0 && (fagg.rows < G * B || fagg.cols != W))
             fagg.create(G * B, W, CV_32F);
         const float* rowsOf[16][64];
         CV_Assert(B <= 64);
         for (int j = 0; j < nd; j++)
         {
-            Mat fc = fcost.rowRange(j * nrows, j * nrows + (c1 - c0));
+            Mat fc = R > 0 ? fcost.rowRange(0, c1 - c0) : fcost.rowRange(j * B, j * B + (c1 - c0));
             for (int y = c0; y < c1; y++)
                 tadCostRow(left_, right_, y, d0 + j, s_, t_, fc.ptr<float>(y - c0));
             if (R > 0)
