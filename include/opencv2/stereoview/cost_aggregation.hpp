@@ -178,11 +178,13 @@ P2 adapts to the guide image (the left view I0, luma rounded to 8 bits) along th
 \f$\gamma = 1\f$; larger \f$\gamma\f$ adapt less); `gradientScale` = 0 keeps P2 constant.
 P1, P2 are in units of the 0..255 cost.
 
-Memory: one 16-bit W x H x S' volume (S rounded up to a multiple of 16) plus per-row buffers;
-the module's other aggregators stream plane by plane. aggregate() of a single plane is not
-defined for SGM (it has no neighbouring planes) and raises an error: use it through
-DisparityEstimator, ViewSynthesizer or the one-shot functions. A `UMat` call runs the CPU
-path (no OpenCL kernel). */
+Memory: one 16-bit W x H x S' volume (S rounded up to a multiple of 16; 506 MiB at 1920x1080,
+S = 128) plus per-row buffers; the module's other aggregators stream plane by plane. The
+volume is kept by the aggregator between calls (no page faults per frame) and released with
+it. StageTimes report the whole front end (cost included) as aggregation time. aggregate()
+of a single plane is not defined for SGM (it has no neighbouring planes) and raises an
+error: use it through DisparityEstimator, ViewSynthesizer or the one-shot functions. A `UMat`
+call runs the CPU path (no OpenCL kernel). */
 class CV_EXPORTS_W SemiGlobalAggregator : public CostAggregator
 {
 public:
