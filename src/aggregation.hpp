@@ -72,6 +72,26 @@ void boxAggregateBand(const Mat& cost, int costRow0, int y0, int y1, int radius,
 //! Aggregator implementation behind a public CostAggregator (nullptr for foreign ones).
 const BandAggregation* bandAggregation(const CostAggregator* aggregator);
 
+/** An aggregator that needs the whole disparity range at once (SGM) and cannot stream plane
+by plane: the plane sweep (sweepDisparities) hands it the images and takes the raw WTA map. */
+class VolumeAggregation
+{
+public:
+    virtual ~VolumeAggregation() {}
+    /** Cost, aggregation and WTA (ties to the smaller d) of disparities 0..S-1 at view position
+    s; `rawDisparity` CV_32F of the image size, refined to sub-pixel values (subpixelOffset())
+    when `subpixel` is set. The guide is the one given to setGuideImage() (the front end gives
+    it I0); throws when it is missing or of another size. */
+    virtual void estimateWinners(const ImagePlanes& left, const ImagePlanes& right, double s, int S,
+                                 int truncation, bool subpixel, Mat& rawDisparity) const = 0;
+};
+
+//! The VolumeAggregation behind an aggregator, nullptr for the streaming ones.
+inline const VolumeAggregation* volumeAggregation(const CostAggregator* aggregator)
+{
+    return dynamic_cast<const VolumeAggregation*>(aggregator);
+}
+
 /** The device form of one aggregator for one frame (DeviceAggregation::makeDevicePass()):
 per-image data made once, then run() per packed cost plane. */
 class DeviceAggregationPass

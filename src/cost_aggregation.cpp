@@ -2,7 +2,7 @@
 // Cost aggregation (paper 3.3), what the aggregators share: the registry of the module's
 // aggregators (factory by name, persistence), whole-plane aggregation on the CPU and the
 // device. The aggregators are in aggregation_square / _shiftable / _boundary / _truncated /
-// _adaptive .cpp.
+// _adaptive / _semiglobal .cpp.
 #include "aggregation.hpp"
 
 namespace cv {
@@ -16,6 +16,7 @@ Ptr<CostAggregator> makeShiftable() { return ShiftableWindowAggregator::create()
 Ptr<CostAggregator> makeBoundary() { return BoundaryGuidedAggregator::create(); }
 Ptr<CostAggregator> makeTruncated() { return TruncatedWindowsAggregator::create(); }
 Ptr<CostAggregator> makeAdaptive() { return AdaptiveWeightsAggregator::create(); }
+Ptr<CostAggregator> makeSemiGlobal() { return SemiGlobalAggregator::create(); }
 
 struct AggregatorEntry
 {
@@ -32,6 +33,7 @@ const AggregatorEntry kAggregators[] = {
     { "bo", "boundary", makeBoundary },
     { "tr", "truncated", makeTruncated },
     { "aw", "adaptive", makeAdaptive },
+    { "sgm", "semiglobal", makeSemiGlobal }, // not in the paper: Hirschmueller's path aggregation
 };
 
 String acceptedNames()

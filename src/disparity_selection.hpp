@@ -26,14 +26,6 @@ void wtaUpdateRowSubpixel(const float* cost, float d, float* bestCost, float* be
 range (a neighbour unknown) keeps its integer disparity. */
 void subpixelFitRow(float* disparity, const float* bestCost, const float* costBelow, const float* costAbove, int W);
 
-//! The vertex offset of subpixelFitRow() for one pixel.
-inline float subpixelOffset(float below, float best, float above)
-{
-    const float denom = below - 2.f * best + above;
-    // Unknown neighbours are INFINITY: denom is then not finite and the winner stays integer.
-    return denom > 0.f && denom < FLT_MAX ? 0.5f * (below - above) / denom : 0.f;
-}
-
 /** Device WTA update (wta_update) of a packed cost plane into `target` (disparities
 d0 .. d0+nvalid-1; `first` initialises the running minimum; sub-pixel state when given). */
 bool deviceWtaUpdate(const UMat& cost, int npack, const WtaTarget& target);

@@ -496,6 +496,15 @@ void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double 
     disparity.create(H, W, CV_32F);
     const BandAggregation* band = bandAggregation(&aggregator);
     const double tick = 1000.0 / getTickFrequency();
+    if (const VolumeAggregation* volume = volumeAggregation(&aggregator))
+    {
+        // The whole range at once (SGM), cost included: reported as aggregation time.
+        const int64 tv = getTickCount();
+        volume->estimateWinners(left, right, s, S, truncation, subpixel, disparity);
+        if (times)
+            times->aggregation += (getTickCount() - tv) * tick;
+        return;
+    }
 
     if (!band)
     {

@@ -66,6 +66,16 @@ void toDisparity32F(InputArray disparity, Mat& out, const char* name, Size expec
 `width`. False sends the caller to the CPU path, which raises the error (or converts CV_16S). */
 bool deviceDisparityLooksValid(const UMat& disparity, int width);
 
+/** Sub-pixel refinement of a WTA winner (disparity refinement): the vertex offset, in (-0.5, 0.5],
+of the parabola through (d-1, below), (d, best), (d+1, above); 0 where a neighbour is unknown
+(INFINITY). Shared by the plane sweep's fit and the volume aggregators. */
+inline float subpixelOffset(float below, float best, float above)
+{
+    const float denom = below - 2.f * best + above;
+    // Unknown neighbours are INFINITY: denom is then not finite and the winner stays integer.
+    return denom > 0.f && denom < FLT_MAX ? 0.5f * (below - above) / denom : 0.f;
+}
+
 } // namespace detail
 }} // namespace cv::stereoview
 

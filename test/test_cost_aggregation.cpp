@@ -398,7 +398,7 @@ String storedAggregator(const Algorithm& holder, String& name, int& windowSize)
 TEST(AggregatorRegistry, NamesCreateTheirAggregators)
 {
     const std::vector<String> names = getCostAggregatorNames();
-    const std::vector<String> expected = { "sq", "sh", "bo", "tr", "aw" };
+    const std::vector<String> expected = { "sq", "sh", "bo", "tr", "aw", "sgm" };
     EXPECT_EQ(names, expected); // the paper's order
     for (const String& n : names)
     {
@@ -416,7 +416,8 @@ TEST(AggregatorRegistry, NamesGuidesAndDefaultWindows)
                         { "sh", "StereoView.ShiftableWindowAggregator", false, 11 },
                         { "bo", "StereoView.BoundaryGuidedAggregator", true, 21 },
                         { "tr", "StereoView.TruncatedWindowsAggregator", false, 33 },
-                        { "aw", "StereoView.AdaptiveWeightsAggregator", true, 33 } };
+                        { "aw", "StereoView.AdaptiveWeightsAggregator", true, 33 },
+                        { "sgm", "StereoView.SemiGlobalAggregator", true, 5 } };
     ASSERT_EQ(getCostAggregatorNames().size(), sizeof(table) / sizeof(table[0]));
     for (const E& e : table)
     {
@@ -485,7 +486,7 @@ TEST(AggregatorRegistry, UnknownStoredAggregatorIsRejected)
     catch (const cv::Exception& e)
     {
         EXPECT_NE(e.err.find("'StereoView.NoSuchAggregator' is unknown"), std::string::npos) << e.err;
-        EXPECT_NE(e.err.find("sq, sh, bo, tr, aw"), std::string::npos) << e.err;
+        EXPECT_NE(e.err.find("sq, sh, bo, tr, aw, sgm"), std::string::npos) << e.err;
     }
     EXPECT_EQ(est->getAggregator()->getShortName(), "tr"); // unchanged
 }

@@ -114,14 +114,28 @@ TEST(Determinism_Threads, stagesOneVersusTwo)
         a->setGuideImage(p.left);
         Mat agg[2], disp[2], range[2];
         int S[2];
+        // A volume aggregator (sgm) has no per-plane aggregate(): its planes are checked through
+        // the estimator only (and in its own tests).
+        bool perPlane = true;
+        try
+        {
+            a->aggregate(cost, agg[0]);
+        }
+        catch (const cv::Exception& e)
+        {
+            ASSERT_EQ(e.code, cv::Error::StsNotImplemented) << e.what();
+            perPlane = false;
+        }
         for (int i = 0; i < 2; i++)
         {
             setNumThreads(i + 1);
-            a->aggregate(cost, agg[i]);
+            if (perPlane)
+                a->aggregate(cost, agg[i]);
             DisparityEstimator::create(a, 32)->compute(p.left, p.right, disp[i], 0.3);
             S[i] = estimateDisparityRange(p.left, p.right);
         }
-        EXPECT_TRUE(bitEqual(agg[0], agg[1]));
+        if (perPlane)
+            EXPECT_TRUE(bitEqual(agg[0], agg[1]));
         EXPECT_TRUE(bitEqual(disp[0], disp[1]));
         EXPECT_EQ(S[0], S[1]);
     }

@@ -87,6 +87,8 @@ TEST(DisparityEstimator, SubpixelSweepEqualsPlainChainAndFit)
         {
             Ptr<CostAggregator> agg = createCostAggregator(name);
             agg->setGuideImage(L);
+            if (name == "sgm")
+                continue; // no per-plane chain: its sub-pixel fit is tested in test_aggregation_semiglobal.cpp
             auto tad = TruncatedAbsoluteDifference::create(32);
             std::vector<Mat> planes(S);
             Mat cost;
