@@ -98,5 +98,27 @@ inline void timeHoleHandling(benchmark::State& st, const ScenePair& sc, const cv
     }
 }
 
+/** False for an aggregator without a per-plane aggregate() (a volume aggregator such as sgm,
+which runs inside the front end only): the Stage/aggregate benchmarks leave it out. */
+inline bool aggregatesOnePlane(const std::string& name)
+{
+    cv::Ptr<cv::stereoview::CostAggregator> a = cv::stereoview::createCostAggregator(name);
+    const cv::Mat guide(8, 8, CV_8UC1, cv::Scalar(0)), cost(8, 8, CV_32FC1, cv::Scalar(0));
+    cv::Mat out;
+    a->setWindowSize(1);
+    a->setGuideImage(guide);
+    try
+    {
+        a->aggregate(cost, out);
+    }
+    catch (const cv::Exception& e)
+    {
+        if (e.code == cv::Error::StsNotImplemented)
+            return false;
+        throw;
+    }
+    return true;
+}
+
 } // namespace stereoview_perf
 #endif

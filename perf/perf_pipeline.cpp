@@ -135,8 +135,8 @@ void registerPipeline()
         for (const String& an : getCostAggregatorNames()) // the module's registry
         {
             const std::string a = an;
-            if (a == "sgm")
-                continue; // no per-plane aggregate(): it runs inside the front end (Disparity/*/sgm)
+            if (!aggregatesOnePlane(a))
+                continue; // sgm: no per-plane aggregate(); it runs inside the front end (Disparity/*/sgm)
             applyTime(reg("Stage/aggregate/" + scn + "/" + a, [scn, a](benchmark::State& st) {
                 const ScenePair& sc = scene(scn);
                 if (!sceneOk(st, sc)) return;

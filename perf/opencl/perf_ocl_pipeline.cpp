@@ -176,6 +176,8 @@ void registerOpenCL()
             UMat d;
             oclLoop(st, [&] { est->compute(ds.left, ds.right, d, 0.0); }, (double)ds.sc->left.total() * ds.sc->numDisparities);
         }));
+        if (!aggregatesOnePlane(a))
+            continue; // sgm: no per-plane aggregate()
         minTime(reg("Stage/aggregate/" + scn + "/" + a + "/ocl", [scn, a](benchmark::State& st) {
             const DeviceScene& ds = deviceScene(scn);
             if (!sceneOk(st, *ds.sc) || !oclReady(st)) return;
