@@ -70,6 +70,7 @@ inline void setStageCounters(benchmark::State& state, const cv::stereoview::Stag
 
 void registerPipeline(); // perf_pipeline.cpp: Synthesize, Disparity, Stage, Peer
 void registerGrowth();   // perf_growth.cpp: Growth/*
+void registerDisparityFirst(); // perf_disparity_first.cpp: DisparityFirst/*
 
 /** Times HoleHandler::handle() on a warped view: the handler works in place, so its inputs are
 restored from view0 / viewDisparity0 outside the timed call. Sets the ms and fps counters. */

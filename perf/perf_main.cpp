@@ -243,6 +243,7 @@ int main(int argc, char** argv)
         }
     stereoview_perf::registerPipeline();
     stereoview_perf::registerGrowth();
+    stereoview_perf::registerDisparityFirst();
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv))
         return 1;

@@ -34,7 +34,9 @@ static const char* kUsage =
     "                         one (default: the paper's tsukuba,venus,teddy,cones where\n"
     "                         present, else all)\n"
     "  --aggregators list     subset of sq,sh,bo,tr,aw (default all five)\n"
-    "  --modes list           subset of forward,inverse (default both)\n"
+    "  --modes list           subset of splat,forward,inverse (default all three): splat =\n"
+    "                         the paper's forward path (FORWARD_WARPING, D0 splat), forward =\n"
+    "                         D0 and D1 once, DisparityFirstWarper (DISPARITY_FIRST_WARPING)\n"
     "  --num-disparities R    'truth' (default): the scene's largest true disparity + 1,\n"
     "                         rounded up to a multiple of 16 (estimate when a scene has no\n"
     "                         truth); 0: estimate per pair; N: this range for every scene\n"
@@ -47,6 +49,8 @@ static const char* kUsage =
     "  --sweep-modes list     modes of the sweeps (default inverse)\n"
     "  --truncations list     truncation values of the sweep (default 4,8,16,32,64,128,255)\n"
     "  --sweep-repeat N       runs per sweep combination (default 1)\n"
+    "  --true-disparities on|off  the back end alone with the scenes' true D0 (and D1):\n"
+    "                         true_disparities.csv and a section of results.md (default on)\n"
     "  --help                 this text\n"
     "\n"
     "Columns of results.csv (and of the sweep CSVs):\n"
@@ -202,7 +206,7 @@ public:
                 d0 = it->second;
             else
             {
-                if (mode == sv::FORWARD_WARPING)
+                if (mode != sv::INVERSE_WARPING)
                     d0 = disparity; // the forward path's own D0
                 else
                     sv::DisparityEstimator::create(sv::createCostAggregator(agg), sd.numDisparities, truncation, median)
@@ -218,6 +222,91 @@ public:
 private:
     std::map<std::string, cv::Mat> d0Cache_;
 };
+
+// --- true disparities + our back end ---------------------------------------------------------
+/** The back end alone: the scene's true D0 (and D1) instead of estimated ones, so that
+back-end quality is tracked apart from the front end. Unknown truth (0) is INVALID_DISPARITY. */
+struct TruthRow
+{
+    std::string scene;
+    // NRMSE all / nonocc: the paper's splat with true D0; DisparityFirstWarper with true D0;
+    // DisparityFirstWarper with true D0 and D1 (each followed by HoleHandler)
+    double splatAll = NaN, splatNonocc = NaN, d0All = NaN, d0Nonocc = NaN, d01All = NaN, d01Nonocc = NaN;
+    double ms = NaN; //!< DisparityFirstWarper + HoleHandler with D0 and D1, one view
+};
+
+double meanOf(const std::vector<double>& v);
+
+TruthRow runTrueDisparities(const SceneData& sd)
+{
+    const Scene& sc = sd.scene;
+    TruthRow r;
+    r.scene = sc.name;
+    cv::Mat d0 = sc.trueLeft.clone(), d1 = sc.trueRight.clone();
+    d0.setTo(sv::INVALID_DISPARITY, sc.trueLeft <= 0);
+    d1.setTo(sv::INVALID_DISPARITY, sc.trueRight <= 0);
+    cv::Ptr<sv::HoleHandler> holes = sv::HoleHandler::create();
+    auto score = [&](const cv::Mat& view, double& all, double& nonocc) {
+        all = sv::computeNRMSE(view, sc.centre);
+        nonocc = sd.nonoccCentre.empty() ? NaN : sv::computeNRMSE(view, sc.centre, sd.nonoccCentre);
+    };
+    cv::Mat view, mask, vd;
+    sv::ForwardWarper::create(sv::ForwardWarper::FROM_LEFT)->warp(sc.left, sc.right, d0, 0.5, view, mask, vd);
+    holes->handle(sc.left, sc.right, 0.5, view, mask, vd);
+    score(view, r.splatAll, r.splatNonocc);
+    cv::Ptr<sv::DisparityFirstWarper> dfw = sv::DisparityFirstWarper::create();
+    dfw->warp(sc.left, sc.right, d0, 0.5, view, mask, vd);
+    holes->handle(sc.left, sc.right, 0.5, view, mask, vd);
+    score(view, r.d0All, r.d0Nonocc);
+    const int64 t = cv::getTickCount();
+    dfw->warp(sc.left, sc.right, d0, d1, 0.5, view, mask, vd);
+    holes->handle(sc.left, sc.right, 0.5, view, mask, vd);
+    r.ms = (cv::getTickCount() - t) * 1000.0 / cv::getTickFrequency();
+    score(view, r.d01All, r.d01Nonocc);
+    return r;
+}
+
+std::string truthTable(const std::vector<TruthRow>& rows)
+{
+    std::ostringstream os;
+    os << "| scene | splat, true D0 | forward, true D0 | forward, true D0, D1 | ms (D0, D1) |\n"
+       << "| --- | ---: | ---: | ---: | ---: |\n";
+    auto cell = [](double a, double n) { return mdNum(a, 4) + " / " + mdNum(n, 4); };
+    auto line = [&](const TruthRow& r) {
+        os << "| " << r.scene << " | " << cell(r.splatAll, r.splatNonocc) << " | " << cell(r.d0All, r.d0Nonocc) << " | "
+           << cell(r.d01All, r.d01Nonocc) << " | " << mdNum(r.ms, 1) << " |\n";
+    };
+    for (const auto& r : rows)
+        line(r);
+    // means: over every row, and over the six 2005 scenes when all of them are there
+    auto meanRow = [&](const std::string& name, const std::vector<const TruthRow*>& sub) {
+        TruthRow m;
+        m.scene = name;
+        std::vector<double TruthRow::*> f = { &TruthRow::splatAll, &TruthRow::splatNonocc, &TruthRow::d0All,
+                                              &TruthRow::d0Nonocc, &TruthRow::d01All, &TruthRow::d01Nonocc, &TruthRow::ms };
+        for (auto p : f)
+        {
+            std::vector<double> v;
+            for (const TruthRow* r : sub)
+                v.push_back(r->*p);
+            m.*p = meanOf(v);
+        }
+        line(m);
+    };
+    std::vector<const TruthRow*> all, six;
+    for (const auto& r : rows)
+    {
+        all.push_back(&r);
+        for (const char* n : { "Art", "Books", "Dolls", "Laundry", "Moebius", "Reindeer" })
+            if (r.scene == n)
+                six.push_back(&r);
+    }
+    if (rows.size() > 1)
+        meanRow("**mean**", all);
+    if (six.size() == 6 && rows.size() > 6)
+        meanRow("**mean of the six 2005 scenes**", six);
+    return os.str();
+}
 
 // --- plots ----------------------------------------------------------------------------------
 const std::vector<cv::Scalar>& aggColors()
@@ -505,7 +594,8 @@ int main(int argc, char** argv)
 {
     return runSample("stereoview_evaluate", [&]() -> int {
         Args args(argc, argv, {"data", "out", "scenes", "aggregators", "modes", "num-disparities", "truncation", "median",
-                               "repeat", "sweeps", "sweep-scenes", "sweep-modes", "truncations", "sweep-repeat"});
+                               "repeat", "sweeps", "sweep-scenes", "sweep-modes", "truncations", "sweep-repeat",
+                               "true-disparities"});
         if (args.help())
         {
             std::printf(kUsage, sceneLayoutsHelp().c_str());
@@ -514,7 +604,7 @@ int main(int argc, char** argv)
         if (!args.has("data") || !args.has("out"))
             throw UsageError("--data and --out are required");
         const std::vector<std::string> aggs = parseNameList(args.str("aggregators", "sq,sh,bo,tr,aw"), "aggregators", aggregatorNames());
-        const std::vector<std::string> modes = parseNameList(args.str("modes", "forward,inverse"), "modes", {"forward", "inverse"});
+        const std::vector<std::string> modes = parseNameList(args.str("modes", "splat,forward,inverse"), "modes", {"splat", "forward", "inverse"});
         const std::string rangeArg = args.str("num-disparities", "truth");
         int fixedRange = -1; // -1 = from the truth
         if (rangeArg != "truth")
@@ -523,7 +613,8 @@ int main(int argc, char** argv)
         const bool median = args.onOff("median", true);
         const int repeat = (int)args.integer("repeat", 3, 1, 1000);
         const bool sweeps = args.onOff("sweeps", true);
-        const std::vector<std::string> sweepModes = parseNameList(args.str("sweep-modes", "inverse"), "sweep-modes", {"forward", "inverse"});
+        const bool trueDisparities = args.onOff("true-disparities", true);
+        const std::vector<std::string> sweepModes = parseNameList(args.str("sweep-modes", "inverse"), "sweep-modes", {"splat", "forward", "inverse"});
         const std::vector<int> truncs = parseIntList(args.str("truncations", "4,8,16,32,64,128,255"), "truncations", 1, 255);
         const int sweepRepeat = (int)args.integer("sweep-repeat", 1, 1, 1000);
         const fs::path dataDir = args.str("data"), outDir = args.str("out");
@@ -634,6 +725,26 @@ int main(int argc, char** argv)
                      num(r.stages.refinement, 2) + "," + num(r.stages.warping, 2) + "," + num(r.stages.holeHandling, 2) +
                      "," + num(r.stages.total, 2) + "\n";
             writeText(outDir / "stage_times.csv", s);
+        }
+
+        // --- true disparities + our back end ----------------------------------------------------
+        std::vector<TruthRow> truthRows;
+        if (trueDisparities)
+        {
+            std::string s = "scene,splat_d0_nrmse_all,splat_d0_nrmse_nonocc,forward_d0_nrmse_all,forward_d0_nrmse_nonocc,"
+                            "forward_d0_d1_nrmse_all,forward_d0_d1_nrmse_nonocc,forward_d0_d1_ms\n";
+            for (const auto& sd : scenes)
+                if (sd.scene.hasLeftRightTruth())
+                {
+                    const TruthRow r = runTrueDisparities(sd);
+                    truthRows.push_back(r);
+                    std::printf("[truth] %-8s splat D0 %.4f / %s  forward D0 %.4f / %s  forward D0,D1 %.4f / %s\n",
+                                r.scene.c_str(), r.splatAll, mdNum(r.splatNonocc, 4).c_str(), r.d0All,
+                                mdNum(r.d0Nonocc, 4).c_str(), r.d01All, mdNum(r.d01Nonocc, 4).c_str());
+                    s += r.scene + "," + num(r.splatAll, 4) + "," + num(r.splatNonocc, 4) + "," + num(r.d0All, 4) + "," +
+                         num(r.d0Nonocc, 4) + "," + num(r.d01All, 4) + "," + num(r.d01Nonocc, 4) + "," + num(r.ms, 2) + "\n";
+                }
+            writeText(outDir / "true_disparities.csv", s);
         }
 
         // --- sweeps ---------------------------------------------------------------------------
@@ -758,6 +869,12 @@ int main(int argc, char** argv)
         md << "\n## NRMSE nonocc\n\n" << pivot(rows, sceneNames, aggs, modes, &Row::nrmseNonocc, 4, "NRMSE nonocc");
         md << "\n## ms per view\n\n" << pivot(rows, sceneNames, aggs, modes, &Row::ms, 1, "ms/view");
         md << "\n## D0 bad pixels (> 1 px), nonocc\n\n" << pivot(rows, sceneNames, aggs, {modes[0]}, &Row::badNonocc, 4, "bad nonocc");
+        if (!truthRows.empty())
+            md << "\n## True disparities + our back end (NRMSE all / nonocc)\n\n"
+                  "The scenes' true D0 (and D1), unknown truth as invalid, instead of the front end's: "
+                  "the back end alone (warping + HoleHandler, s = 0.5). splat = ForwardWarper (the paper), "
+                  "forward = DisparityFirstWarper.\n\n"
+               << truthTable(truthRows);
         md << "\n## All results\n\n" << mdTable(rows);
         if (sweeps)
         {

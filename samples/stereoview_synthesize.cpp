@@ -35,10 +35,13 @@ static const char* kUsage =
     "Views\n"
     "  --s S                view position in [0, 1] (default 0.5, the centre view)\n"
     "  --views N            N >= 2 evenly spaced views s = i/(N-1), i = 0..N-1, through\n"
-    "                       ViewSynthesizer::synthesizeViews (forward mode estimates D0 once)\n"
+    "                       ViewSynthesizer::synthesizeViews (forward: D0 and D1 once,\n"
+    "                       splat: D0 once, inverse: Ds per view)\n"
     "Chain\n"
     "  --aggregator A       sq | sh | bo | tr | aw (default tr)\n"
-    "  --mode M             forward | inverse (default inverse)\n"
+    "  --mode M             forward | splat | inverse (default inverse); forward: D0 and D1\n"
+    "                       once, DisparityFirstWarper from both cameras (CPU only); splat:\n"
+    "                       the paper's forward path (D0 splat, ForwardWarper)\n"
     "  --num-disparities N  range 0..N-1, 1 <= N < width; 0 = estimate (default 0)\n"
     "  --truncation T       TAD truncation t, 1..255 (default 32)\n"
     "  --median on|off      3x3 median refinement of the disparity (default on)\n"
@@ -47,7 +50,7 @@ static const char* kUsage =
     "  --out VIEW           the view (default centre_view.png for s = 0.5, view.png otherwise,\n"
     "                       in the current directory). With --views N the files are\n"
     "                       VIEW-stem + _%%02d + VIEW-extension, e.g. view_00.png .. view_04.png\n"
-    "  --disparity-out D    the disparity used (forward: D0, inverse: Ds); .exr/.pfm hold\n"
+    "  --disparity-out D    the disparity used (forward, splat: D0, inverse: Ds); .exr/.pfm hold\n"
     "                       float pixels, other formats round(d * K)\n"
     "  --scale K            K for integer disparity files (default 4)\n"
     "  --holes-out H        the hole mask before hole handling, 8-bit, 255 = hole\n"
@@ -142,7 +145,7 @@ int main(int argc, char** argv)
         const double s = args.real("s", 0.5, 0.0, 1.0);
         const int numViews = (int)args.integer("views", 0, 2, 10000);
         const std::string aggName = args.choice("aggregator", "tr", aggregatorNames());
-        const int mode = parseMode(args.choice("mode", "inverse", {"forward", "inverse"}));
+        const int mode = parseMode(args.choice("mode", "inverse", {"forward", "splat", "inverse"}));
         const int numDisparities = (int)args.integer("num-disparities", 0, 0, 1 << 20);
         const int truncation = (int)args.integer("truncation", 32, 1, 255);
         const bool median = args.onOff("median", true);
@@ -224,6 +227,8 @@ int main(int argc, char** argv)
                          "OPENCV_OPENCL_DEVICE=:CPU: so that OpenCV takes PoCL)");
             const cv::ocl::Device& dev = cv::ocl::Device::getDefault();
             std::printf("device     OpenCL: %s (%s)\n", dev.name().c_str(), dev.version().c_str());
+            if (mode == sv::DISPARITY_FIRST_WARPING)
+                std::printf("note       --mode forward has no OpenCL path yet: the chain runs on the CPU\n");
             left.copyTo(uLeft);
             right.copyTo(uRight);
             // first call builds the kernels (cached afterwards): not part of the reported times
@@ -286,7 +291,7 @@ int main(int argc, char** argv)
             {
                 const std::string what = writeDisparity(dispOut, disparity, scale);
                 std::printf("wrote      %s (%s disparity, %s)\n", absolute(dispOut).c_str(),
-                            mode == sv::FORWARD_WARPING ? "D0" : "Ds", what.c_str());
+                            mode == sv::INVERSE_WARPING ? "Ds" : "D0", what.c_str());
             }
             if (!holesOut.empty())
             {
@@ -308,7 +313,8 @@ int main(int argc, char** argv)
         {
             std::printf("running    synthesizeViews (%s)...\n",
                         mode == sv::FORWARD_WARPING ? "D0 estimated once, warped to every view"
-                                                    : "Ds estimated for every view");
+                        : mode == sv::DISPARITY_FIRST_WARPING ? "D0 and D1 estimated once, every view rendered from both"
+                                                              : "Ds estimated for every view");
             std::fflush(stdout);
             if (onDevice)
             {

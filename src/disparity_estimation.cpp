@@ -129,15 +129,17 @@ void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double 
 }
 
 void estimateFrontEnd(InputArray left, InputArray right, double s, int S, int truncation,
-                      CostAggregator& aggregator, bool median, Mat& disparity, FrontEndTimes* times)
+                      CostAggregator& aggregator, bool median, Mat& disparity, FrontEndTimes* times,
+                      bool guideFromRight)
 {
     const double tick = 1000.0 / getTickFrequency();
     if (times)
         *times = FrontEndTimes();
     int64 t = getTickCount();
-    // Per-image data of guided aggregators (AW weights, BO boundary map): once per frame, from I0.
+    // Per-image data of guided aggregators (AW weights, BO boundary map): once per frame, from I0
+    // (from I1 for the right view's disparity: the sweep at s = 1 is on I1's lattice).
     if (aggregator.usesGuideImage())
-        aggregator.setGuideImage(left);
+        aggregator.setGuideImage(guideFromRight ? right : left);
     if (times)
         times->aggregation = (getTickCount() - t) * tick;
     // Float planes and the raw map are kept per thread between calls: re-allocating ~10 MiB

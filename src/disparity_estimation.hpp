@@ -20,9 +20,11 @@ guide set (when it uses one). Writes the raw WTA disparity (CV_32F). */
 void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double s, int numDisparities,
                       int truncation, const CostAggregator& aggregator, Mat& disparity, FrontEndTimes* times);
 
-/** Full front end on already validated input: guide, sweep, optional median. */
+/** Full front end on already validated input: guide, sweep, optional median. The guide of
+guided aggregators is I0, or I1 with `guideFromRight` (the right view's D1, s = 1). */
 void estimateFrontEnd(InputArray left, InputArray right, double s, int numDisparities, int truncation,
-                      CostAggregator& aggregator, bool median, Mat& disparity, FrontEndTimes* times);
+                      CostAggregator& aggregator, bool median, Mat& disparity, FrontEndTimes* times,
+                      bool guideFromRight = false);
 
 /** The front-end parameters DisparityEstimator and ViewSynthesizer share: aggregator, range,
 truncation, median, with their validating accessors (once for both). `Interface` is the

@@ -14,9 +14,12 @@ public:
     ViewSynthesizerImpl(const Ptr<CostAggregator>& aggregator, int mode, int numDisparities, int truncation,
                         bool median)
         : FrontEndParams(aggregator, numDisparities, truncation, median), forward_(ForwardWarper::create()),
-          inverse_(InverseWarper::create()), holes_(HoleHandler::create())
+          inverse_(InverseWarper::create()), holes_(HoleHandler::create()), twoSided_(DisparityFirstWarper::create())
     {
         setMode(mode);
+        // estimated D0, D1: left-right check, so that half-occlusions become holes (measured:
+        // doc/evaluation.md, issue 13)
+        twoSided_->setCrossCheck(true);
     }
 
     void synthesize(InputArray left, InputArray right, double s, OutputArray view, OutputArray disparity,
@@ -27,13 +30,16 @@ public:
         checkViewPosition(s);
         times_ = StageTimes();
         prepare(left, right);
-        if (!onDevice(view.isUMat(),
+        if (!onDevice(view.isUMat() && mode_ != DISPARITY_FIRST_WARPING,
                       [&] { return ocl_synthesize(*this, left, right, s, view, disparity, holeMask, times_); }))
         {
-            // Forward: D0 (s = 0) splatted to s; inverse: Ds estimated on the view's lattice.
-            Mat d, v, h;
-            frontEnd(left, right, mode_ == FORWARD_WARPING ? 0.0 : s, d);
-            renderView(left, right, s, d, v, h);
+            // Forward: D0 (s = 0) splatted to s; inverse: Ds estimated on the view's lattice;
+            // disparity-first: D0 and D1 (s = 1) projected to s.
+            Mat d, d1, v, h;
+            frontEnd(left, right, mode_ == INVERSE_WARPING ? s : 0.0, d);
+            if (mode_ == DISPARITY_FIRST_WARPING)
+                frontEnd(left, right, 1.0, d1, true);
+            renderView(left, right, s, d, d1, v, h);
             v.copyTo(view);
             if (disparity.needed())
                 d.copyTo(disparity);
@@ -56,21 +62,23 @@ public:
         prepare(left, right);
         // std::vector<UMat> views: the whole chain on the device (D0 once in forward mode);
         // other output kinds (std::vector<Mat>, also with UMat inputs) take the CPU path.
-        if (!onDevice(views.kind() == _InputArray::STD_VECTOR_UMAT,
+        if (!onDevice(views.kind() == _InputArray::STD_VECTOR_UMAT && mode_ != DISPARITY_FIRST_WARPING,
                       [&] { return ocl_synthesizeViews(*this, left, right, positions, views, times_); }))
         {
             std::vector<Mat> out(positions.size());
-            Mat d0;
-            if (mode_ == FORWARD_WARPING)
+            Mat d0, d1;
+            if (mode_ != INVERSE_WARPING)
                 frontEnd(left, right, 0.0, d0); // D0 once, reused by every view
+            if (mode_ == DISPARITY_FIRST_WARPING)
+                frontEnd(left, right, 1.0, d1, true); // and D1
             for (size_t i = 0; i < positions.size(); i++)
             {
                 Mat d, h;
-                if (mode_ == FORWARD_WARPING)
+                if (mode_ != INVERSE_WARPING)
                     d = d0;
                 else
                     frontEnd(left, right, positions[i], d);
-                renderView(left, right, positions[i], d, out[i], h);
+                renderView(left, right, positions[i], d, d1, out[i], h);
             }
             views.create((int)out.size(), 1, left.type());
             views.assign(out); // copies into a std::vector<Mat> or std::vector<UMat>
@@ -83,8 +91,9 @@ public:
     int getMode() const CV_OVERRIDE { return mode_; }
     void setMode(int mode) CV_OVERRIDE
     {
-        if (mode != FORWARD_WARPING && mode != INVERSE_WARPING)
-            CV_Error_(Error::StsOutOfRange, ("stereoview: mode = %d; accepted: FORWARD_WARPING (0), INVERSE_WARPING (1)", mode));
+        if (mode != FORWARD_WARPING && mode != INVERSE_WARPING && mode != DISPARITY_FIRST_WARPING)
+            CV_Error_(Error::StsOutOfRange, ("stereoview: mode = %d; accepted: FORWARD_WARPING (0), INVERSE_WARPING (1), "
+                                             "DISPARITY_FIRST_WARPING (2)", mode));
         mode_ = mode;
     }
     double getColorThreshold() const CV_OVERRIDE { return inverse_->getColorThreshold(); }
@@ -152,23 +161,27 @@ private:
         times_.rangeEstimation = (getTickCount() - t) * 1000.0 / getTickFrequency();
     }
 
-    void frontEnd(InputArray left, InputArray right, double s, Mat& d)
+    void frontEnd(InputArray left, InputArray right, double s, Mat& d, bool guideFromRight = false)
     {
         FrontEndTimes ft;
-        estimateFrontEnd(left, right, s, S_, truncation_, *aggregator_, median_, d, &ft);
+        estimateFrontEnd(left, right, s, S_, truncation_, *aggregator_, median_, d, &ft, guideFromRight);
         times_.cost += ft.cost;
         times_.aggregation += ft.aggregation;
         times_.selection += ft.selection;
         times_.refinement += ft.refinement;
     }
 
-    void renderView(InputArray left, InputArray right, double s, const Mat& d, Mat& view, Mat& holeMask)
+    //! d1: the right view's disparity (DISPARITY_FIRST_WARPING only).
+    void renderView(InputArray left, InputArray right, double s, const Mat& d, const Mat& d1, Mat& view,
+                    Mat& holeMask)
     {
         const double tick = 1000.0 / getTickFrequency();
         int64 t = getTickCount();
         Mat viewDisparity;
         if (mode_ == FORWARD_WARPING)
             forward_->warp(left, right, d, s, view, holeMask, viewDisparity);
+        else if (mode_ == DISPARITY_FIRST_WARPING)
+            twoSided_->warp(left, right, d, d1, s, view, holeMask, viewDisparity);
         else
             inverse_->warp(left, right, d, s, view, holeMask, viewDisparity);
         int64 t1 = getTickCount();
@@ -182,6 +195,7 @@ private:
     Ptr<ForwardWarper> forward_;
     Ptr<InverseWarper> inverse_;
     Ptr<HoleHandler> holes_;
+    Ptr<DisparityFirstWarper> twoSided_;
     StageTimes times_;
 };
 

@@ -470,7 +470,7 @@ TEST(Validation_HoleHandling, handle)
 // ---------------------------------------------------------------------------------------------
 TEST(Validation_Synthesis, parameters)
 {
-    EXPECT_CV_ERROR(ViewSynthesizer::create(Ptr<CostAggregator>(), 2), "mode = 2", "FORWARD_WARPING (0), INVERSE_WARPING (1)");
+    EXPECT_CV_ERROR(ViewSynthesizer::create(Ptr<CostAggregator>(), 3), "mode = 3", "FORWARD_WARPING (0), INVERSE_WARPING (1)");
     EXPECT_CV_ERROR(ViewSynthesizer::create(Ptr<CostAggregator>(), -1), "mode = -1", "FORWARD_WARPING");
     EXPECT_CV_ERROR(ViewSynthesizer::create(Ptr<CostAggregator>(), INVERSE_WARPING, -1), "numDisparities = -1",
                     "0 (estimate) or positive");

@@ -165,14 +165,21 @@ inline const std::vector<std::string>& aggregatorNames()
     return names;
 }
 
+//! "forward": D0 and D1 once, disparity-first rendering from both cameras
+//! (DISPARITY_FIRST_WARPING); "splat": the paper's forward path (FORWARD_WARPING, D0 splat);
+//! "inverse": INVERSE_WARPING.
 inline int parseMode(const std::string& m)
 {
-    return m == "forward" ? cv::stereoview::FORWARD_WARPING : cv::stereoview::INVERSE_WARPING;
+    return m == "forward" ? cv::stereoview::DISPARITY_FIRST_WARPING
+         : m == "splat"   ? cv::stereoview::FORWARD_WARPING
+                          : cv::stereoview::INVERSE_WARPING;
 }
 
 inline const char* modeName(int mode)
 {
-    return mode == cv::stereoview::FORWARD_WARPING ? "forward" : "inverse";
+    return mode == cv::stereoview::DISPARITY_FIRST_WARPING ? "forward"
+         : mode == cv::stereoview::FORWARD_WARPING         ? "splat"
+                                                           : "inverse";
 }
 
 // ------------------------------------------------------------------------------------------

@@ -14,8 +14,13 @@ namespace stereoview {
 //! Which back-end path of the paper's Fig. 2 a ViewSynthesizer takes.
 enum WarpingMode
 {
-    FORWARD_WARPING = 0, //!< D0 once (s = 0), splat I0, hole handling; reused for every view
-    INVERSE_WARPING = 1  //!< Ds per view, blend I0 and I1, hole detection, hole handling
+    FORWARD_WARPING = 0, //!< the paper's path 1: D0 once (s = 0), splat I0 (ForwardWarper), hole handling
+    INVERSE_WARPING = 1, //!< Ds per view, blend I0 and I1, hole detection, hole handling
+    /** Forward path from both cameras: D0 (front end at s = 0) and D1 (front end at s = 1, the
+    right view's disparity) once per frame, then per view only DisparityFirstWarper (projection,
+    texture from both cameras) and hole handling. Not in the paper; runs on the CPU (UMat
+    outputs too). */
+    DISPARITY_FIRST_WARPING = 2
 };
 
 //! Wall-clock time of each stage of the last synthesis, in milliseconds.
@@ -54,14 +59,14 @@ class CV_EXPORTS_W ViewSynthesizer : public Algorithm
 public:
     /** @brief Synthesizes the view at `s`.
     @param view output, same size and type as the inputs.
-    @param disparity optional: the disparity used (D0 for forward, Ds for inverse), `CV_32FC1`.
+    @param disparity optional: the disparity used (D0 for the forward modes, Ds for inverse), `CV_32FC1`.
     @param holeMask optional: the holes before hole handling, `CV_8UC1` 255 = hole. */
     CV_WRAP virtual void synthesize(InputArray left, InputArray right, double s, OutputArray view,
                                     OutputArray disparity = noArray(),
                                     OutputArray holeMask = noArray()) = 0;
 
-    /** @brief Many views at once. Forward mode estimates D0 once and warps every view from it;
-    inverse mode estimates Ds per view. With `views` a `std::vector<UMat>` and
+    /** @brief Many views at once. Forward mode estimates D0 once and warps every view from it,
+    #DISPARITY_FIRST_WARPING estimates D0 and D1 once; inverse mode estimates Ds per view. With `views` a `std::vector<UMat>` and
     cv::ocl::useOpenCL(), the whole chain runs on the device (each view written into its
     `UMat`); other containers (`std::vector<Mat>`, also with `UMat` inputs), a view that
     aliases an input, or a kernel that does not build or run take the CPU path. */

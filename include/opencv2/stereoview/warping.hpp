@@ -3,6 +3,7 @@
 #define OPENCV_STEREOVIEW_WARPING_HPP
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp> // cv::INTER_LINEAR, cv::INTER_CUBIC
 
 namespace cv {
 namespace stereoview {
@@ -70,6 +71,79 @@ public:
     CV_WRAP virtual double getColorThreshold() const = 0;
     CV_WRAP virtual void setColorThreshold(double colorThreshold) = 0;
     CV_WRAP static Ptr<InverseWarper> create(double colorThreshold = 20.0);
+};
+
+/** @brief Disparity-first forward warping from both cameras (depth-image-based rendering).
+
+The forward path that reuses one pair of disparity maps for any number of views at the
+quality of a single view. Per view:
+1. Projection: every left pixel x0 with a valid D0(x0) = d lands at the sub-pixel position
+   xs = x0 - s*d, every right pixel x1 with a valid D1(x1) = d at xs = x1 + (1-s)*d. Two
+   neighbours of one surface (disparities within `gapThreshold`, order kept) span a segment,
+   and the lattice pixels on it take the linearly interpolated disparity; a side without such a
+   neighbour (depth edge, invalid neighbour) extends the pixel by half a pixel, so an isolated
+   pixel lands on the nearest lattice pixel floor(xs + 0.5). A z-buffer on the disparity keeps
+   the nearest point (the larger disparity). This gives the view's disparity Ds.
+2. Crack closing: a run of one or two view pixels that are empty, or whose disparity is more
+   than `gapThreshold` behind both neighbours, between two neighbours within `gapThreshold`
+   of each other (one surface, e.g. across invalid source pixels or between the D0 and D1
+   projections) takes the neighbours' disparity, interpolated linearly. A wider run or one
+   between neighbours further apart (a real depth gap, a disocclusion) stays a hole.
+3. Texture, fetched backwards through Ds: I0 at x + s*Ds(x), I1 at x - (1-s)*Ds(x), cubic (or
+   linear) interpolation. A camera sees the view pixel when its sample lies inside its image and
+   its own disparity there (D0 at x + s*d, D1 at x - (1-s)*d, nearest of the two lattice
+   neighbours) is within `gapThreshold` of Ds(x); when one camera sees it clearly and the other
+   only next to an occluding edge (its disparity within 2 px of the sample holds a nearer
+   surface: the sample may be a mixed foreground/background pixel), the clear one alone is used
+   (measured: mean NRMSE nonocc 0.65 -> 0.555 with true D0, D1). Seen by both and photometrically consistent
+   (luma-weighted |I0 - I1| <= `colorThreshold`, the InverseWarper's test): the blend
+   (1-s)*I0 + s*I1; seen by both but inconsistent, or by one only: that camera (the nearer one,
+   s <= 0.5 = left, when both see it); seen by neither: a hole.
+Without D1, the right camera's disparity is D0 projected to s = 1 (steps 1 and 2 with D0
+alone); the right-only parts of the right view are then unknown, so the right camera sees
+only what D0 describes.
+What is left (disocclusions, borders) is a hole for HoleHandler: holeMask 255, view pixel 0,
+viewDisparity #INVALID_DISPARITY. s = 0 gives I0 and s = 1 gives I1 back exactly, no holes
+where the camera's own disparity is valid (viewDisparity = D0 at s = 0, D1 at s = 1, D0
+projected to s = 1 without D1).
+
+Disparities: `CV_32FC1` (pixels, #INVALID_DISPARITY for unknown) or `CV_16SC1` x16 of
+cv::StereoBM / cv::StereoSGBM (negative = unknown); finite, >= 0 or invalid, below the image
+width; D0 and D1 of the image size and of the same type. */
+class CV_EXPORTS_W DisparityFirstWarper : public Warper
+{
+public:
+    /** @brief Renders the view at s from the left disparity D0 and, when not empty, the right
+    disparity D1 (right-view lattice: right pixel x1 matches left pixel x1 + D1(x1)). */
+    CV_WRAP virtual void warp(InputArray left, InputArray right, InputArray leftDisparity,
+                              InputArray rightDisparity, double s, OutputArray view,
+                              OutputArray holeMask, OutputArray viewDisparity = noArray()) const = 0;
+    //! warp() with D0 alone.
+    CV_WRAP virtual void warp(InputArray left, InputArray right, InputArray disparity, double s,
+                              OutputArray view, OutputArray holeMask,
+                              OutputArray viewDisparity = noArray()) const CV_OVERRIDE = 0;
+
+    /** Photometric consistency threshold l on the luma-weighted colour difference (>= 0,
+    default 80). Measured with the true D0, D1 of the six 2005 scenes (mean NRMSE nonocc, cubic):
+    l = 20 (the InverseWarper's) 0.615, 40 0.563, 80 0.555, no test 0.555. */
+    CV_WRAP virtual double getColorThreshold() const = 0;
+    CV_WRAP virtual void setColorThreshold(double colorThreshold) = 0;
+    /** Disparity tolerance in pixels (> 0, default 2): neighbours closer than it are one surface
+    (crack closing), a camera whose disparity is within it of Ds sees the view pixel. */
+    CV_WRAP virtual double getGapThreshold() const = 0;
+    CV_WRAP virtual void setGapThreshold(double gapThreshold) = 0;
+    /** Left-right consistency check of D0 and D1 before projecting (default off; used only
+    when D1 is given): a pixel whose match in the other view has a disparity further than
+    `gapThreshold` from its own is treated as invalid. For estimated maps, which are wrong at
+    half-occlusions; true maps hold the half-occluded pixels that disocclusions need. */
+    CV_WRAP virtual bool getCrossCheck() const = 0;
+    CV_WRAP virtual void setCrossCheck(bool crossCheck) = 0;
+    /** Texture interpolation: cv::INTER_CUBIC (default; Keys a = -0.75, mean NRMSE nonocc 0.555
+    vs 0.596 linear on the six 2005 scenes with true D0, D1) or cv::INTER_LINEAR. */
+    CV_WRAP virtual int getInterpolation() const = 0;
+    CV_WRAP virtual void setInterpolation(int interpolation) = 0;
+    CV_WRAP static Ptr<DisparityFirstWarper> create(double colorThreshold = 80.0, double gapThreshold = 2.0,
+                                                    int interpolation = INTER_CUBIC);
 };
 
 //! @}

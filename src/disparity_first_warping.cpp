@@ -1,0 +1,447 @@
+// This file is part of the stereoview module.
+// Disparity-first forward warping from both cameras (depth-image-based rendering): project
+// D0 (and D1) to the view, close cracks, fetch the texture backwards through the projected
+// disparity from both cameras, leave the rest to HoleHandler. Not in the paper (its forward
+// path is the single-pixel splat of ForwardWarper); it is the standard DIBR back end that the
+// peers of doc/evaluation.md use, in the module's conventions.
+#include "precomp.hpp"
+
+#include <cstring>
+
+namespace cv {
+namespace stereoview {
+
+namespace {
+
+void checkColorThreshold(double l)
+{
+    if (!(l >= 0.0) || !(l < DBL_MAX))
+        CV_Error_(Error::StsOutOfRange, ("stereoview: colorThreshold = %g must be finite and >= 0 (grey levels, default 80)", l));
+}
+
+void checkInterpolation(int interpolation)
+{
+    if (interpolation != INTER_LINEAR && interpolation != INTER_CUBIC)
+        CV_Error_(Error::StsOutOfRange, ("stereoview: interpolation = %d; accepted: cv::INTER_LINEAR (1) or cv::INTER_CUBIC (2)",
+                                         interpolation));
+}
+
+void checkGapThreshold(double gap)
+{
+    if (!(gap > 0.0) || !(gap < DBL_MAX))
+        CV_Error_(Error::StsOutOfRange, ("stereoview: gapThreshold = %g must be finite and > 0 (pixels, default 2)", gap));
+}
+
+/* Step 1, projection of one disparity row to the view. Source pixel x with a valid d lands
+   at p(x) = x + kd*d (left: kd = -s, right: kd = 1 - s). Two neighbours x, x+1 of one surface
+   (|d(x+1) - d(x)| <= gap, order kept: p(x+1) > p(x)) span the segment [p(x), p(x+1)], and every
+   lattice pixel on it takes the linearly interpolated disparity: a surface that the change of
+   view stretches leaves no cracks, and a slanted plane gets its exact disparity. A side of a
+   pixel without such a neighbour (a depth edge, an invalid neighbour, the image border) extends
+   it by half a pixel, (p - 0.5, p] or (p, p + 0.5]: an isolated pixel lands on round(p) =
+   floor(p + 0.5), the nearest lattice pixel. The z-buffer keeps the larger disparity. */
+inline void zwrite(float* z, int W, int xi, float d)
+{
+    if ((unsigned)xi < (unsigned)W && d > z[xi])
+        z[xi] = d;
+}
+
+void projectRow(const float* D, int W, float kd, float gap, float* z)
+{
+    bool segLeft = false; // x-1 and x form a segment
+    for (int x = 0; x < W; x++)
+    {
+        const float d = D[x];
+        if (!(d >= 0.f))
+        {
+            segLeft = false;
+            continue; // invalid: does not project
+        }
+        const float p = (float)x + kd * d;
+        const int fp = (int)std::floor(p);
+        bool segRight = false;
+        float q = 0.f, dn = 0.f;
+        if (x + 1 < W)
+        {
+            dn = D[x + 1];
+            q = (float)(x + 1) + kd * dn;
+            segRight = dn >= 0.f && std::abs(dn - d) <= gap && q > p;
+        }
+        if (!segLeft) // (p - 0.5, p]; with a left segment the segment covered it
+            for (int xi = (int)std::floor(p - 0.5f) + 1; xi <= fp; xi++)
+                zwrite(z, W, xi, d);
+        if (segRight)
+        {
+            // (p, q]: the interpolated disparity
+            const float inv = 1.f / (q - p);
+            const int fq = (int)std::floor(q);
+            for (int xi = fp + 1; xi <= fq; xi++)
+                zwrite(z, W, xi, d + (dn - d) * (((float)xi - p) * inv));
+        }
+        else // (p, p + 0.5]
+        {
+            const int e = (int)std::floor(p + 0.5f);
+            for (int xi = fp + 1; xi <= e; xi++)
+                zwrite(z, W, xi, d);
+        }
+        segLeft = segRight;
+    }
+}
+
+/* Step 2, crack closing on the projected row. A pixel is "open" when it is empty or more than
+   `gap` behind the disparities on both sides of its run (background seen through a crack of
+   the foreground). A run of one or two open pixels between valid neighbours zl = z[a-1],
+   zr = z[b] with |zl - zr| <= gap (one surface) takes their disparity, interpolated linearly.
+   Longer runs and runs between neighbours further apart (a depth gap) are left as they are. */
+void closeCracks(float* z, int W, float gap)
+{
+    for (int a = 1; a < W - 1; a++)
+    {
+        const float zl = z[a - 1];
+        if (!(zl >= 0.f))
+            continue;
+        for (int len = 1; len <= 2; len++)
+        {
+            const int b = a + len;
+            if (b >= W)
+                break;
+            const float zr = z[b];
+            if (!(zr >= 0.f) || std::abs(zl - zr) > gap)
+                continue;
+            const float behind = std::min(zl, zr) - gap;
+            bool open = true;
+            for (int x = a; x < b && open; x++)
+                open = z[x] < behind; // INVALID_DISPARITY (-1) < behind as well
+            if (!open)
+                continue;
+            for (int x = a; x < b; x++)
+                z[x] = zl + (zr - zl) * (float)(x - a + 1) / (float)(len + 1);
+            break;
+        }
+    }
+}
+
+/* Visibility of the view point (disparity d) in one camera whose disparity row is D, at the
+   sample position p: 0 = not seen (D at both lattice neighbours of p further than `gap` from d),
+   1 = seen next to an occluding edge (D within kEdgeRadius px of p holds a disparity more than
+   `gap` above d: the sample may be a mixed foreground/background pixel of that camera),
+   2 = seen clearly. */
+const int kEdgeRadius = 2;
+inline int sees(const float* D, int W, float p, float d, float gap)
+{
+    const int i = (int)std::floor(p);
+    const int i0 = std::min(std::max(i, 0), W - 1), i1 = std::min(std::max(i + 1, 0), W - 1);
+    if (!(std::abs(D[i0] - d) <= gap || std::abs(D[i1] - d) <= gap))
+        return 0;
+    const int a = std::max(i - kEdgeRadius + 1, 0), b = std::min(i + kEdgeRadius, W - 1);
+    const float limit = d + gap;
+    for (int k = a; k <= b; k++)
+        if (D[k] > limit)
+            return 1;
+    return 2;
+}
+
+/* Texture sample at p on a row: cubic convolution (Keys, a = -0.75 as cv::INTER_CUBIC) over
+   the four lattice neighbours, replicated border. Sharper than linear interpolation at the
+   half-pixel positions that s = 0.5 and odd disparities give; exact at integer p. */
+template <typename T>
+inline void sampleLinear(const T* row, int W, int cn, float p, float* out)
+{
+    const float fl = std::floor(p), f = p - fl;
+    const int i = (int)fl;
+    const int a = std::min(std::max(i, 0), W - 1), b = std::min(std::max(i + 1, 0), W - 1);
+    for (int c = 0; c < cn; c++)
+    {
+        const float va = (float)row[a * cn + c], vb = (float)row[b * cn + c];
+        out[c] = va + f * (vb - va);
+    }
+}
+
+template <typename T>
+inline void sampleCubic(const T* row, int W, int cn, float p, float* out)
+{
+    const float fl = std::floor(p), t = p - fl;
+    const int i = (int)fl;
+    const float A = -0.75f;
+    const float w0 = ((A * (t + 1.f) - 5.f * A) * (t + 1.f) + 8.f * A) * (t + 1.f) - 4.f * A;
+    const float w1 = ((A + 2.f) * t - (A + 3.f)) * t * t + 1.f;
+    const float u = 1.f - t;
+    const float w2 = ((A + 2.f) * u - (A + 3.f)) * u * u + 1.f;
+    const float w3 = 1.f - w0 - w1 - w2;
+    const int Wm1 = W - 1;
+    const int x0 = std::min(std::max(i - 1, 0), Wm1), x1 = std::min(std::max(i, 0), Wm1),
+              x2 = std::min(std::max(i + 1, 0), Wm1), x3 = std::min(std::max(i + 2, 0), Wm1);
+    for (int c = 0; c < cn; c++)
+        out[c] = w0 * (float)row[x0 * cn + c] + w1 * (float)row[x1 * cn + c] + w2 * (float)row[x2 * cn + c] +
+                 w3 * (float)row[x3 * cn + c];
+}
+
+struct Params
+{
+    int W, cn;
+    float s, l, gap;
+    bool cubic;
+    const float* g; // luma weights (B, G, R) or 1 for grey
+};
+
+/* Step 3, texture: per view pixel x with d = z[x], the left sample at x + s*d and the right one
+   at x - (1-s)*d; blend where both cameras see the point and agree, one camera otherwise. */
+template <typename T>
+void textureRow(const Params& p, const T* I0, const T* I1, const float* D0, const float* D1, float* z, T* V,
+                uchar* H)
+{
+    const int W = p.W, cn = p.cn;
+    const float s = p.s, s1 = 1.f - p.s, Wm1 = (float)(W - 1);
+    const bool preferLeft = s <= 0.5f;
+    float v0[3], v1[3];
+    for (int x = 0; x < W; x++)
+    {
+        const float d = z[x];
+        int visL = 0, visR = 0;
+        float p0 = 0.f, p1 = 0.f;
+        if (d >= 0.f)
+        {
+            p0 = (float)x + s * d;
+            p1 = (float)x - s1 * d;
+            visL = p0 <= Wm1 ? sees(D0, W, p0, d, p.gap) : 0;
+            visR = p1 >= 0.f ? sees(D1, W, p1, d, p.gap) : 0;
+            // a clear view beats one next to an occluding edge (mixed pixels at depth edges)
+            if (visL == 2 && visR == 1)
+                visR = 0;
+            else if (visR == 2 && visL == 1)
+                visL = 0;
+        }
+        const bool inL = visL > 0, inR = visR > 0;
+        T* out = V + x * cn;
+        if (!inL && !inR)
+        {
+            for (int c = 0; c < cn; c++)
+                out[c] = T(0);
+            H[x] = 255;
+            z[x] = INVALID_DISPARITY;
+            continue;
+        }
+        H[x] = 0;
+        if (inL)
+            p.cubic ? sampleCubic(I0, W, cn, p0, v0) : sampleLinear(I0, W, cn, p0, v0);
+        if (inR)
+            p.cubic ? sampleCubic(I1, W, cn, p1, v1) : sampleLinear(I1, W, cn, p1, v1);
+        bool blend = inL && inR;
+        if (blend)
+        {
+            float diff = 0.f;
+            for (int c = 0; c < cn; c++)
+                diff += p.g[c] * std::abs(v0[c] - v1[c]);
+            blend = diff <= p.l;
+        }
+        if (blend)
+            for (int c = 0; c < cn; c++)
+                out[c] = saturate_cast<T>(s1 * v0[c] + s * v1[c]);
+        else
+        {
+            const float* v = (inL && (preferLeft || !inR)) ? v0 : v1;
+            for (int c = 0; c < cn; c++)
+                out[c] = saturate_cast<T>(v[c]);
+        }
+    }
+}
+
+/* Left-right consistency (crossCheck on, D0 and D1 given): a left pixel x whose match
+   x - D0(x) in the right view has a disparity further than `gap` from D0(x) is invalid, and
+   likewise a right pixel x1 whose match x1 + D1(x1) disagrees. Both maps are read before either
+   is changed. Estimated maps are wrong at half-occlusions (the front end has no visibility
+   model), so invalid pixels there leave holes for HoleHandler instead of misplaced texture. */
+void crossCheck(Mat& D0, Mat& D1, float gap)
+{
+    const int W = D0.cols;
+    parallel_for_(Range(0, D0.rows), [&](const Range& r) {
+        std::vector<uchar> bad0(W), bad1(W);
+        for (int y = r.start; y < r.end; y++)
+        {
+            float* d0 = D0.ptr<float>(y);
+            float* d1 = D1.ptr<float>(y);
+            for (int x = 0; x < W; x++)
+            {
+                const float a = d0[x], b = d1[x];
+                const int x1 = (int)std::floor((float)x - a + 0.5f), x0 = (int)std::floor((float)x + b + 0.5f);
+                bad0[x] = a >= 0.f && !((unsigned)x1 < (unsigned)W && std::abs(d1[x1] - a) <= gap);
+                bad1[x] = b >= 0.f && !((unsigned)x0 < (unsigned)W && std::abs(d0[x0] - b) <= gap);
+            }
+            for (int x = 0; x < W; x++)
+            {
+                if (bad0[x])
+                    d0[x] = INVALID_DISPARITY;
+                if (bad1[x])
+                    d1[x] = INVALID_DISPARITY;
+            }
+        }
+    });
+}
+
+class DisparityFirstWarperImpl CV_FINAL : public DisparityFirstWarper
+{
+public:
+    DisparityFirstWarperImpl(double colorThreshold, double gapThreshold, int interpolation)
+        : colorThreshold_(colorThreshold), gapThreshold_(gapThreshold), interpolation_(interpolation)
+    {
+        checkColorThreshold(colorThreshold);
+        checkGapThreshold(gapThreshold);
+        checkInterpolation(interpolation);
+    }
+
+    void warp(InputArray left, InputArray right, InputArray disparity, double s, OutputArray view,
+              OutputArray holeMask, OutputArray viewDisparity) const CV_OVERRIDE
+    {
+        warp(left, right, disparity, noArray(), s, view, holeMask, viewDisparity);
+    }
+
+    void warp(InputArray left, InputArray right, InputArray leftDisparity, InputArray rightDisparity, double s,
+              OutputArray _view, OutputArray _holeMask, OutputArray _viewDisparity) const CV_OVERRIDE
+    {
+        CV_INSTRUMENT_REGION();
+        detail::checkImagePair(left, right);
+        detail::checkViewPosition(s);
+        const Size size = left.size();
+        const int W = size.width, type = left.type();
+        const bool haveD1 = !rightDisparity.empty();
+        if (haveD1 && !leftDisparity.empty() && rightDisparity.type() != leftDisparity.type())
+            CV_Error_(Error::StsUnmatchedFormats,
+                      ("stereoview: rightDisparity (D1) has type %s but leftDisparity (D0) %s; give both as CV_32FC1 "
+                       "or both as CV_16SC1", typeToString(rightDisparity.type()).c_str(),
+                       typeToString(leftDisparity.type()).c_str()));
+        Mat D0, D1;
+        detail::toDisparity32F(leftDisparity, D0, "leftDisparity (D0)", size, (float)W);
+        if (haveD1)
+            detail::toDisparity32F(rightDisparity, D1, "rightDisparity (D1)", size, (float)W);
+        if (haveD1 && crossCheck_)
+            crossCheck(D0, D1, (float)gapThreshold_);
+
+        Mat I0 = left.getMat(), I1 = right.getMat();
+        _view.create(size, type);
+        _holeMask.create(size, CV_8UC1);
+        Mat view = _view.getMat(), H = _holeMask.getMat();
+        if (view.data == I0.data) I0 = I0.clone(); // the output aliases an input
+        if (view.data == I1.data) I1 = I1.clone();
+        Mat Ds;
+        if (_viewDisparity.needed())
+        {
+            _viewDisparity.create(size, CV_32FC1);
+            Ds = _viewDisparity.getMat();
+        }
+
+        static const float gray[1] = { 1.f };
+        static const float luma[3] = { detail::kLumaB, detail::kLumaG, detail::kLumaR };
+        Params p;
+        p.W = W;
+        p.cn = CV_MAT_CN(type);
+        p.s = (float)s;
+        p.l = (float)colorThreshold_;
+        p.gap = (float)gapThreshold_;
+        p.g = p.cn == 1 ? gray : luma;
+        p.cubic = interpolation_ == INTER_CUBIC;
+        const bool is8u = CV_MAT_DEPTH(type) == CV_8U;
+
+        parallel_for_(Range(0, size.height), [&](const Range& r) {
+            std::vector<float> zbuf(W), rbuf(W);
+            float* z = zbuf.data();
+            for (int y = r.start; y < r.end; y++)
+            {
+                const float* d0 = D0.ptr<float>(y);
+                // the right camera's disparity: D1, or D0 projected to s = 1
+                const float* d1 = nullptr;
+                if (haveD1)
+                    d1 = D1.ptr<float>(y);
+                else
+                {
+                    std::fill(rbuf.begin(), rbuf.end(), INVALID_DISPARITY);
+                    projectRow(d0, W, -1.f, p.gap, rbuf.data());
+                    closeCracks(rbuf.data(), W, p.gap);
+                    d1 = rbuf.data();
+                }
+                if (s == 0.0 || s == 1.0)
+                {
+                    // the view is one of the cameras: its image, its disparity (exact)
+                    const bool l = s == 0.0;
+                    const Mat& I = l ? I0 : I1;
+                    const float* d = l ? d0 : d1;
+                    std::memcpy(view.ptr(y), I.ptr(y), (size_t)W * I.elemSize());
+                    std::memset(H.ptr(y), 0, W);
+                    if (!Ds.empty())
+                        std::memcpy(Ds.ptr(y), d, W * sizeof(float));
+                    continue;
+                }
+                std::fill(zbuf.begin(), zbuf.end(), INVALID_DISPARITY);
+                projectRow(d0, W, -p.s, p.gap, z);
+                if (haveD1)
+                    projectRow(d1, W, 1.f - p.s, p.gap, z);
+                closeCracks(z, W, p.gap);
+                if (is8u)
+                    textureRow<uchar>(p, I0.ptr<uchar>(y), I1.ptr<uchar>(y), d0, d1, z, view.ptr<uchar>(y),
+                                      H.ptr<uchar>(y));
+                else
+                    textureRow<float>(p, I0.ptr<float>(y), I1.ptr<float>(y), d0, d1, z, view.ptr<float>(y),
+                                      H.ptr<uchar>(y));
+                if (!Ds.empty())
+                    std::memcpy(Ds.ptr(y), z, W * sizeof(float));
+            }
+        });
+    }
+
+    double getColorThreshold() const CV_OVERRIDE { return colorThreshold_; }
+    void setColorThreshold(double colorThreshold) CV_OVERRIDE
+    {
+        checkColorThreshold(colorThreshold);
+        colorThreshold_ = colorThreshold;
+    }
+    double getGapThreshold() const CV_OVERRIDE { return gapThreshold_; }
+    void setGapThreshold(double gapThreshold) CV_OVERRIDE
+    {
+        checkGapThreshold(gapThreshold);
+        gapThreshold_ = gapThreshold;
+    }
+
+    bool getCrossCheck() const CV_OVERRIDE { return crossCheck_; }
+    void setCrossCheck(bool on) CV_OVERRIDE { crossCheck_ = on; }
+    int getInterpolation() const CV_OVERRIDE { return interpolation_; }
+    void setInterpolation(int interpolation) CV_OVERRIDE
+    {
+        checkInterpolation(interpolation);
+        interpolation_ = interpolation;
+    }
+
+    void write(FileStorage& fs) const CV_OVERRIDE
+    {
+        writeFormat(fs);
+        fs << "name" << getDefaultName() << "colorThreshold" << colorThreshold_ << "gapThreshold" << gapThreshold_
+           << "interpolation" << interpolation_ << "crossCheck" << (int)crossCheck_;
+    }
+    void read(const FileNode& fn) CV_OVERRIDE
+    {
+        if ((String)fn["name"] != getDefaultName())
+            CV_Error_(Error::StsBadArg, ("stereoview: the node holds '%s', not %s",
+                                         ((String)fn["name"]).c_str(), getDefaultName().c_str()));
+        if (!fn["colorThreshold"].empty())
+            setColorThreshold((double)fn["colorThreshold"]);
+        if (!fn["gapThreshold"].empty())
+            setGapThreshold((double)fn["gapThreshold"]);
+        if (!fn["interpolation"].empty())
+            setInterpolation((int)fn["interpolation"]);
+        if (!fn["crossCheck"].empty())
+            setCrossCheck((int)fn["crossCheck"] != 0);
+    }
+    String getDefaultName() const CV_OVERRIDE { return "StereoView.DisparityFirstWarper"; }
+
+private:
+    double colorThreshold_, gapThreshold_;
+    int interpolation_;
+    bool crossCheck_ = false;
+};
+
+} // namespace
+
+Ptr<DisparityFirstWarper> DisparityFirstWarper::create(double colorThreshold, double gapThreshold, int interpolation)
+{
+    return makePtr<DisparityFirstWarperImpl>(colorThreshold, gapThreshold, interpolation);
+}
+
+}} // namespace cv::stereoview

@@ -1,0 +1,401 @@
+// Disparity-first forward warping from both cameras: end views, synthetic planes with exact
+// disparities (fronto-parallel and slanted), crack closing vs depth gaps, StereoSGBM input,
+// validation, persistence, and the synthesizer mode built on it.
+#include "test_common.hpp"
+
+#include <opencv2/calib3d.hpp>
+
+using namespace cv;
+using namespace cv::stereoview;
+using stereoview_test::Scene;
+using stereoview_test::Layer;
+
+namespace {
+
+// Measured mean absolute errors (grey levels) of the rendered pixels; tests allow +50 %.
+const double kCubicMeanErr = 1.436;                // fronto-parallel, s = 0.5, odd d, cubic
+const double kSlantedMeanErr[2] = { 2.836, 5.562 }; // slanted plane, s = 0.5 and 0.9, linear
+
+//! A scene of one slanted textured plane over the whole image: d = d0 + slope * x0.
+Scene slantedPlane(double d0, double slope, Size size = Size(192, 96))
+{
+    Scene sc;
+    sc.size = size;
+    sc.layers.push_back({ Rect2d(0, 0, 0, 0), d0, slope, 7u });
+    return sc;
+}
+
+//! Pixels (255) next to a depth edge of the true view disparity (|step| > 1) or unknown there.
+Mat nearDepthEdges(const Mat& D, int radius)
+{
+    Mat edge(D.size(), CV_8U, Scalar(0));
+    for (int y = 0; y < D.rows; y++)
+        for (int x = 0; x < D.cols; x++)
+        {
+            const float d = D.at<float>(y, x);
+            const bool bad = d < 0 || (x + 1 < D.cols && std::abs(D.at<float>(y, x + 1) - d) > 1.f);
+            if (bad)
+                for (int k = -radius; k <= radius + 1; k++)
+                    if (x + k >= 0 && x + k < D.cols)
+                        edge.at<uchar>(y, x + k) = 255;
+        }
+    return edge;
+}
+
+struct Rendered
+{
+    Mat I0, D0, I1, D1;
+};
+Rendered renderInputs(const Scene& sc)
+{
+    Rendered r;
+    sc.render(0.0, r.I0, r.D0);
+    sc.render(1.0, r.I1, r.D1);
+    return r;
+}
+
+} // namespace
+
+TEST(DisparityFirstWarping, EndPositionsGiveTheInputsExactly)
+{
+    const Scene sc = stereoview_test::layeredScene();
+    const Rendered in = renderInputs(sc);
+    Ptr<DisparityFirstWarper> w = DisparityFirstWarper::create();
+    Mat view, holes, Ds;
+    for (int withD1 = 0; withD1 < 2; withD1++)
+    {
+        SCOPED_TRACE(withD1 ? "D0 and D1" : "D0 only");
+        const Mat D1 = withD1 ? in.D1 : Mat();
+        w->warp(in.I0, in.I1, in.D0, D1, 0.0, view, holes, Ds);
+        ASSERT_EQ(view.type(), in.I0.type());
+        ASSERT_EQ(holes.type(), CV_8UC1);
+        ASSERT_EQ(Ds.type(), CV_32FC1);
+        EXPECT_EQ(norm(view, in.I0, NORM_INF), 0.0);
+        EXPECT_EQ(countNonZero(holes), 0);
+        EXPECT_EQ(norm(Ds, in.D0, NORM_INF), 0.0);
+        w->warp(in.I0, in.I1, in.D0, D1, 1.0, view, holes, Ds);
+        EXPECT_EQ(norm(view, in.I1, NORM_INF), 0.0);
+        EXPECT_EQ(countNonZero(holes), 0);
+        if (withD1)
+            EXPECT_EQ(norm(Ds, in.D1, NORM_INF), 0.0);
+    }
+    // and through the synthesizer mode (estimated D0, D1), after hole handling
+    Ptr<ViewSynthesizer> vs = ViewSynthesizer::create(createCostAggregator("tr"), DISPARITY_FIRST_WARPING, 32);
+    std::vector<Mat> views;
+    vs->synthesizeViews(in.I0, in.I1, { 0.0, 1.0 }, views);
+    ASSERT_EQ(views.size(), 2u);
+    EXPECT_EQ(norm(views[0], in.I0, NORM_INF), 0.0);
+    EXPECT_EQ(norm(views[1], in.I1, NORM_INF), 0.0);
+}
+
+// Fronto-parallel layers, integer disparities: the textures are linear between integer x0,
+// so linear resampling reproduces the view up to the rounding of the 8-bit inputs and truth
+// (<= 1 grey level; measured max 1) wherever the view is rendered. Holes only at
+// disocclusions (pixels that the cameras used do not see) and within 2 px of depth edges (the
+// scene's layer borders are sub-pixel: at s = 0.25 a background point half-way between a
+// foreground and a background pixel of the left image is seen at the view but has no left
+// pixel of its own; so the first pixel next to a disocclusion may be a hole too).
+TEST(DisparityFirstWarping, FrontoParallelPlanesGiveTheTrueView)
+{
+    const Scene sc = stereoview_test::frontoParallelScene(3, Size(192, 144), 6, 21); // odd: half-pixel samples
+    const Rendered in = renderInputs(sc);
+    Ptr<DisparityFirstWarper> w = DisparityFirstWarper::create();
+    w->setInterpolation(INTER_LINEAR); // exact on these piecewise-linear textures
+    for (double s : { 0.25, 0.5, 0.75 })
+        for (int withD1 = 0; withD1 < 2; withD1++)
+        {
+            SCOPED_TRACE(format("s = %g, %s", s, withD1 ? "D0 and D1" : "D0 only"));
+            Mat C, Dc;
+            sc.render(s, C, Dc);
+            Mat view, holes, Ds;
+            w->warp(in.I0, in.I1, in.D0, withD1 ? in.D1 : Mat(), s, view, holes, Ds);
+            const Mat edges = nearDepthEdges(Dc, 2);
+            Mat seen = withD1 ? (sc.visibleFromInput(s, true) | sc.visibleFromInput(s, false))
+                              : sc.visibleFromInput(s, true);
+            erode(seen, seen, Mat::ones(1, 3, CV_8U)); // the first pixel after a disocclusion: sub-pixel, see above
+            const Mat err = stereoview_test::maxAbsDiffPerPixel(view, C);
+            const Mat rendered = (holes == 0) & (edges == 0);
+            double maxErr = 0;
+            minMaxLoc(err, nullptr, &maxErr, nullptr, nullptr, rendered);
+            EXPECT_LE(maxErr, 1.0);
+            // holes only where the truth is disoccluded for the cameras used, or at an edge
+            EXPECT_EQ(countNonZero((holes != 0) & (seen != 0) & (edges == 0)), 0);
+            // the projected disparity is the true one where rendered
+            Mat dErr;
+            absdiff(Ds, Dc, dErr);
+            double maxD = 0;
+            minMaxLoc(dErr, nullptr, &maxD, nullptr, nullptr, rendered);
+            EXPECT_LE(maxD, 1e-4);
+            // after hole handling the view is complete
+            HoleHandler::create()->handle(in.I0, in.I1, s, view, holes, Ds);
+            const double e = computeNRMSE(view, C);
+            std::printf("fronto-parallel s %.2f %s: holes %d, max err %.0f, NRMSE all after holes %.4f\n", s,
+                        withD1 ? "D0,D1" : "D0", countNonZero(holes), maxErr, e);
+        }
+}
+
+// A slanted plane whose disparity falls to the right stretches in the view: at s = 1 from D0
+// the left pixels land 1 + 0.2 px apart, so a one-pixel splat leaves a crack every ~5 px. The
+// segment projection closes every one with the exact disparity (the plane's, to 1e-3 px). The
+// texture is right within interpolation error: the left image samples the piecewise-linear
+// texture at its kinks (exact up to rounding), the right image between them, so linear
+// resampling of I1 departs from the texture (measured mean abs error, weighted by s in the
+// blend: see kSlantedMeanErr; max 11 at s = 0.5, 37 at s = 0.9).
+TEST(DisparityFirstWarping, SlantedPlaneHasNoCracks)
+{
+    const Scene sc = slantedPlane(50.0, -0.2); // d 50 .. 11.8 over 192 px
+    const Rendered in = renderInputs(sc);
+    Ptr<DisparityFirstWarper> w = DisparityFirstWarper::create();
+    w->setInterpolation(INTER_LINEAR);
+    for (double s : { 0.5, 0.9 })
+    {
+        SCOPED_TRACE(format("s = %g", s));
+        Mat C, Dc;
+        sc.render(s, C, Dc);
+        Mat view, holes, Ds;
+        w->warp(in.I0, in.I1, in.D0, Mat(), s, view, holes, Ds);
+        // the left camera sees the whole view but a band at the right border (x + s*d > W-1)
+        const Mat seen = sc.visibleFromInput(s, true);
+        Mat inner = seen.clone();
+        inner.colRange(inner.cols - 2, inner.cols).setTo(0);
+        EXPECT_EQ(countNonZero((holes != 0) & (inner != 0)), 0);
+        const Mat err = stereoview_test::maxAbsDiffPerPixel(view, C);
+        const Mat rendered = (holes == 0) & (inner != 0);
+        double maxErr = 0;
+        minMaxLoc(err, nullptr, &maxErr, nullptr, nullptr, rendered);
+        const double meanErr = mean(err, rendered)[0];
+        EXPECT_LT(meanErr, (s == 0.5 ? kSlantedMeanErr[0] : kSlantedMeanErr[1]) * 1.5) << "max " << maxErr;
+        Mat dErr;
+        absdiff(Ds, Dc, dErr);
+        double maxD = 0;
+        minMaxLoc(dErr, nullptr, &maxD, nullptr, nullptr, rendered);
+        EXPECT_LE(maxD, 1e-3);
+        // the paper's single-pixel splat leaves the cracks (the reason for this warper)
+        Mat v2, h2;
+        ForwardWarper::create()->warp(in.I0, in.I1, in.D0, s, v2, h2);
+        EXPECT_GT(countNonZero((h2 != 0) & (inner != 0)), 100);
+        std::printf("slanted s %.2f: holes inside %d (splat %d), mean err %.3f, max err %.0f\n", s,
+                    countNonZero((holes != 0) & (inner != 0)), countNonZero((h2 != 0) & (inner != 0)), meanErr, maxErr);
+    }
+}
+
+// The default cubic interpolation is not exact on piecewise-linear textures (it is on
+// integer positions): at s = 0.5 and odd d the samples sit half-way, where Keys' kernel
+// departs from the linear ramp by 0.094 * (second difference). Bound: the measured mean
+// absolute error (kCubicMeanErr) + 50 %.
+TEST(DisparityFirstWarping, CubicInterpolationStaysClose)
+{
+    const Scene sc = stereoview_test::frontoParallelScene(3, Size(192, 144), 6, 21);
+    const Rendered in = renderInputs(sc);
+    Mat C, Dc;
+    sc.render(0.5, C, Dc);
+    Ptr<DisparityFirstWarper> w = DisparityFirstWarper::create();
+    EXPECT_EQ(w->getInterpolation(), INTER_CUBIC);
+    Mat view, holes, Ds;
+    w->warp(in.I0, in.I1, in.D0, in.D1, 0.5, view, holes, Ds);
+    const Mat rendered = (holes == 0) & (nearDepthEdges(Dc, 1) == 0);
+    const Mat err = stereoview_test::maxAbsDiffPerPixel(view, C);
+    const double meanErr = mean(err, rendered)[0];
+    std::printf("cubic, fronto-parallel s 0.5: mean abs err %.3f\n", meanErr);
+    EXPECT_LT(meanErr, kCubicMeanErr * 1.5);
+}
+
+// Crack closing works on the projected map: a surface with one- or two-pixel gaps (here from
+// invalid source pixels) is closed; the disocclusion behind a real depth step is not.
+TEST(DisparityFirstWarping, CracksCloseDepthGapsStay)
+{
+    const Size size(64, 4);
+    Mat I0(size, CV_8UC1), I1(size, CV_8UC1);
+    for (int x = 0; x < size.width; x++)
+    {
+        I0.col(x).setTo(Scalar(3 * x));
+        I1.col(x).setTo(Scalar(3 * x));
+    }
+    // one surface at d 4, with invalid source pixels: 1 wide at x0 = 10, 2 wide at 20..21, 3 wide at 30..32
+    Mat D0(size, CV_32F, Scalar(4.f));
+    D0.colRange(10, 11).setTo(INVALID_DISPARITY);
+    D0.colRange(20, 22).setTo(INVALID_DISPARITY);
+    D0.colRange(30, 33).setTo(INVALID_DISPARITY);
+    Ptr<DisparityFirstWarper> w = DisparityFirstWarper::create();
+    Mat view, holes, Ds;
+    w->warp(I0, I1, D0, Mat(), 0.5, view, holes, Ds);
+    // s = 0.5: x0 lands at x0 - 2 (d 4) and x0 - 6 (d 12)
+    const uchar* h = holes.ptr<uchar>(1);
+    const float* d = Ds.ptr<float>(1);
+    EXPECT_EQ(h[8], 0);
+    EXPECT_FLOAT_EQ(d[8], 4.f);
+    EXPECT_EQ(h[18], 0);
+    EXPECT_EQ(h[19], 0);
+    EXPECT_FLOAT_EQ(d[19], 4.f);
+    EXPECT_EQ(h[28] | h[29] | h[30], 255) << "a three-pixel gap is not a crack";
+    // a real depth step: foreground left, background right, disoccluded at s > 0
+    Mat D0b(size, CV_32F, Scalar(12.f));
+    D0b.colRange(30, 64).setTo(2.f);
+    w->warp(I0, I1, D0b, Mat(), 0.5, view, holes, Ds);
+    // foreground x0 = 29 lands at 23, background x0 = 30 at 29: 24..28 are a real hole (5 px)
+    for (int x = 24; x <= 28; x++)
+        EXPECT_EQ(holes.at<uchar>(1, x), 255) << "x = " << x;
+    EXPECT_EQ(holes.at<uchar>(1, 23), 0);
+    EXPECT_EQ(holes.at<uchar>(1, 29), 0);
+    // a step of 3 px at s = 0.5 opens a 1.5 px gap: still a depth gap (3 > gapThreshold 2)
+    Mat D0c(size, CV_32F, Scalar(7.f));
+    D0c.colRange(30, 64).setTo(4.f);
+    w->warp(I0, I1, D0c, Mat(), 0.5, view, holes, Ds);
+    EXPECT_GT(countNonZero(holes.row(1).colRange(26, 29)), 0) << "a depth gap of 3 px must stay a hole";
+    // ... and with gapThreshold 4 the same step is one surface
+    w->setGapThreshold(4.0);
+    w->warp(I0, I1, D0c, Mat(), 0.5, view, holes, Ds);
+    EXPECT_EQ(countNonZero(holes.row(1).colRange(2, 60)), 0);
+}
+
+TEST(DisparityFirstWarping, StereoSGBMInput)
+{
+    const Scene sc = stereoview_test::frontoParallelScene(3, Size(192, 144), 6, 20);
+    const Rendered in = renderInputs(sc);
+    Ptr<StereoSGBM> sgbm = StereoSGBM::create(0, 32, 5);
+    Mat d16;
+    sgbm->compute(in.I0, in.I1, d16);
+    ASSERT_EQ(d16.type(), CV_16SC1);
+    Mat d32;
+    d16.convertTo(d32, CV_32F, 1.0 / 16);
+    d32.setTo(INVALID_DISPARITY, d16 < 0);
+    Ptr<DisparityFirstWarper> w = DisparityFirstWarper::create();
+    Mat v16, h16, D16, v32, h32, D32;
+    w->warp(in.I0, in.I1, d16, 0.5, v16, h16, D16);
+    w->warp(in.I0, in.I1, d32, 0.5, v32, h32, D32);
+    EXPECT_EQ(norm(v16, v32, NORM_INF), 0.0);
+    EXPECT_EQ(norm(h16, h32, NORM_INF), 0.0);
+    // the view is usable: after hole handling close to the truth
+    HoleHandler::create()->handle(in.I0, in.I1, 0.5, v16, h16, D16);
+    Mat C, Dc;
+    sc.render(0.5, C, Dc);
+    const double e = computeNRMSE(v16, C);
+    std::printf("SGBM D0: NRMSE all %.4f\n", e);
+    EXPECT_LT(e, 1.0);
+}
+
+TEST(DisparityFirstWarping, BadInputIsRejected)
+{
+    const Scene sc = stereoview_test::frontoParallelScene(1, Size(64, 32), 4, 8);
+    const Rendered in = renderInputs(sc);
+    Ptr<DisparityFirstWarper> w = DisparityFirstWarper::create();
+    Mat v, h;
+    auto expectError = [&](const Mat& D0, const Mat& D1, const char* what) {
+        try
+        {
+            w->warp(in.I0, in.I1, D0, D1, 0.5, v, h);
+            ADD_FAILURE() << "no exception for " << what;
+        }
+        catch (const cv::Exception& e)
+        {
+            EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+        }
+    };
+    expectError(Mat(), in.D1, "leftDisparity (D0) is empty");
+    expectError(in.D0(Rect(0, 0, 63, 32)).clone(), in.D1, "leftDisparity (D0) is 63x32");
+    expectError(in.D0, in.D1(Rect(0, 0, 64, 31)).clone(), "rightDisparity (D1) is 64x31");
+    Mat d16;
+    in.D1.convertTo(d16, CV_16S, 16);
+    expectError(in.D0, d16, "rightDisparity (D1) has type CV_16SC1 but leftDisparity (D0) CV_32FC1");
+    Mat d8;
+    in.D0.convertTo(d8, CV_8U);
+    expectError(d8, Mat(), "leftDisparity (D0) has type CV_8UC1");
+    Mat nan = in.D0.clone();
+    nan.at<float>(3, 5) = std::numeric_limits<float>::quiet_NaN();
+    expectError(nan, in.D1, "leftDisparity (D0)(5, 3) = nan");
+    Mat neg = in.D1.clone();
+    neg.at<float>(2, 7) = -3.f;
+    expectError(in.D0, neg, "rightDisparity (D1)(7, 2) = -3");
+    Mat big = in.D0.clone();
+    big.at<float>(1, 1) = 64.f;
+    expectError(big, in.D1, "beyond the disparity range");
+    Mat inf = in.D1.clone();
+    inf.at<float>(0, 0) = std::numeric_limits<float>::infinity();
+    expectError(in.D0, inf, "rightDisparity (D1)(0, 0) = inf");
+    EXPECT_THROW(w->warp(in.I0, in.I1, in.D0, in.D1, 1.5, v, h), cv::Exception);
+    EXPECT_THROW(w->warp(in.I0, in.I1, in.D0, in.D1, std::nan(""), v, h), cv::Exception);
+    try
+    {
+        w->setColorThreshold(-1);
+        ADD_FAILURE() << "colorThreshold -1 accepted";
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_NE(std::string(e.what()).find("colorThreshold = -1"), std::string::npos) << e.what();
+    }
+    try
+    {
+        w->setGapThreshold(0);
+        ADD_FAILURE() << "gapThreshold 0 accepted";
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_NE(std::string(e.what()).find("gapThreshold = 0"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(DisparityFirstWarper::create(std::nan("")), cv::Exception);
+    EXPECT_THROW(DisparityFirstWarper::create(20, -2), cv::Exception);
+    EXPECT_EQ(w->getColorThreshold(), 80.0);
+    try
+    {
+        w->setInterpolation(INTER_NEAREST);
+        ADD_FAILURE() << "INTER_NEAREST accepted";
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_NE(std::string(e.what()).find("interpolation = 0"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(w->getGapThreshold(), 2.0);
+}
+
+TEST(DisparityFirstWarping, ReadWriteRoundTrip)
+{
+    Ptr<DisparityFirstWarper> a = DisparityFirstWarper::create(35.0, 1.5, INTER_LINEAR);
+    Ptr<DisparityFirstWarper> b = DisparityFirstWarper::create();
+    stereoview_test::readBack(*a, *b);
+    EXPECT_EQ(b->getColorThreshold(), 35.0);
+    EXPECT_EQ(b->getInterpolation(), (int)INTER_LINEAR);
+    EXPECT_EQ(b->getGapThreshold(), 1.5);
+    EXPECT_EQ(b->getDefaultName(), "StereoView.DisparityFirstWarper");
+    // a node of another algorithm is refused
+    Ptr<HoleHandler> hh = HoleHandler::create();
+    EXPECT_THROW(stereoview_test::readBack(*hh, *b), cv::Exception);
+    // the synthesizer keeps its mode
+    Ptr<ViewSynthesizer> s1 = ViewSynthesizer::create(createCostAggregator("sq"), DISPARITY_FIRST_WARPING, 16);
+    Ptr<ViewSynthesizer> s2 = ViewSynthesizer::create();
+    stereoview_test::readBack(*s1, *s2);
+    EXPECT_EQ(s2->getMode(), DISPARITY_FIRST_WARPING);
+}
+
+// The synthesizer mode: D0 and D1 once per frame; every view of synthesizeViews equals the
+// single-view synthesize() at its position, and beats the paper's splat on the layered scene.
+TEST(DisparityFirstWarping, SynthesizerModeRendersManyViews)
+{
+    const Scene sc = stereoview_test::layeredScene();
+    const Rendered in = renderInputs(sc);
+    Mat C, Dc;
+    sc.render(0.5, C, Dc);
+    Ptr<ViewSynthesizer> vs = ViewSynthesizer::create(createCostAggregator("tr"), DISPARITY_FIRST_WARPING, 32);
+    Ptr<ViewSynthesizer> splat = ViewSynthesizer::create(createCostAggregator("tr"), FORWARD_WARPING, 32);
+    const std::vector<double> pos = { 0.0, 0.25, 0.5, 0.75, 1.0 };
+    std::vector<Mat> views;
+    vs->synthesizeViews(in.I0, in.I1, pos, views);
+    ASSERT_EQ(views.size(), pos.size());
+    for (size_t i = 0; i < pos.size(); i++)
+    {
+        Mat one, d, h;
+        vs->synthesize(in.I0, in.I1, pos[i], one, d, h);
+        EXPECT_EQ(norm(one, views[i], NORM_INF), 0.0) << "s = " << pos[i];
+    }
+    Mat a, b;
+    vs->synthesize(in.I0, in.I1, 0.5, a);
+    splat->synthesize(in.I0, in.I1, 0.5, b);
+    const double ea = computeNRMSE(a, C), eb = computeNRMSE(b, C);
+    std::printf("layered scene centre view, tr: disparity-first %.4f, splat %.4f\n", ea, eb);
+    EXPECT_LT(ea, eb);
+    // UMat in and out: the CPU path (no OpenCL path for this mode yet), same picture
+    UMat uL, uR, uv;
+    in.I0.copyTo(uL);
+    in.I1.copyTo(uR);
+    vs->synthesize(uL, uR, 0.5, uv);
+    EXPECT_EQ(norm(uv.getMat(ACCESS_READ), a, NORM_INF), 0.0);
+}
