@@ -309,10 +309,14 @@ public:
                       ("stereoview: rightDisparity (D1) has type %s but leftDisparity (D0) %s; give both as CV_32FC1 "
                        "or both as CV_16SC1", typeToString(rightDisparity.type()).c_str(),
                        typeToString(leftDisparity.type()).c_str()));
-        Mat D0, D1;
-        detail::toDisparity32F(leftDisparity, D0, "leftDisparity (D0)", size, (float)W);
+        // float copies kept per thread between calls: a fresh 0.7 MiB map per call and view cost
+        // ~1.5 ms of page faults at Teddy size on the 2-core VM
+        // (the lambda below runs on other threads: it must use the headers D0, D1, not these)
+        thread_local Mat bufD0, bufD1;
+        detail::toDisparity32F(leftDisparity, bufD0, "leftDisparity (D0)", size, (float)W);
         if (haveD1)
-            detail::toDisparity32F(rightDisparity, D1, "rightDisparity (D1)", size, (float)W);
+            detail::toDisparity32F(rightDisparity, bufD1, "rightDisparity (D1)", size, (float)W);
+        Mat D0 = bufD0, D1 = haveD1 ? bufD1 : Mat();
         if (haveD1 && crossCheck_)
             crossCheck(D0, D1, (float)gapThreshold_);
 
