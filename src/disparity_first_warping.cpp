@@ -188,13 +188,13 @@ struct Params
    at x - (1-s)*d; blend where both cameras see the point and agree, one camera otherwise. */
 template <typename T>
 void textureRow(const Params& p, const T* I0, const T* I1, const float* D0, const float* D1, float* z, T* V,
-                uchar* H)
+                uchar* H, int xStart = 0)
 {
     const int W = p.W, cn = p.cn;
     const float s = p.s, s1 = 1.f - p.s, Wm1 = (float)(W - 1);
     const bool preferLeft = s <= 0.5f;
     float v0[3], v1[3];
-    for (int x = 0; x < W; x++)
+    for (int x = xStart; x < W; x++)
     {
         const float d = z[x];
         int visL = 0, visR = 0;
@@ -278,6 +278,130 @@ void crossCheck(Mat& D0, Mat& D1, float gap)
     });
 }
 
+#if CV_SIMD
+//! mx[i] = the largest D over [i - kEdgeRadius + 1, i + kEdgeRadius] (clamped): the edge test of sees().
+void windowMax(const float* D, int W, float* mx)
+{
+    for (int i = 0; i < W; i++)
+    {
+        const int a = std::max(i - kEdgeRadius + 1, 0), b = std::min(i + kEdgeRadius, W - 1);
+        float m = D[a];
+        for (int k = a + 1; k <= b; k++)
+            m = std::max(m, D[k]);
+        mx[i] = m;
+    }
+}
+
+//! One row as float planes (B, G, R for colour).
+template <typename T>
+void loadPlanes(const T* src, int cn, int W, float* const* planes)
+{
+    for (int x = 0; x < W; x++)
+        for (int c = 0; c < cn; c++)
+            planes[c][x] = (float)src[x * cn + c];
+}
+
+/* textureRow() with universal intrinsics, VL view pixels at a time, on float planes L, R of
+   the inputs: the same tests and arithmetic (cubic weights included), lane by lane. Writes
+   the float planes `out`, H and z for x < the returned end; the scalar loop does the rest. */
+int textureRowSimd(const Params& p, const float* const* L, const float* const* R, const float* D0, const float* D1,
+                   const float* mx0, const float* mx1, float* z, float* const* out, uchar* H)
+{
+    const int W = p.W, cn = p.cn, VL = v_float32::nlanes;
+    const v_float32 vs = vx_setall_f32(p.s), vs1 = vx_setall_f32(1.f - p.s), vgap = vx_setall_f32(p.gap),
+                    vl = vx_setall_f32(p.l), vzero = vx_setzero_f32(), vone = vx_setall_f32(1.f),
+                    vWm1f = vx_setall_f32((float)(W - 1)), vinv = vx_setall_f32(INVALID_DISPARITY);
+    const v_int32 vWm1 = vx_setall_s32(W - 1), vizero = vx_setzero_s32(), vione = vx_setall_s32(1);
+    const bool preferLeft = p.s <= 0.5f;
+    float laneIdx[v_float32::nlanes];
+    for (int i = 0; i < VL; i++)
+        laneIdx[i] = (float)i;
+    const v_float32 vlane = vx_load(laneIdx);
+    v_float32 vg[3];
+    for (int c = 0; c < cn; c++)
+        vg[c] = vx_setall_f32(p.g[c]);
+    const float A = -0.75f;
+    const v_float32 vA = vx_setall_f32(A), vA2 = vx_setall_f32(A + 2.f), vA3 = vx_setall_f32(A + 3.f),
+                    v5A = vx_setall_f32(5.f * A), v8A = vx_setall_f32(8.f * A), v4A = vx_setall_f32(4.f * A);
+    int maskBuf[v_int32::nlanes];
+    int x = 0;
+    for (; x <= W - VL; x += VL)
+    {
+        const v_float32 d = vx_load(z + x);
+        const v_float32 valid = d >= vzero;
+        const v_float32 dd = v_max(d, vzero);
+        const v_float32 xf = vx_setall_f32((float)x) + vlane;
+        const v_float32 p0 = xf + vs * dd, p1 = xf - vs1 * dd;
+        const v_int32 i0 = v_floor(p0), i1 = v_floor(p1);
+        // visibility (sees()): 0 / 1 (next to an occluding edge) / 2
+        const v_int32 a0 = v_min(v_max(i0, vizero), vWm1), b0 = v_min(v_max(i0 + vione, vizero), vWm1);
+        const v_int32 a1 = v_min(v_max(i1, vizero), vWm1), b1 = v_min(v_max(i1 + vione, vizero), vWm1);
+        const v_float32 lim = dd + vgap;
+        v_float32 inL = valid & (p0 <= vWm1f) &
+                        ((v_abs(v_lut(D0, a0) - dd) <= vgap) | (v_abs(v_lut(D0, b0) - dd) <= vgap));
+        v_float32 inR = valid & (p1 >= vzero) &
+                        ((v_abs(v_lut(D1, a1) - dd) <= vgap) | (v_abs(v_lut(D1, b1) - dd) <= vgap));
+        const v_float32 edgeL = v_lut(mx0, a0) > lim, edgeR = v_lut(mx1, a1) > lim;
+        // a clear view beats one next to an occluding edge
+        const v_float32 clearL = inL & ~edgeL, clearR = inR & ~edgeR;
+        const v_float32 dropR = clearL & inR & edgeR, dropL = clearR & inL & edgeL;
+        inL = inL & ~dropL;
+        inR = inR & ~dropR;
+        // samples
+        v_float32 v0[3], v1[3];
+        const v_float32 t0 = p0 - v_cvt_f32(i0), t1 = p1 - v_cvt_f32(i1);
+        if (p.cubic)
+        {
+            v_float32 w0[4], w1[4];
+            const v_float32* tt[2] = { &t0, &t1 };
+            v_float32* ww[2] = { w0, w1 };
+            for (int k = 0; k < 2; k++)
+            {
+                const v_float32 t = *tt[k], tp = t + vone, u = vone - t;
+                v_float32* w = ww[k];
+                w[0] = ((vA * tp - v5A) * tp + v8A) * tp - v4A;
+                w[1] = (vA2 * t - vA3) * t * t + vone;
+                w[2] = (vA2 * u - vA3) * u * u + vone;
+                w[3] = vone - w[0] - w[1] - w[2];
+            }
+            const v_int32 m10 = v_min(v_max(i0 - vione, vizero), vWm1), m20 = v_min(v_max(i0 + vione + vione, vizero), vWm1);
+            const v_int32 m11 = v_min(v_max(i1 - vione, vizero), vWm1), m21 = v_min(v_max(i1 + vione + vione, vizero), vWm1);
+            for (int c = 0; c < cn; c++)
+            {
+                v0[c] = w0[0] * v_lut(L[c], m10) + w0[1] * v_lut(L[c], a0) + w0[2] * v_lut(L[c], b0) +
+                        w0[3] * v_lut(L[c], m20);
+                v1[c] = w1[0] * v_lut(R[c], m11) + w1[1] * v_lut(R[c], a1) + w1[2] * v_lut(R[c], b1) +
+                        w1[3] * v_lut(R[c], m21);
+            }
+        }
+        else
+            for (int c = 0; c < cn; c++)
+            {
+                const v_float32 l0 = v_lut(L[c], a0), h0 = v_lut(L[c], b0), l1 = v_lut(R[c], a1), h1 = v_lut(R[c], b1);
+                v0[c] = l0 + t0 * (h0 - l0);
+                v1[c] = l1 + t1 * (h1 - l1);
+            }
+        v_float32 diff = vzero;
+        for (int c = 0; c < cn; c++)
+            diff = v_fma(vg[c], v_absdiff(v0[c], v1[c]), diff);
+        const v_float32 blend = inL & inR & (diff <= vl);
+        const v_float32 useLeft = preferLeft ? inL : (inL & ~inR);
+        const v_float32 any = inL | inR;
+        for (int c = 0; c < cn; c++)
+        {
+            const v_float32 one = v_select(useLeft, v0[c], v1[c]);
+            const v_float32 v = v_select(blend, vs1 * v0[c] + vs * v1[c], one);
+            v_store(out[c] + x, v_select(any, v, vzero));
+        }
+        v_store(z + x, v_select(any, d, vinv));
+        v_store(maskBuf, v_reinterpret_as_s32(any));
+        for (int i = 0; i < VL; i++)
+            H[x + i] = (uchar)~maskBuf[i]; // seen lanes are all ones -> 0, the others -> 255
+    }
+    return x;
+}
+#endif
+
 class DisparityFirstWarperImpl CV_FINAL : public DisparityFirstWarper
 {
 public:
@@ -345,9 +469,25 @@ public:
         p.cubic = interpolation_ == INTER_CUBIC;
         const bool is8u = CV_MAT_DEPTH(type) == CV_8U;
 
+        const int cn = p.cn;
         parallel_for_(Range(0, size.height), [&](const Range& r) {
             std::vector<float> zbuf(W), rbuf(W);
             float* z = zbuf.data();
+#if CV_SIMD
+            // per-row float planes of the inputs and the view, window maxima of D0, D1
+            std::vector<float> buf((size_t)W * (3 * cn + 2));
+            float* Lp[3];
+            float* Rp[3];
+            float* Op[3];
+            for (int c = 0; c < cn; c++)
+            {
+                Lp[c] = buf.data() + (size_t)c * W;
+                Rp[c] = buf.data() + (size_t)(cn + c) * W;
+                Op[c] = buf.data() + (size_t)(2 * cn + c) * W;
+            }
+            float* mx0 = buf.data() + (size_t)3 * cn * W;
+            float* mx1 = mx0 + W;
+#endif
             for (int y = r.start; y < r.end; y++)
             {
                 const float* d0 = D0.ptr<float>(y);
@@ -379,12 +519,42 @@ public:
                 if (haveD1)
                     projectRow(d1, W, 1.f - p.s, p.gap, z);
                 closeCracks(z, W, p.gap);
+                int x0 = 0;
+#if CV_SIMD
+                if (is8u)
+                {
+                    loadPlanes(I0.ptr<uchar>(y), cn, W, Lp);
+                    loadPlanes(I1.ptr<uchar>(y), cn, W, Rp);
+                }
+                else
+                {
+                    loadPlanes(I0.ptr<float>(y), cn, W, Lp);
+                    loadPlanes(I1.ptr<float>(y), cn, W, Rp);
+                }
+                windowMax(d0, W, mx0);
+                windowMax(d1, W, mx1);
+                x0 = textureRowSimd(p, Lp, Rp, d0, d1, mx0, mx1, z, Op, H.ptr<uchar>(y));
+                if (is8u)
+                {
+                    uchar* v = view.ptr<uchar>(y);
+                    for (int x = 0; x < x0; x++)
+                        for (int c = 0; c < cn; c++)
+                            v[x * cn + c] = saturate_cast<uchar>(Op[c][x]);
+                }
+                else
+                {
+                    float* v = view.ptr<float>(y);
+                    for (int x = 0; x < x0; x++)
+                        for (int c = 0; c < cn; c++)
+                            v[x * cn + c] = Op[c][x];
+                }
+#endif
                 if (is8u)
                     textureRow<uchar>(p, I0.ptr<uchar>(y), I1.ptr<uchar>(y), d0, d1, z, view.ptr<uchar>(y),
-                                      H.ptr<uchar>(y));
+                                      H.ptr<uchar>(y), x0);
                 else
                     textureRow<float>(p, I0.ptr<float>(y), I1.ptr<float>(y), d0, d1, z, view.ptr<float>(y),
-                                      H.ptr<uchar>(y));
+                                      H.ptr<uchar>(y), x0);
                 if (!Ds.empty())
                     std::memcpy(Ds.ptr(y), z, W * sizeof(float));
             }
