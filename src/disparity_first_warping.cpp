@@ -58,7 +58,7 @@ void projectRow(const float* D, int W, float kd, float gap, float* z)
             continue; // invalid: does not project
         }
         const float p = (float)x + kd * d;
-        const int fp = (int)std::floor(p);
+        const int fp = cvFloor(p);
         bool segRight = false;
         float q = 0.f, dn = 0.f;
         if (x + 1 < W)
@@ -68,19 +68,19 @@ void projectRow(const float* D, int W, float kd, float gap, float* z)
             segRight = dn >= 0.f && std::abs(dn - d) <= gap && q > p;
         }
         if (!segLeft) // (p - 0.5, p]; with a left segment the segment covered it
-            for (int xi = (int)std::floor(p - 0.5f) + 1; xi <= fp; xi++)
+            for (int xi = cvFloor(p - 0.5f) + 1; xi <= fp; xi++)
                 zwrite(z, W, xi, d);
         if (segRight)
         {
             // (p, q]: the interpolated disparity
             const float inv = 1.f / (q - p);
-            const int fq = (int)std::floor(q);
+            const int fq = cvFloor(q);
             for (int xi = fp + 1; xi <= fq; xi++)
                 zwrite(z, W, xi, d + (dn - d) * (((float)xi - p) * inv));
         }
         else // (p, p + 0.5]
         {
-            const int e = (int)std::floor(p + 0.5f);
+            const int e = cvFloor(p + 0.5f);
             for (int xi = fp + 1; xi <= e; xi++)
                 zwrite(z, W, xi, d);
         }
@@ -98,8 +98,8 @@ void closeCracks(float* z, int W, float gap)
     for (int a = 1; a < W - 1; a++)
     {
         const float zl = z[a - 1];
-        if (!(zl >= 0.f))
-            continue;
+        if (!(zl >= 0.f) || z[a] >= zl - gap)
+            continue; // z[a] is not behind its left neighbour: no crack starts here
         for (int len = 1; len <= 2; len++)
         {
             const int b = a + len;
@@ -282,7 +282,14 @@ void crossCheck(Mat& D0, Mat& D1, float gap)
 //! mx[i] = the largest D over [i - kEdgeRadius + 1, i + kEdgeRadius] (clamped): the edge test of sees().
 void windowMax(const float* D, int W, float* mx)
 {
-    for (int i = 0; i < W; i++)
+    CV_StaticAssert(kEdgeRadius == 2, "windowMax: the interior loop is unrolled for kEdgeRadius = 2");
+    int i = 0;
+    const int VL = v_float32::nlanes;
+    for (; i < 1; i++)
+        mx[i] = std::max(std::max(D[0], D[std::min(1, W - 1)]), D[std::min(2, W - 1)]);
+    for (; i + VL + 2 <= W; i += VL)
+        v_store(mx + i, v_max(v_max(vx_load(D + i - 1), vx_load(D + i)), v_max(vx_load(D + i + 1), vx_load(D + i + 2))));
+    for (; i < W; i++)
     {
         const int a = std::max(i - kEdgeRadius + 1, 0), b = std::min(i + kEdgeRadius, W - 1);
         float m = D[a];
@@ -297,6 +304,36 @@ template <typename T>
 void loadPlanes(const T* src, int cn, int W, float* const* planes)
 {
     for (int x = 0; x < W; x++)
+        for (int c = 0; c < cn; c++)
+            planes[c][x] = (float)src[x * cn + c];
+}
+
+void loadPlanes(const uchar* src, int cn, int W, float* const* planes)
+{
+    int x = 0;
+    const int VL = v_uint8::nlanes;
+    if (cn == 3)
+        for (; x <= W - VL; x += VL)
+        {
+            v_uint8 b, g, r;
+            v_load_deinterleave(src + 3 * x, b, g, r);
+            const v_uint8* ch[3] = { &b, &g, &r };
+            for (int c = 0; c < 3; c++)
+            {
+                v_uint16 lo, hi;
+                v_expand(*ch[c], lo, hi);
+                v_uint32 a0, a1, a2, a3;
+                v_expand(lo, a0, a1);
+                v_expand(hi, a2, a3);
+                float* dst = planes[c] + x;
+                const int q = v_float32::nlanes;
+                v_store(dst, v_cvt_f32(v_reinterpret_as_s32(a0)));
+                v_store(dst + q, v_cvt_f32(v_reinterpret_as_s32(a1)));
+                v_store(dst + 2 * q, v_cvt_f32(v_reinterpret_as_s32(a2)));
+                v_store(dst + 3 * q, v_cvt_f32(v_reinterpret_as_s32(a3)));
+            }
+        }
+    for (; x < W; x++)
         for (int c = 0; c < cn; c++)
             planes[c][x] = (float)src[x * cn + c];
 }
