@@ -103,9 +103,8 @@ Without D1, the right camera's disparity is D0 projected to s = 1 (steps 1 and 2
 alone); the right-only parts of the right view are then unknown, so the right camera sees
 only what D0 describes.
 What is left (disocclusions, borders) is a hole for HoleHandler: holeMask 255, view pixel 0,
-viewDisparity #INVALID_DISPARITY. s = 0 gives I0 and s = 1 gives I1 back exactly, no holes
-where the camera's own disparity is valid (viewDisparity = D0 at s = 0, D1 at s = 1, D0
-projected to s = 1 without D1).
+viewDisparity #INVALID_DISPARITY. s = 0 gives I0 and s = 1 gives I1 back exactly, without
+holes (viewDisparity = D0 at s = 0, D1 at s = 1, D0 projected to s = 1 without D1).
 
 Disparities: `CV_32FC1` (pixels, #INVALID_DISPARITY for unknown) or `CV_16SC1` x16 of
 cv::StereoBM / cv::StereoSGBM (negative = unknown); finite, >= 0 or invalid, below the image
@@ -134,8 +133,10 @@ public:
     CV_WRAP virtual void setGapThreshold(double gapThreshold) = 0;
     /** Left-right consistency check of D0 and D1 before projecting (default off; used only
     when D1 is given): a pixel whose match in the other view has a disparity further than
-    `gapThreshold` from its own is treated as invalid. For estimated maps, which are wrong at
-    half-occlusions; true maps hold the half-occluded pixels that disocclusions need. */
+    `gapThreshold` from its own is rejected, and a rejected run on a row takes the smaller
+    (background) disparity of its two ends. For estimated maps, which are wrong at
+    half-occlusions; true maps hold the half-occluded pixels that disocclusions need.
+    ViewSynthesizer's #DISPARITY_FIRST_WARPING turns it on. */
     CV_WRAP virtual bool getCrossCheck() const = 0;
     CV_WRAP virtual void setCrossCheck(bool crossCheck) = 0;
     /** Texture interpolation: cv::INTER_CUBIC (default; Keys a = -0.75, mean NRMSE nonocc 0.555
