@@ -17,8 +17,8 @@ public:
           inverse_(InverseWarper::create()), holes_(HoleHandler::create()), twoSided_(DisparityFirstWarper::create())
     {
         setMode(mode);
-        // estimated D0, D1: left-right check, so that half-occlusions become holes (measured:
-        // doc/evaluation.md, issue 13)
+        // estimated D0, D1: left-right check, rejected runs take the background disparity
+        // (measured: doc/evaluation.md, issue 13)
         twoSided_->setCrossCheck(true);
     }
 
