@@ -638,15 +638,16 @@ void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double 
 
 void estimateFrontEnd(InputArray left, InputArray right, double s, int S, int truncation,
                       CostAggregator& aggregator, bool median, bool subpixel, Mat& disparity, FrontEndTimes* times,
-                      bool guideReady)
+                      int guide)
 {
     const double tick = 1000.0 / getTickFrequency();
     if (times)
         *times = FrontEndTimes();
     int64 t = getTickCount();
-    // Per-image data of guided aggregators (AW weights, BO boundary map): once per frame, from I0.
-    if (aggregator.usesGuideImage() && !guideReady)
-        aggregator.setGuideImage(left);
+    // Per-image data of guided aggregators (AW weights, BO boundary map): once per frame, from I0
+    // (from I1 for the right view's disparity: the sweep at s = 1 is on I1's lattice).
+    if (aggregator.usesGuideImage() && guide != GUIDE_ALREADY_SET)
+        aggregator.setGuideImage(guide == GUIDE_FROM_RIGHT ? right : left);
     if (times)
         times->aggregation = (getTickCount() - t) * tick;
     // Float planes and the raw map are kept per thread between calls: re-allocating ~10 MiB

@@ -26,12 +26,19 @@ void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double 
                       int truncation, const CostAggregator& aggregator, bool subpixel, Mat& disparity,
                       FrontEndTimes* times);
 
-/** Full front end on already validated input: guide, sweep (sub-pixel or not), optional median.
-`guideReady`: the aggregator already holds this left image's guide data (a later view of the
-same frame), so setGuideImage() is skipped. */
+//! Where a guided aggregator's guide image comes from (estimateFrontEnd()).
+enum FrontEndGuide
+{
+    GUIDE_FROM_LEFT = 0,   //!< I0: every lattice but the right view's
+    GUIDE_FROM_RIGHT = 1,  //!< I1: the right view's disparity D1 (s = 1, on I1's lattice)
+    GUIDE_ALREADY_SET = 2  //!< the aggregator holds this frame's guide data already (a later view)
+};
+
+/** Full front end on already validated input: guide (`guide`: FrontEndGuide), sweep (sub-pixel
+or not), optional median. */
 void estimateFrontEnd(InputArray left, InputArray right, double s, int numDisparities, int truncation,
                       CostAggregator& aggregator, bool median, bool subpixel, Mat& disparity, FrontEndTimes* times,
-                      bool guideReady = false);
+                      int guide = GUIDE_FROM_LEFT);
 
 /** The front end on the device from the pair `im` (`leftArg`: the left image as the caller
 gave it, for a guide prepared on the host): guide preparation, the packed plane sweep (eight

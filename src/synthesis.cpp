@@ -12,18 +12,19 @@ namespace stereoview {
 namespace detail {
 namespace {
 
-/** The chain over a set of views, on either path: forward mode estimates D0 once (s = 0) and
-renders every view from it; inverse mode estimates Ds on each view's lattice. `Path` gives
-frontEnd(s) (into its disparity) and render(i, s) (view i from that disparity, then hole
-handling); false from either stops the chain (the device path then falls back to the CPU). */
+/** The chain over a set of views, on either path: with `once` (forward and disparity-first
+modes) the front end runs once per frame at s = 0 (D0, and D1 for the disparity-first renderer)
+and every view is rendered from it; otherwise (inverse mode) it estimates Ds on each view's
+lattice. `Path` gives frontEnd(s) (into its disparities) and render(i, s) (view i from them,
+then hole handling); false from either stops the chain (the device path then falls back). */
 template <class Path>
-bool runChain(Path& path, const std::vector<double>& positions, bool forward)
+bool runChain(Path& path, const std::vector<double>& positions, bool once)
 {
-    if (forward && !path.frontEnd(0.0)) // D0 once, reused by every view
+    if (once && !path.frontEnd(0.0)) // D0 (and D1) once, reused by every view
         return false;
     for (size_t i = 0; i < positions.size(); i++)
     {
-        if (!forward && !path.frontEnd(positions[i])) // Ds on the view's lattice
+        if (!once && !path.frontEnd(positions[i])) // Ds on the view's lattice
             return false;
         if (!path.render((int)i, positions[i]))
             return false;
@@ -50,9 +51,12 @@ public:
     ViewSynthesizerImpl(const Ptr<CostAggregator>& aggregator, int mode, int numDisparities, int truncation,
                         bool median)
         : FrontEndParams(aggregator, numDisparities, truncation, median), forward_(ForwardWarper::create()),
-          inverse_(InverseWarper::create()), holes_(HoleHandler::create())
+          inverse_(InverseWarper::create()), holes_(HoleHandler::create()), twoSided_(DisparityFirstWarper::create())
     {
         setMode(mode);
+        // estimated D0, D1: left-right check, rejected runs take the background disparity
+        // (measured: doc/evaluation.md, issue 13)
+        twoSided_->setCrossCheck(true);
     }
 
     void synthesize(InputArray left, InputArray right, double s, OutputArray view, OutputArray disparity,
@@ -64,9 +68,10 @@ public:
         times_ = StageTimes();
         prepare(left, right);
         const std::vector<double> positions(1, s);
-        if (!onDevice(view.isUMat(), [&] {
+        // The disparity-first renderer has no device path yet: UMat outputs take the CPU path.
+        if (!onDevice(view.isUMat() && mode_ != DISPARITY_FIRST_WARPING, [&] {
                 DevicePath path(*this, left, right, holeMask);
-                if (!path.init() || !path.addView(view.getUMatRef()) || !runChain(path, positions, forward()))
+                if (!path.init() || !path.addView(view.getUMatRef()) || !runChain(path, positions, reusesDisparity()))
                     return false;
                 if (disparity.needed())
                     path.disparity().copyTo(disparity);
@@ -75,7 +80,7 @@ public:
             }))
         {
             CpuPath path(*this, left, right, 1, holeMask);
-            runChain(path, positions, forward());
+            runChain(path, positions, reusesDisparity());
             path.views[0].copyTo(view);
             if (disparity.needed())
                 path.D.copyTo(disparity);
@@ -96,7 +101,7 @@ public:
         prepare(left, right);
         // std::vector<UMat> views: the whole chain on the device (D0 once in forward mode);
         // other output kinds (std::vector<Mat>, also with UMat inputs) take the CPU path.
-        if (!onDevice(views.kind() == _InputArray::STD_VECTOR_UMAT, [&] {
+        if (!onDevice(views.kind() == _InputArray::STD_VECTOR_UMAT && mode_ != DISPARITY_FIRST_WARPING, [&] {
                 DevicePath path(*this, left, right, noArray());
                 if (!path.init())
                     return false;
@@ -110,14 +115,14 @@ public:
                     if (!path.addView(views.getUMatRef(i)))
                         return false;
                 }
-                if (!runChain(path, positions, forward()))
+                if (!runChain(path, positions, reusesDisparity()))
                     return false;
                 path.commitTimes(times_);
                 return true;
             }))
         {
             CpuPath path(*this, left, right, (int)positions.size(), noArray());
-            runChain(path, positions, forward());
+            runChain(path, positions, reusesDisparity());
             views.create((int)positions.size(), 1, left.type());
             views.assign(path.views); // copies into a std::vector<Mat> or std::vector<UMat>
         }
@@ -129,8 +134,9 @@ public:
     int getMode() const CV_OVERRIDE { return mode_; }
     void setMode(int mode) CV_OVERRIDE
     {
-        if (mode != FORWARD_WARPING && mode != INVERSE_WARPING)
-            CV_Error_(Error::StsOutOfRange, ("stereoview: mode = %d; accepted: FORWARD_WARPING (0), INVERSE_WARPING (1)", mode));
+        if (mode != FORWARD_WARPING && mode != INVERSE_WARPING && mode != DISPARITY_FIRST_WARPING)
+            CV_Error_(Error::StsOutOfRange, ("stereoview: mode = %d; accepted: FORWARD_WARPING (0), INVERSE_WARPING (1), "
+                                             "DISPARITY_FIRST_WARPING (2)", mode));
         mode_ = mode;
     }
     double getColorThreshold() const CV_OVERRIDE { return inverse_->getColorThreshold(); }
@@ -186,6 +192,8 @@ private:
     }
 
     bool forward() const { return mode_ == FORWARD_WARPING; }
+    //! Forward and disparity-first modes estimate once per frame and render every view from it.
+    bool reusesDisparity() const { return mode_ != INVERSE_WARPING; }
 
     /** The CPU path: the stages through their objects on Mat, the times summed into the
     synthesizer's. Views are kept until the caller copies them out. */
@@ -194,9 +202,9 @@ private:
         ViewSynthesizerImpl& vs;
         InputArray left, right;
         OutputArray holesBefore; // of view 0, when needed
-        Mat D;
+        Mat D, D1; // D1: the right view's disparity (disparity-first mode)
         std::vector<Mat> views;
-        bool guideReady = false;
+        int guide = -1; // the image whose guide data the aggregator holds (FrontEndGuide), -1 none
 
         CpuPath(ViewSynthesizerImpl& owner, InputArray l, InputArray r, int n, OutputArray holes)
             : vs(owner), left(l), right(r), holesBefore(holes), views(n)
@@ -204,20 +212,28 @@ private:
         }
         bool frontEnd(double s)
         {
-            FrontEndTimes ft;
-            // The left image's guide data (AW weights, BO boundary map) once per frame, not per view.
-            estimateFrontEnd(left, right, s, vs.S_, vs.truncation_, *vs.aggregator_, vs.median_, vs.subpixel_, D, &ft,
-                             guideReady);
-            guideReady = true;
-            addFrontEndTimes(ft, vs.times_);
+            estimate(s, GUIDE_FROM_LEFT, D);
+            if (vs.mode_ == DISPARITY_FIRST_WARPING)
+                estimate(1.0, GUIDE_FROM_RIGHT, D1); // the right view's lattice, guided by I1
             return true;
+        }
+        //! One front end; an image's guide data (AW weights, BO boundary map) once per frame, not per view.
+        void estimate(double s, int from, Mat& d)
+        {
+            FrontEndTimes ft;
+            estimateFrontEnd(left, right, s, vs.S_, vs.truncation_, *vs.aggregator_, vs.median_, vs.subpixel_, d, &ft,
+                             guide == from ? GUIDE_ALREADY_SET : from);
+            guide = from;
+            addFrontEndTimes(ft, vs.times_);
         }
         bool render(int i, double s)
         {
             int64 t = getTickCount();
             Mat hole, viewDisparity;
-            if (vs.forward())
+            if (vs.mode_ == FORWARD_WARPING)
                 vs.forward_->warp(left, right, D, s, views[i], hole, viewDisparity);
+            else if (vs.mode_ == DISPARITY_FIRST_WARPING)
+                vs.twoSided_->warp(left, right, D, D1, s, views[i], hole, viewDisparity);
             else
                 vs.inverse_->warp(left, right, D, s, views[i], hole, viewDisparity);
             vs.times_.warping += elapsedMs(t);
@@ -311,6 +327,7 @@ private:
     Ptr<ForwardWarper> forward_;
     Ptr<InverseWarper> inverse_;
     Ptr<HoleHandler> holes_;
+    Ptr<DisparityFirstWarper> twoSided_;
     StageTimes times_;
 };
 
