@@ -126,7 +126,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     const int truncation = tb == 0 ? 0 : (tb == 255 ? 256 : tb);
     const int window = decodeWindow(r.u8());
     const uint8_t aggSel = r.u8();
-    const int mode = r.u8() % 3; // 2 is invalid
+    const int mode = r.u8() % 4; // 3 is invalid
     const uint8_t nb = r.u8();
     const int numDisparities = nb >= 250 ? -(int)(nb - 249) : nb % 52; // -6..-1, 0 (estimate), 1..51
     const uint8_t flags = r.u8();
@@ -145,13 +145,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     // The aggregator, with decoded parameters (invalid ones throw in create()).
     Ptr<CostAggregator> agg;
     expectOnlyCvErrors([&] {
-        switch ((aggSel & 7) % 6)
+        switch ((aggSel & 7) % 7)
         {
         case 0: agg = SquareWindowAggregator::create(window); break;
         case 1: agg = ShiftableWindowAggregator::create(window, (aggSel >> 3) % 7 - 1); break;
         case 2: agg = BoundaryGuidedAggregator::create(window, (aggSel >> 3) % 20 - 1.0, (aggSel >> 5) % 6 - 1); break;
         case 3: agg = TruncatedWindowsAggregator::create(window, (aggSel >> 3) % 4 * 0.5, 0.04, 0.02, (aggSel & 0x80) != 0); break;
         case 4: agg = AdaptiveWeightsAggregator::create(window, (aggSel >> 3) % 5 * 10.0, 40.0); break;
+        case 5: agg = SemiGlobalAggregator::create((aggSel & 8) ? 8 : 4, (aggSel >> 4) % 4 * 30 - 10, (aggSel >> 4) % 8 * 400,
+                                                   (aggSel >> 6) % 2 * 64.0, window); break;
         default: agg = createCostAggregator((aggSel >> 3) % 2 ? "xx" : "sq"); break;
         }
     });
@@ -173,9 +175,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     });
     if (flags & 16)
         expectOnlyCvErrors([&] {
-            static const char* names[] = { "sq", "sh", "bo", "tr", "aw" };
+            static const std::vector<String> names = getCostAggregatorNames();
             Mat view;
-            synthesize(left, right, view, s, names[aggSel % 5], mode, numDisparities);
+            synthesize(left, right, view, s, names[aggSel % names.size()], mode, numDisparities);
             requireFinite(view, "synthesize() view");
         });
 
