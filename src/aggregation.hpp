@@ -179,10 +179,7 @@ public:
     }
     void read(const FileNode& fn) CV_OVERRIDE
     {
-        const String name = (String)fn["name"];
-        if (name != this->getDefaultName())
-            CV_Error_(Error::StsBadArg, ("stereoview: FileNode holds '%s', expected '%s'", name.c_str(),
-                                         this->getDefaultName().c_str()));
+        checkStoredName(fn, *this);
         setWindowSize((int)fn["windowSize"]);
         readParams(fn);
     }

@@ -31,6 +31,19 @@ const ushort kInf = 0xFFFF;
 //! Each L_r <= 255 + P2, and 8 * (255 + 7936) = 65528 < 65535: the 16-bit sum never saturates.
 const int kMaxP2 = 7936;
 
+#if CV_SIMD
+//! Stores one vector of path costs: cur = l, and acc = l (ACC 1) or acc += l (ACC 2).
+template <int ACC>
+inline void storePathCosts(const v_uint16& l, ushort* cur, ushort* acc)
+{
+    v_store(cur, l);
+    if (ACC == 1)
+        v_store(acc, l);
+    else if (ACC == 2)
+        v_store(acc, vx_load(acc) + l);
+}
+#endif
+
 /** One path step at pixel p, vectorised over d:
 cur[d] = C[d] + min(prev[d], prev[d-1] + P1, prev[d+1] + P1, minPrev + P2p) - minPrev.
 `prev`, `cur` point at lane 0 of a slot whose lanes -1 and Sp are kInf; lanes S..Sp-1 are
@@ -48,12 +61,8 @@ inline int pathStep(const uchar* C, const ushort* prev, int minPrev, int P1, int
         for (int d = 0; d < Sp; d += VL)
         {
             const v_uint16 l = vx_load_expand(C + d) | vx_load(padMask + d);
-            v_store(cur + d, l);
             vbest = v_min(vbest, l);
-            if (ACC == 1)
-                v_store(acc + d, l);
-            else if (ACC == 2)
-                v_store(acc + d, vx_load(acc + d) + l);
+            storePathCosts<ACC>(l, cur + d, acc + d);
         }
         return (int)v_reduce_min(vbest);
     }
@@ -66,12 +75,8 @@ inline int pathStep(const uchar* C, const ushort* prev, int minPrev, int P1, int
         const v_uint16 e = vx_load(prev + d + 1) + vP1;
         const v_uint16 m = v_min(v_min(a, b), v_min(e, vMinP2)); // >= minPrev
         const v_uint16 l = (vx_load_expand(C + d) + (m - vMin)) | vx_load(padMask + d);
-        v_store(cur + d, l);
         vbest = v_min(vbest, l);
-        if (ACC == 1)
-            v_store(acc + d, l);
-        else if (ACC == 2)
-            v_store(acc + d, vx_load(acc + d) + l);
+        storePathCosts<ACC>(l, cur + d, acc + d);
     }
     return (int)v_reduce_min(vbest);
 #else
@@ -442,10 +447,7 @@ public:
     }
     void read(const FileNode& fn) CV_OVERRIDE
     {
-        const String name = (String)fn["name"];
-        if (name != getDefaultName())
-            CV_Error_(Error::StsBadArg, ("stereoview: FileNode holds '%s', expected '%s'", name.c_str(),
-                                         getDefaultName().c_str()));
+        checkStoredName(fn, *this);
         setWindowSize((int)fn["windowSize"]);
         setNumPaths((int)fn["numPaths"]);
         setPenalties((int)fn["P1"], (int)fn["P2"]);

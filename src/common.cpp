@@ -51,6 +51,20 @@ void checkTruncation(int truncation)
         CV_Error_(Error::StsOutOfRange, ("stereoview: truncation = %d is outside 1..255", truncation));
 }
 
+void checkStoredName(const FileNode& fn, const Algorithm& expected)
+{
+    const String name = (String)fn["name"], want = expected.getDefaultName();
+    if (name != want)
+        CV_Error_(Error::StsBadArg, ("stereoview: the FileNode holds '%s', expected '%s'", name.c_str(), want.c_str()));
+}
+
+void checkFiniteParameter(double v, const char* name, bool positive, const char* hint)
+{
+    if (!(positive ? v > 0.0 : v >= 0.0) || !(v < DBL_MAX)) // also rejects NaN and +inf
+        CV_Error_(Error::StsOutOfRange, ("stereoview: %s = %g must be finite and %s (%s)", name, v,
+                                         positive ? "> 0" : ">= 0", hint));
+}
+
 void checkWindowSize(int windowSize, const char* name, Size imageSize)
 {
     if (windowSize < 1 || windowSize % 2 == 0)

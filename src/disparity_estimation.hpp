@@ -62,9 +62,7 @@ protected:
     //! Checks "name" and reads what writeFrontEnd() wrote (a missing aggregator keeps the current one).
     void readFrontEnd(const FileNode& fn)
     {
-        const String name = this->getDefaultName();
-        if ((String)fn["name"] != name)
-            CV_Error_(Error::StsBadArg, ("stereoview: FileNode does not hold a %s", name.c_str()));
+        checkStoredName(fn, *this);
         setNumDisparities((int)fn["numDisparities"]);
         setTruncation((int)fn["truncation"]);
         median_ = (int)fn["medianFilter"] != 0;

@@ -5,6 +5,7 @@
 // path is the single-pixel splat of ForwardWarper); it is the standard DIBR back end that the
 // peers of doc/evaluation.md use, in the module's conventions.
 #include "precomp.hpp"
+#include "warping.hpp" // sampleLinear
 
 #include <cstring>
 
@@ -13,10 +14,13 @@ namespace stereoview {
 
 namespace {
 
-void checkColorThreshold(double l)
+using detail::checkFiniteParameter;
+using detail::sampleLinear;
+using detail::checkStoredName;
+
+void checkColorThreshold(double v)
 {
-    if (!(l >= 0.0) || !(l < DBL_MAX))
-        CV_Error_(Error::StsOutOfRange, ("stereoview: colorThreshold = %g must be finite and >= 0 (grey levels, default 80)", l));
+    checkFiniteParameter(v, "colorThreshold", false, "grey levels, default 80");
 }
 
 void checkInterpolation(int interpolation)
@@ -26,10 +30,9 @@ void checkInterpolation(int interpolation)
                                          interpolation));
 }
 
-void checkGapThreshold(double gap)
+void checkGapThreshold(double v)
 {
-    if (!(gap > 0.0) || !(gap < DBL_MAX))
-        CV_Error_(Error::StsOutOfRange, ("stereoview: gapThreshold = %g must be finite and > 0 (pixels, default 2)", gap));
+    checkFiniteParameter(v, "gapThreshold", true, "pixels, default 2");
 }
 
 /* Step 1, projection of one disparity row to the view. Source pixel x with a valid d lands
@@ -144,18 +147,6 @@ inline int sees(const float* D, int W, float p, float d, float gap)
 /* Texture sample at p on a row: cubic convolution (Keys, a = -0.75 as cv::INTER_CUBIC) over
    the four lattice neighbours, replicated border. Sharper than linear interpolation at the
    half-pixel positions that s = 0.5 and odd disparities give; exact at integer p. */
-template <typename T>
-inline void sampleLinear(const T* row, int W, int cn, float p, float* out)
-{
-    const float fl = std::floor(p), f = p - fl;
-    const int i = (int)fl;
-    const int a = std::min(std::max(i, 0), W - 1), b = std::min(std::max(i + 1, 0), W - 1);
-    for (int c = 0; c < cn; c++)
-    {
-        const float va = (float)row[a * cn + c], vb = (float)row[b * cn + c];
-        out[c] = va + f * (vb - va);
-    }
-}
 
 template <typename T>
 inline void sampleCubic(const T* row, int W, int cn, float p, float* out)
@@ -655,9 +646,7 @@ public:
     }
     void read(const FileNode& fn) CV_OVERRIDE
     {
-        if ((String)fn["name"] != getDefaultName())
-            CV_Error_(Error::StsBadArg, ("stereoview: the node holds '%s', not %s",
-                                         ((String)fn["name"]).c_str(), getDefaultName().c_str()));
+        checkStoredName(fn, *this);
         if (!fn["colorThreshold"].empty())
             setColorThreshold((double)fn["colorThreshold"]);
         if (!fn["gapThreshold"].empty())

@@ -196,9 +196,7 @@ public:
     }
     void read(const FileNode& fn) CV_OVERRIDE
     {
-        if ((String)fn["name"] != getDefaultName())
-            CV_Error_(Error::StsBadArg, ("stereoview: the node holds '%s', not %s",
-                                         ((String)fn["name"]).c_str(), getDefaultName().c_str()));
+        detail::checkStoredName(fn, *this);
         if (!fn["source"].empty())
             setSource((int)fn["source"]);
     }

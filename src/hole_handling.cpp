@@ -35,6 +35,7 @@
 // Cost: one read-only scan of mask and disparity per row (validation, runs, Bw), then work
 // only at hole pixels (O(1) each).
 #include "hole_handling.hpp"
+#include "warping.hpp" // sampleLinear
 
 #include <cstdint>
 #include <cstring>
@@ -118,10 +119,9 @@ bool ocl_handleHoles(InputArray left, InputArray right, double s, InputOutputArr
 
 namespace {
 
-void checkGapThreshold(double gap)
+void checkGapThreshold(double v)
 {
-    if (!(gap > 0.0) || !(gap < DBL_MAX))
-        CV_Error_(Error::StsOutOfRange, ("stereoview: gapThreshold = %g must be finite and > 0 (pixels, paper: 2)", gap));
+    detail::checkFiniteParameter(v, "gapThreshold", true, "pixels, paper: 2");
 }
 
 //! A run [a, b) of non-confident pixels with the statistics of its two sides.
@@ -255,18 +255,6 @@ void scanRow(const uchar* H, const float* D, const T* V, int cn, int W, RowInfo&
 #endif
 }
 
-template <typename T>
-inline void sampleLinear(const T* row, int W, int cn, float p, float* out)
-{
-    const float fl = std::floor(p), f = p - fl;
-    const int i = (int)fl;
-    const int a = std::min(std::max(i, 0), W - 1), b = std::min(std::max(i + 1, 0), W - 1);
-    for (int c = 0; c < cn; c++)
-    {
-        const float va = (float)row[a * cn + c], vb = (float)row[b * cn + c];
-        out[c] = va + f * (vb - va);
-    }
-}
 
 struct FillParams
 {
@@ -344,9 +332,9 @@ void fillRow(const FillParams& p, const std::vector<Run>& runs, const T* I0, con
                     {
                         const float dk = cand[k];
                         if (src == 0)
-                            sampleLinear(I0, W, cn, xf + s * dk, col);
+                            detail::sampleLinear(I0, W, cn, xf + s * dk, col);
                         else
-                            sampleLinear(I1, W, cn, xf - s1 * dk, col);
+                            detail::sampleLinear(I1, W, cn, xf - s1 * dk, col);
                         float dist = 0.f;
                         for (int c = 0; c < cn; c++)
                             dist += p.g[c] * std::abs(col[c] - ref[c]);
@@ -361,9 +349,9 @@ void fillRow(const FillParams& p, const std::vector<Run>& runs, const T* I0, con
             if (p.srcEnd - p.srcBegin == 1)
                 fromLeft = p.srcBegin == 0; // s = 0 or 1: the view is one of the cameras
             if (fromLeft)
-                sampleLinear(I0, W, cn, xf + s * d, col);
+                detail::sampleLinear(I0, W, cn, xf + s * d, col);
             else
-                sampleLinear(I1, W, cn, xf - s1 * d, col);
+                detail::sampleLinear(I1, W, cn, xf - s1 * d, col);
             for (int c = 0; c < cn; c++)
                 V[x * cn + c] = saturate_cast<T>(col[c]);
             D[x] = d;
@@ -440,9 +428,7 @@ public:
     }
     void read(const FileNode& fn) CV_OVERRIDE
     {
-        if ((String)fn["name"] != getDefaultName())
-            CV_Error_(Error::StsBadArg, ("stereoview: the node holds '%s', not %s",
-                                         ((String)fn["name"]).c_str(), getDefaultName().c_str()));
+        detail::checkStoredName(fn, *this);
         if (!fn["borderWidth"].empty())
             setBorderWidth((int)fn["borderWidth"]);
         if (!fn["gapThreshold"].empty())

@@ -49,10 +49,9 @@ bool ocl_inverseWarp(InputArray left, InputArray right, InputArray disparity, do
 
 namespace {
 
-void checkColorThreshold(double l)
+void checkColorThreshold(double v)
 {
-    if (!(l >= 0.0) || !(l < DBL_MAX)) // also rejects NaN and +inf
-        CV_Error_(Error::StsOutOfRange, ("stereoview: colorThreshold = %g must be finite and >= 0 (grey levels, paper: 20)", l));
+    detail::checkFiniteParameter(v, "colorThreshold", false, "grey levels, paper: 20");
 }
 
 struct RowArgs
@@ -299,9 +298,7 @@ public:
     }
     void read(const FileNode& fn) CV_OVERRIDE
     {
-        if ((String)fn["name"] != getDefaultName())
-            CV_Error_(Error::StsBadArg, ("stereoview: the node holds '%s', not %s",
-                                         ((String)fn["name"]).c_str(), getDefaultName().c_str()));
+        detail::checkStoredName(fn, *this);
         if (!fn["colorThreshold"].empty())
             setColorThreshold((double)fn["colorThreshold"]);
     }

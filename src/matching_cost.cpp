@@ -256,7 +256,7 @@ public:
     }
     void read(const FileNode& fn) CV_OVERRIDE
     {
-        CV_Assert((String)fn["name"] == getDefaultName());
+        detail::checkStoredName(fn, *this);
         setTruncation((int)fn["truncation"]);
     }
     String getDefaultName() const CV_OVERRIDE { return "StereoView.TruncatedAbsoluteDifference"; }

@@ -37,10 +37,17 @@ void checkImage(InputArray image, const char* name);
 void checkViewPosition(double s, const char* name = "s");
 //! t in 1..255.
 void checkTruncation(int truncation);
+/** A finite parameter, >= 0 (or > 0 with `positive`); `hint` (unit, default) ends the message:
+"stereoview: <name> = <v> must be finite and >= 0 (<hint>)". */
+void checkFiniteParameter(double value, const char* name, bool positive, const char* hint);
 //! Odd window size >= 1 that fits the image (when `imageSize` is non-empty).
 void checkWindowSize(int windowSize, const char* name, Size imageSize = Size());
 //! S: 0 (estimate) or 1..width-1.
 void checkNumDisparities(int numDisparities, int width, bool allowZero = true);
+
+/** Throws, naming both, unless the FileNode `fn` holds an algorithm of `expected`'s
+getDefaultName() (its "name" entry): the check every read() starts with. */
+void checkStoredName(const FileNode& fn, const Algorithm& expected);
 
 /** An image as float planes (one per channel, values 0..255), the form every CPU stage
 reads. Colour images keep B, G, R planes. */

@@ -11,6 +11,21 @@ namespace cv {
 namespace stereoview {
 namespace detail {
 
+/** Row sample at position p (linear interpolation between the two lattice neighbours,
+replicated border) of an interleaved row of `cn` channels, into out[0..cn). */
+template <typename T>
+inline void sampleLinear(const T* row, int W, int cn, float p, float* out)
+{
+    const float fl = std::floor(p), f = p - fl;
+    const int i = (int)fl;
+    const int a = std::min(std::max(i, 0), W - 1), b = std::min(std::max(i + 1, 0), W - 1);
+    for (int c = 0; c < cn; c++)
+    {
+        const float va = (float)row[a * cn + c], vb = (float)row[b * cn + c];
+        out[c] = va + f * (vb - va);
+    }
+}
+
 /** Forward splat of D (validated CV_32FC1) from `left` (source FROM_LEFT) or `right` to s:
 view, hole mask and projected disparity (all of the image size, allocated here). */
 bool forwardWarpDevice(const UMat& left, const UMat& right, const UMat& D, double s, int source, UMat& view,
