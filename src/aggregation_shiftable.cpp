@@ -45,19 +45,6 @@ void minRow(const float* in, float* out, int W, int R)
 
 namespace {
 
-//! Element-wise out = min(out, in) over W floats.
-inline void minInPlace(float* out, const float* in, int W)
-{
-    int x = 0;
-#if CV_SIMD
-    const int VL = v_float32::nlanes;
-    for (; x <= W - VL; x += VL)
-        v_store(out + x, v_min(vx_load(out + x), vx_load(in + x)));
-#endif
-    for (; x < W; x++)
-        out[x] = std::min(out[x], in[x]);
-}
-
 //! o[x] = min(a[x], b[x]) for x in [0, n).
 inline void minOf(float* o, const float* a, const float* b, int n)
 {

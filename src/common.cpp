@@ -27,16 +27,17 @@ void checkImage(InputArray image, const char* name)
     }
 }
 
-void checkImagePair(InputArray left, InputArray right)
+void checkImagePair(InputArray left, InputArray right, const char* leftName, const char* rightName)
 {
-    checkImage(left, "left");
-    checkImage(right, "right");
+    checkImage(left, leftName);
+    checkImage(right, rightName);
     if (left.size() != right.size())
-        CV_Error_(Error::StsUnmatchedSizes, ("stereoview: left (%dx%d) and right (%dx%d) must have the same size",
-                                             left.cols(), left.rows(), right.cols(), right.rows()));
+        CV_Error_(Error::StsUnmatchedSizes, ("stereoview: %s (%dx%d) and %s (%dx%d) must have the same size", leftName,
+                                             left.cols(), left.rows(), rightName, right.cols(), right.rows()));
     if (left.type() != right.type())
-        CV_Error_(Error::StsUnmatchedFormats, ("stereoview: left (%s) and right (%s) must have the same type",
-                                               typeToString(left.type()).c_str(), typeToString(right.type()).c_str()));
+        CV_Error_(Error::StsUnmatchedFormats, ("stereoview: %s (%s) and %s (%s) must have the same type", leftName,
+                                               typeToString(left.type()).c_str(), rightName,
+                                               typeToString(right.type()).c_str()));
 }
 
 void checkViewPosition(double s, const char* name)

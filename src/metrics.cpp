@@ -12,14 +12,7 @@ namespace {
 
 void checkComparedPair(InputArray synthesized, InputArray truth)
 {
-    detail::checkImage(synthesized, "synthesized");
-    detail::checkImage(truth, "truth");
-    if (synthesized.size() != truth.size())
-        CV_Error_(Error::StsUnmatchedSizes, ("stereoview: synthesized (%dx%d) and truth (%dx%d) must have the same size",
-                                             synthesized.cols(), synthesized.rows(), truth.cols(), truth.rows()));
-    if (synthesized.type() != truth.type())
-        CV_Error_(Error::StsUnmatchedFormats, ("stereoview: synthesized (%s) and truth (%s) must have the same type",
-                                               typeToString(synthesized.type()).c_str(), typeToString(truth.type()).c_str()));
+    detail::checkImagePair(synthesized, truth, "synthesized", "truth");
 }
 
 Mat checkMask(InputArray mask, Size size)

@@ -30,7 +30,8 @@ static const float kLumaB = 0.114f, kLumaG = 0.587f, kLumaR = 0.299f;
 
 /** Validates a stereo pair: non-empty, same size and type, depth CV_8U or CV_32F,
 1 or 3 channels, finite float pixels. `what` names the pair in messages. */
-void checkImagePair(InputArray left, InputArray right);
+void checkImagePair(InputArray left, InputArray right, const char* leftName = "left",
+                    const char* rightName = "right");
 //! Validates one image with the module's conventions; `name` appears in the message.
 void checkImage(InputArray image, const char* name);
 //! s must be finite and in [0, 1].
