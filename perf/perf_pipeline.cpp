@@ -46,6 +46,14 @@ static const Mat& sceneDs(const ScenePair& sc)
     return d;
 }
 
+//! Times one warper on the scene's disparity map, with the hole fraction as a counter.
+static void timeWarp(benchmark::State& st, const ScenePair& sc, const Warper& w, const Mat& disparity)
+{
+    Mat view, holes, vd;
+    timedLoop(st, [&] { w.warp(sc.left, sc.right, disparity, sc.s, view, holes, vd); }, 0);
+    st.counters["hole_fraction"] = (double)countNonZero(holes) / holes.total();
+}
+
 void registerPipeline()
 {
     for (const char* sn : kScenes)
@@ -172,20 +180,12 @@ void registerPipeline()
         applyTime(reg("Stage/forward_warp/" + scn, [scn](benchmark::State& st) {
             const ScenePair& sc = scene(scn);
             if (!sceneOk(st, sc)) return;
-            const Mat& d0 = sceneD0(sc);
-            Ptr<ForwardWarper> w = ForwardWarper::create();
-            Mat view, holes, vd;
-            timedLoop(st, [&] { w->warp(sc.left, sc.right, d0, sc.s, view, holes, vd); }, 0);
-            st.counters["hole_fraction"] = (double)countNonZero(holes) / holes.total();
+            timeWarp(st, sc, *ForwardWarper::create(), sceneD0(sc));
         }), scn);
         applyTime(reg("Stage/inverse_warp/" + scn, [scn](benchmark::State& st) {
             const ScenePair& sc = scene(scn);
             if (!sceneOk(st, sc)) return;
-            const Mat& ds = sceneDs(sc);
-            Ptr<InverseWarper> w = InverseWarper::create();
-            Mat view, holes, vd;
-            timedLoop(st, [&] { w->warp(sc.left, sc.right, ds, sc.s, view, holes, vd); }, 0);
-            st.counters["hole_fraction"] = (double)countNonZero(holes) / holes.total();
+            timeWarp(st, sc, *InverseWarper::create(), sceneDs(sc));
         }), scn);
         for (int mode : { FORWARD_WARPING, INVERSE_WARPING })
         {

@@ -253,9 +253,6 @@ TEST(AdaptiveWeights, WriteReadRoundTrip)
     EXPECT_EQ(back->getWindowSize(), 21);
     EXPECT_DOUBLE_EQ(back->getGammaColor(), 12.5);
     EXPECT_DOUBLE_EQ(back->getGammaProximity(), 30.0);
-    EXPECT_EQ(back->getShortName(), "aw");
-    EXPECT_EQ(back->getDefaultName(), "StereoView.AdaptiveWeightsAggregator");
-    EXPECT_THROW(stereoview_test::readBack(*TruncatedWindowsAggregator::create(), *back), cv::Exception);
 }
 
 TEST(AdaptiveWeights, Defaults)
@@ -264,8 +261,6 @@ TEST(AdaptiveWeights, Defaults)
     EXPECT_EQ(agg->getWindowSize(), 33);
     EXPECT_DOUBLE_EQ(agg->getGammaColor(), 17.6);
     EXPECT_DOUBLE_EQ(agg->getGammaProximity(), 40.0);
-    EXPECT_EQ(createCostAggregator("aw")->getShortName(), "aw");
-    EXPECT_EQ(createCostAggregator("adaptive")->getShortName(), "aw");
 }
 
 TEST(AdaptiveWeights, BadParametersThrow)

@@ -326,11 +326,6 @@ TEST(SemiGlobal, PersistsAndIsFoundByName)
     EXPECT_EQ(b->getP2(), 300);
     EXPECT_EQ(b->getGradientScale(), 2.5);
     EXPECT_EQ(b->getWindowSize(), 5);
-    EXPECT_EQ(b->getShortName(), "sgm");
-    EXPECT_EQ(b->getDefaultName(), "StereoView.SemiGlobalAggregator");
-    EXPECT_TRUE(b->usesGuideImage());
-    EXPECT_EQ(createCostAggregator("sgm")->getShortName(), "sgm");
-    EXPECT_EQ(createCostAggregator("semiglobal")->getShortName(), "sgm");
 
     // inside the estimator and the synthesizer
     Ptr<DisparityEstimator> e = DisparityEstimator::create(a, 32), e2 = DisparityEstimator::create();

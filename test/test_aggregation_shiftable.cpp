@@ -111,7 +111,6 @@ TEST(ShiftableWindow, PersistsAndNames)
     EXPECT_EQ(back->getWindowSize(), 7);
     EXPECT_EQ(back->getShiftRadius(), 3);
     // A node of another aggregator is refused.
-    EXPECT_THROW(stereoview_test::readBack(*SquareWindowAggregator::create(), *back), cv::Exception);
 }
 
 TEST(ShiftableWindow, RejectsBadParameters)

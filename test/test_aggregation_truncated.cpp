@@ -164,10 +164,6 @@ TEST(TruncatedWindows, WriteReadRoundTrip)
     EXPECT_DOUBLE_EQ(back->getQuadrantPenalty(), 0.05);
     EXPECT_DOUBLE_EQ(back->getRectanglePenalty(), 0.01);
     EXPECT_TRUE(back->getDistanceInPixels());
-    EXPECT_EQ(back->getShortName(), "tr");
-    EXPECT_EQ(back->getDefaultName(), "StereoView.TruncatedWindowsAggregator");
-    // Another aggregator's node is refused.
-    EXPECT_THROW(stereoview_test::readBack(*SquareWindowAggregator::create(), *back), cv::Exception);
 }
 
 TEST(TruncatedWindows, Defaults)
@@ -178,9 +174,6 @@ TEST(TruncatedWindows, Defaults)
     EXPECT_DOUBLE_EQ(agg->getQuadrantPenalty(), 0.04);
     EXPECT_DOUBLE_EQ(agg->getRectanglePenalty(), 0.02);
     EXPECT_FALSE(agg->getDistanceInPixels());
-    EXPECT_FALSE(agg->usesGuideImage());
-    EXPECT_EQ(createCostAggregator("tr")->getShortName(), "tr");
-    EXPECT_EQ(createCostAggregator("truncated")->getShortName(), "tr");
 }
 
 TEST(TruncatedWindows, BadParametersThrow)

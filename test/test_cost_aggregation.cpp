@@ -411,21 +411,27 @@ TEST(AggregatorRegistry, NamesCreateTheirAggregators)
 // Each aggregator's identity: factory name, FileStorage name, guide use and the paper's window.
 TEST(AggregatorRegistry, NamesGuidesAndDefaultWindows)
 {
-    struct E { const char* shortName; const char* defaultName; bool guided; int window; };
-    const E table[] = { { "sq", "StereoView.SquareWindowAggregator", false, 11 },
-                        { "sh", "StereoView.ShiftableWindowAggregator", false, 11 },
-                        { "bo", "StereoView.BoundaryGuidedAggregator", true, 21 },
-                        { "tr", "StereoView.TruncatedWindowsAggregator", false, 33 },
-                        { "aw", "StereoView.AdaptiveWeightsAggregator", true, 33 },
-                        { "sgm", "StereoView.SemiGlobalAggregator", true, 5 } };
+    struct E { const char* shortName; const char* longName; const char* defaultName; bool guided; int window; };
+    const E table[] = { { "sq", "square", "StereoView.SquareWindowAggregator", false, 11 },
+                        { "sh", "shiftable", "StereoView.ShiftableWindowAggregator", false, 11 },
+                        { "bo", "boundary", "StereoView.BoundaryGuidedAggregator", true, 21 },
+                        { "tr", "truncated", "StereoView.TruncatedWindowsAggregator", false, 33 },
+                        { "aw", "adaptive", "StereoView.AdaptiveWeightsAggregator", true, 33 },
+                        { "sgm", "semiglobal", "StereoView.SemiGlobalAggregator", true, 5 } };
     ASSERT_EQ(getCostAggregatorNames().size(), sizeof(table) / sizeof(table[0]));
     for (const E& e : table)
     {
         Ptr<CostAggregator> a = createCostAggregator(e.shortName);
         EXPECT_EQ(a->getShortName(), e.shortName);
+        EXPECT_EQ(createCostAggregator(e.longName)->getShortName(), e.shortName);
         EXPECT_EQ(a->getDefaultName(), e.defaultName);
         EXPECT_EQ(a->usesGuideImage(), e.guided) << e.shortName;
         EXPECT_EQ(a->getWindowSize(), e.window) << e.shortName;
+        // and it refuses the stored node of any other aggregator
+        for (const E& other : table)
+            if (&other != &e)
+                EXPECT_THROW(stereoview_test::readBack(*createCostAggregator(other.shortName), *a), cv::Exception)
+                    << other.shortName << " into " << e.shortName;
     }
 }
 
