@@ -666,6 +666,11 @@ private:
 
 } // namespace
 
+void detail::crossCheckDisparities(Mat& D0, Mat& D1, float gap)
+{
+    crossCheck(D0, D1, gap);
+}
+
 Ptr<DisparityFirstWarper> DisparityFirstWarper::create(double colorThreshold, double gapThreshold, int interpolation)
 {
     return makePtr<DisparityFirstWarperImpl>(colorThreshold, gapThreshold, interpolation);

@@ -99,13 +99,11 @@ bool deviceWtaUpdate(const UMat& cost, int npack, const WtaTarget& t)
     return l.run(cost.cols, cost.rows);
 }
 
-bool deviceSubpixelFit(const WtaTarget& t)
+bool deviceSubpixelFit(const UMat& best, const UMat& below, const UMat& above, UMat& disp)
 {
-    CV_Assert(t.below && t.above);
     Launch l("subpixel_fit", ocl::stereoview::disparity_selection_oclsrc, "-D NPACK=1");
-    return l.args(KA::ReadOnlyNoSize(*t.best), KA::ReadWrite(*t.disp), KA::PtrReadOnly(*t.below),
-                  KA::PtrReadOnly(*t.above))
-        .run(t.disp->cols, t.disp->rows);
+    return l.args(KA::ReadOnlyNoSize(best), KA::ReadWrite(disp), KA::PtrReadOnly(below), KA::PtrReadOnly(above))
+        .run(disp.cols, disp.rows);
 }
 
 //! selectWinnerTakesAll() on UMat: the running-minimum update in place.

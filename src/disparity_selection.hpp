@@ -30,8 +30,8 @@ void subpixelFitRow(float* disparity, const float* bestCost, const float* costBe
 d0 .. d0+nvalid-1; `first` initialises the running minimum; sub-pixel state when given). */
 bool deviceWtaUpdate(const UMat& cost, int npack, const WtaTarget& target);
 
-//! Device sub-pixel refinement (subpixel_fit) of `disp` from a sub-pixel WtaTarget's planes.
-bool deviceSubpixelFit(const WtaTarget& target);
+//! Device sub-pixel refinement (subpixel_fit) of `disp` from the planes a sub-pixel WTA kept.
+bool deviceSubpixelFit(const UMat& best, const UMat& below, const UMat& above, UMat& disp);
 
 //! Device 3x3 median (median3x3), border replicated; `dst` must not be `src`.
 bool deviceMedian3x3(const UMat& src, UMat& dst);

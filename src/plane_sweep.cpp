@@ -118,12 +118,8 @@ bool frontEndDevice(const DeviceImages& im, InputArray leftArg, double s, int S,
         times->selection += wall * share[2] / sum;
     }
     t = getTickCount();
-    if (subpixel)
-    {
-        const WtaTarget fit = { &best, &raw, 0, 0, false, &buf.below, &buf.above, &buf.prev };
-        if (!deviceSubpixelFit(fit))
-            return false;
-    }
+    if (subpixel && !deviceSubpixelFit(best, buf.below, buf.above, raw))
+        return false;
     if (median)
     {
         if (!deviceMedian3x3(raw, disparity))

@@ -54,9 +54,9 @@ public:
           inverse_(InverseWarper::create()), holes_(HoleHandler::create()), twoSided_(DisparityFirstWarper::create())
     {
         setMode(mode);
-        // estimated D0, D1: left-right check, rejected runs take the background disparity
-        // (measured: doc/evaluation.md, issue 13)
-        twoSided_->setCrossCheck(true);
+        // The estimated D0, D1 get the renderer's left-right check (rejected runs take the
+        // background disparity; measured: doc/evaluation.md, issue 13) once per frame in
+        // CpuPath::frontEnd(), not once per view inside the warper.
     }
 
     void synthesize(InputArray left, InputArray right, double s, OutputArray view, OutputArray disparity,
@@ -203,6 +203,7 @@ private:
         InputArray left, right;
         OutputArray holesBefore; // of view 0, when needed
         Mat D, D1; // D1: the right view's disparity (disparity-first mode)
+        Mat checkedD0, checkedD1; // disparity-first mode: D, D1 after the left-right check
         std::vector<Mat> views;
         int guide = -1; // the image whose guide data the aggregator holds (FrontEndGuide), -1 none
 
@@ -214,7 +215,12 @@ private:
         {
             estimate(s, GUIDE_FROM_LEFT, D);
             if (vs.mode_ == DISPARITY_FIRST_WARPING)
+            {
                 estimate(1.0, GUIDE_FROM_RIGHT, D1); // the right view's lattice, guided by I1
+                D.copyTo(checkedD0); // D stays the estimate (the caller's `disparity` output)
+                D1.copyTo(checkedD1);
+                crossCheckDisparities(checkedD0, checkedD1, (float)vs.twoSided_->getGapThreshold());
+            }
             return true;
         }
         //! One front end; an image's guide data (AW weights, BO boundary map) once per frame, not per view.
@@ -233,7 +239,7 @@ private:
             if (vs.mode_ == FORWARD_WARPING)
                 vs.forward_->warp(left, right, D, s, views[i], hole, viewDisparity);
             else if (vs.mode_ == DISPARITY_FIRST_WARPING)
-                vs.twoSided_->warp(left, right, D, D1, s, views[i], hole, viewDisparity);
+                vs.twoSided_->warp(left, right, checkedD0, checkedD1, s, views[i], hole, viewDisparity);
             else
                 vs.inverse_->warp(left, right, D, s, views[i], hole, viewDisparity);
             vs.times_.warping += elapsedMs(t);

@@ -26,6 +26,11 @@ inline void sampleLinear(const T* row, int W, int cn, float p, float* out)
     }
 }
 
+/** The left-right check of DisparityFirstWarper (setCrossCheck(true)) in place on CV_32FC1 D0
+and D1: disagreeing pixels take the background neighbour's disparity. For callers that render
+several views from one pair of maps and check them once. */
+void crossCheckDisparities(Mat& D0, Mat& D1, float gap);
+
 /** Forward splat of D (validated CV_32FC1) from `left` (source FROM_LEFT) or `right` to s:
 view, hole mask and projected disparity (all of the image size, allocated here). */
 bool forwardWarpDevice(const UMat& left, const UMat& right, const UMat& D, double s, int source, UMat& view,
