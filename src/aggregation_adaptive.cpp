@@ -221,8 +221,8 @@ protected:
     }
     void readParams(const FileNode& fn) CV_OVERRIDE
     {
-        if (!fn["gammaColor"].empty()) setGammaColor((double)fn["gammaColor"]);
-        if (!fn["gammaProximity"].empty()) setGammaProximity((double)fn["gammaProximity"]);
+        readParam(fn, "gammaColor", *this, &AdaptiveWeightsAggregatorImpl::setGammaColor);
+        readParam(fn, "gammaProximity", *this, &AdaptiveWeightsAggregatorImpl::setGammaProximity);
     }
 
 private:

@@ -383,6 +383,19 @@ private:
     const int S_, t_, R_;
 };
 
+void checkNumPaths(int numPaths)
+{
+    if (numPaths != 4 && numPaths != 8)
+        CV_Error_(Error::StsOutOfRange, ("stereoview: SemiGlobalAggregator numPaths = %d; accepted: 4 or 8", numPaths));
+}
+void checkGradientScale(double gradientScale)
+{
+    if (!(gradientScale >= 0) || !std::isfinite(gradientScale))
+        CV_Error_(Error::StsOutOfRange,
+                  ("stereoview: SemiGlobalAggregator gradientScale = %g must be finite and >= 0 (0: constant P2)",
+                   gradientScale));
+}
+
 class SemiGlobalAggregatorImpl CV_FINAL : public SemiGlobalAggregator, public VolumeAggregation
 {
 public:
@@ -408,12 +421,7 @@ public:
                  "(DisparityEstimator, ViewSynthesizer, estimateDisparity, synthesize); aggregate() of one cost "
                  "plane is not defined for it (no neighbouring disparity planes)");
     }
-    int getWindowSize() const CV_OVERRIDE { return windowSize_; }
-    void setWindowSize(int windowSize) CV_OVERRIDE
-    {
-        checkWindowSize(windowSize, "windowSize");
-        windowSize_ = windowSize;
-    }
+    STEREOVIEW_IMPL_PROPERTY_CHECKED(int, WindowSize, windowSize_, checkWindowSize(value, "windowSize"))
     bool usesGuideImage() const CV_OVERRIDE { return true; }
     String getShortName() const CV_OVERRIDE { return "sgm"; }
     String getDefaultName() const CV_OVERRIDE { return "StereoView.SemiGlobalAggregator"; }
@@ -422,22 +430,8 @@ public:
     void setP1(int P1) CV_OVERRIDE { setPenalties(P1, P2_); }
     int getP2() const CV_OVERRIDE { return P2_; }
     void setP2(int P2) CV_OVERRIDE { setPenalties(P1_, P2); }
-    int getNumPaths() const CV_OVERRIDE { return numPaths_; }
-    void setNumPaths(int numPaths) CV_OVERRIDE
-    {
-        if (numPaths != 4 && numPaths != 8)
-            CV_Error_(Error::StsOutOfRange, ("stereoview: SemiGlobalAggregator numPaths = %d; accepted: 4 or 8", numPaths));
-        numPaths_ = numPaths;
-    }
-    double getGradientScale() const CV_OVERRIDE { return gamma_; }
-    void setGradientScale(double gradientScale) CV_OVERRIDE
-    {
-        if (!(gradientScale >= 0) || !std::isfinite(gradientScale))
-            CV_Error_(Error::StsOutOfRange,
-                      ("stereoview: SemiGlobalAggregator gradientScale = %g must be finite and >= 0 (0: constant P2)",
-                       gradientScale));
-        gamma_ = gradientScale;
-    }
+    STEREOVIEW_IMPL_PROPERTY_CHECKED(int, NumPaths, numPaths_, checkNumPaths(value))
+    STEREOVIEW_IMPL_PROPERTY_CHECKED(double, GradientScale, gamma_, checkGradientScale(value))
 
     void write(FileStorage& fs) const CV_OVERRIDE
     {

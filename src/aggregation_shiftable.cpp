@@ -127,6 +127,12 @@ private:
 
 // ---- the aggregator ---------------------------------------------------------------------
 
+void checkShiftRadius(int shiftRadius)
+{
+    if (shiftRadius < 0)
+        CV_Error_(Error::StsOutOfRange, ("stereoview: shiftRadius = %d must be >= 0", shiftRadius));
+}
+
 class ShiftableWindowAggregatorImpl CV_FINAL : public AggregatorBase<ShiftableWindowAggregator>
 {
 public:
@@ -135,13 +141,7 @@ public:
         setShiftRadius(shiftRadius);
     }
 
-    int getShiftRadius() const CV_OVERRIDE { return shiftRadius_; }
-    void setShiftRadius(int shiftRadius) CV_OVERRIDE
-    {
-        if (shiftRadius < 0)
-            CV_Error_(Error::StsOutOfRange, ("stereoview: shiftRadius = %d must be >= 0", shiftRadius));
-        shiftRadius_ = shiftRadius;
-    }
+    STEREOVIEW_IMPL_PROPERTY_CHECKED(int, ShiftRadius, shiftRadius_, checkShiftRadius(value))
 
     int supportRadius() const CV_OVERRIDE { return radius() + shiftRadius_; }
     //! Without shift, SH is SQ: the same box floats (aggregateBand() copies the box rows).
@@ -218,8 +218,7 @@ protected:
     void writeParams(FileStorage& fs) const CV_OVERRIDE { fs << "shiftRadius" << shiftRadius_; }
     void readParams(const FileNode& fn) CV_OVERRIDE
     {
-        if (!fn["shiftRadius"].empty())
-            setShiftRadius((int)fn["shiftRadius"]);
+        readParam(fn, "shiftRadius", *this, &ShiftableWindowAggregatorImpl::setShiftRadius);
     }
 
 private:

@@ -358,28 +358,10 @@ public:
         setDistanceInPixels(inPixels);
     }
 
-    double getFalloff() const CV_OVERRIDE { return falloff_; }
-    void setFalloff(double falloff) CV_OVERRIDE
-    {
-        if (!(falloff > 0.0) || !std::isfinite(falloff))
-            CV_Error_(Error::StsOutOfRange,
-                      ("stereoview: TruncatedWindowsAggregator falloff = %g must be finite and > 0", falloff));
-        falloff_ = falloff;
-    }
-    double getQuadrantPenalty() const CV_OVERRIDE { return a_; }
-    void setQuadrantPenalty(double a) CV_OVERRIDE
-    {
-        checkPenalty(a, "quadrantPenalty");
-        a_ = a;
-    }
-    double getRectanglePenalty() const CV_OVERRIDE { return b_; }
-    void setRectanglePenalty(double b) CV_OVERRIDE
-    {
-        checkPenalty(b, "rectanglePenalty");
-        b_ = b;
-    }
-    bool getDistanceInPixels() const CV_OVERRIDE { return inPixels_; }
-    void setDistanceInPixels(bool inPixels) CV_OVERRIDE { inPixels_ = inPixels; }
+    STEREOVIEW_IMPL_PROPERTY_CHECKED(double, Falloff, falloff_, checkFalloff(value))
+    STEREOVIEW_IMPL_PROPERTY_CHECKED(double, QuadrantPenalty, a_, checkPenalty(value, "quadrantPenalty"))
+    STEREOVIEW_IMPL_PROPERTY_CHECKED(double, RectanglePenalty, b_, checkPenalty(value, "rectanglePenalty"))
+    STEREOVIEW_IMPL_PROPERTY(bool, DistanceInPixels, inPixels_)
 
     int supportRadius() const CV_OVERRIDE { return radius(); }
     void aggregateBand(const Mat& cost, int costRow0, int y0, int y1, Mat& out,
@@ -401,10 +383,10 @@ protected:
     void readParams(const FileNode& fn) CV_OVERRIDE
     {
         // Missing entries keep their current value; present ones go through the setters.
-        if (!fn["falloff"].empty()) setFalloff((double)fn["falloff"]);
-        if (!fn["quadrantPenalty"].empty()) setQuadrantPenalty((double)fn["quadrantPenalty"]);
-        if (!fn["rectanglePenalty"].empty()) setRectanglePenalty((double)fn["rectanglePenalty"]);
-        if (!fn["distanceInPixels"].empty()) setDistanceInPixels((int)fn["distanceInPixels"] != 0);
+        readParam(fn, "falloff", *this, &TruncatedWindowsAggregatorImpl::setFalloff);
+        readParam(fn, "quadrantPenalty", *this, &TruncatedWindowsAggregatorImpl::setQuadrantPenalty);
+        readParam(fn, "rectanglePenalty", *this, &TruncatedWindowsAggregatorImpl::setRectanglePenalty);
+        readParam(fn, "distanceInPixels", *this, &TruncatedWindowsAggregatorImpl::setDistanceInPixels);
     }
 
 private:
@@ -414,6 +396,12 @@ private:
             CV_Error_(Error::StsOutOfRange,
                       ("stereoview: TruncatedWindowsAggregator %s = %g must be finite and >= 0 "
                        "(units of the cost normalised to [0, 1])", name, v));
+    }
+    static void checkFalloff(double falloff)
+    {
+        if (!(falloff > 0.0) || !std::isfinite(falloff))
+            CV_Error_(Error::StsOutOfRange,
+                      ("stereoview: TruncatedWindowsAggregator falloff = %g must be finite and > 0", falloff));
     }
 
     double falloff_ = 0.5, a_ = 0.04, b_ = 0.02;

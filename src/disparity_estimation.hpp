@@ -24,24 +24,11 @@ public:
         setTruncation(truncation);
     }
 
-    int getNumDisparities() const CV_OVERRIDE { return numDisparities_; }
-    void setNumDisparities(int n) CV_OVERRIDE
-    {
-        if (n < 0)
-            CV_Error_(Error::StsOutOfRange, ("stereoview: numDisparities = %d must be 0 (estimate) or positive", n));
-        numDisparities_ = n;
-    }
+    STEREOVIEW_IMPL_PROPERTY_CHECKED(int, NumDisparities, numDisparities_, checkNumDisparitiesSign(value))
     int getLastNumDisparities() const CV_OVERRIDE { return lastNumDisparities_; }
-    int getTruncation() const CV_OVERRIDE { return truncation_; }
-    void setTruncation(int t) CV_OVERRIDE
-    {
-        checkTruncation(t);
-        truncation_ = t;
-    }
-    bool getMedianFilter() const CV_OVERRIDE { return median_; }
-    void setMedianFilter(bool on) CV_OVERRIDE { median_ = on; }
-    bool getSubpixelRefinement() const CV_OVERRIDE { return subpixel_; }
-    void setSubpixelRefinement(bool on) CV_OVERRIDE { subpixel_ = on; }
+    STEREOVIEW_IMPL_PROPERTY_CHECKED(int, Truncation, truncation_, checkTruncation(value))
+    STEREOVIEW_IMPL_PROPERTY(bool, MedianFilter, median_)
+    STEREOVIEW_IMPL_PROPERTY(bool, SubpixelRefinement, subpixel_)
     Ptr<CostAggregator> getAggregator() const CV_OVERRIDE { return aggregator_; }
     void setAggregator(const Ptr<CostAggregator>& a) CV_OVERRIDE
     {
@@ -66,10 +53,16 @@ protected:
         setNumDisparities((int)fn["numDisparities"]);
         setTruncation((int)fn["truncation"]);
         median_ = (int)fn["medianFilter"] != 0;
-        if (!fn["subpixelRefinement"].empty()) // absent in files of earlier versions: keep the default
-            subpixel_ = (int)fn["subpixelRefinement"] != 0;
+        // absent in files of earlier versions: keep the default
+        readParam(fn, "subpixelRefinement", *this, &FrontEndParams::setSubpixelRefinement);
         if (!fn["aggregator"].empty())
             aggregator_ = readAggregator(fn["aggregator"]);
+    }
+
+    static void checkNumDisparitiesSign(int n) // the image width is checked per call
+    {
+        if (n < 0)
+            CV_Error_(Error::StsOutOfRange, ("stereoview: numDisparities = %d must be 0 (estimate) or positive", n));
     }
 
     Ptr<CostAggregator> aggregator_;

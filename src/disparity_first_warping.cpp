@@ -616,27 +616,10 @@ public:
         });
     }
 
-    double getColorThreshold() const CV_OVERRIDE { return colorThreshold_; }
-    void setColorThreshold(double colorThreshold) CV_OVERRIDE
-    {
-        checkColorThreshold(colorThreshold);
-        colorThreshold_ = colorThreshold;
-    }
-    double getGapThreshold() const CV_OVERRIDE { return gapThreshold_; }
-    void setGapThreshold(double gapThreshold) CV_OVERRIDE
-    {
-        checkGapThreshold(gapThreshold);
-        gapThreshold_ = gapThreshold;
-    }
-
-    bool getCrossCheck() const CV_OVERRIDE { return crossCheck_; }
-    void setCrossCheck(bool on) CV_OVERRIDE { crossCheck_ = on; }
-    int getInterpolation() const CV_OVERRIDE { return interpolation_; }
-    void setInterpolation(int interpolation) CV_OVERRIDE
-    {
-        checkInterpolation(interpolation);
-        interpolation_ = interpolation;
-    }
+    STEREOVIEW_IMPL_PROPERTY_CHECKED(double, ColorThreshold, colorThreshold_, checkColorThreshold(value))
+    STEREOVIEW_IMPL_PROPERTY_CHECKED(double, GapThreshold, gapThreshold_, checkGapThreshold(value))
+    STEREOVIEW_IMPL_PROPERTY(bool, CrossCheck, crossCheck_)
+    STEREOVIEW_IMPL_PROPERTY_CHECKED(int, Interpolation, interpolation_, checkInterpolation(value))
 
     void write(FileStorage& fs) const CV_OVERRIDE
     {
@@ -647,14 +630,10 @@ public:
     void read(const FileNode& fn) CV_OVERRIDE
     {
         checkStoredName(fn, *this);
-        if (!fn["colorThreshold"].empty())
-            setColorThreshold((double)fn["colorThreshold"]);
-        if (!fn["gapThreshold"].empty())
-            setGapThreshold((double)fn["gapThreshold"]);
-        if (!fn["interpolation"].empty())
-            setInterpolation((int)fn["interpolation"]);
-        if (!fn["crossCheck"].empty())
-            setCrossCheck((int)fn["crossCheck"] != 0);
+        detail::readParam(fn, "colorThreshold", *this, &DisparityFirstWarperImpl::setColorThreshold);
+        detail::readParam(fn, "gapThreshold", *this, &DisparityFirstWarperImpl::setGapThreshold);
+        detail::readParam(fn, "interpolation", *this, &DisparityFirstWarperImpl::setInterpolation);
+        detail::readParam(fn, "crossCheck", *this, &DisparityFirstWarperImpl::setCrossCheck);
     }
     String getDefaultName() const CV_OVERRIDE { return "StereoView.DisparityFirstWarper"; }
 

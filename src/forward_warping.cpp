@@ -182,12 +182,7 @@ public:
         });
     }
 
-    int getSource() const CV_OVERRIDE { return source_; }
-    void setSource(int source) CV_OVERRIDE
-    {
-        checkSource(source);
-        source_ = source;
-    }
+    STEREOVIEW_IMPL_PROPERTY_CHECKED(int, Source, source_, checkSource(value))
 
     void write(FileStorage& fs) const CV_OVERRIDE
     {
@@ -197,8 +192,7 @@ public:
     void read(const FileNode& fn) CV_OVERRIDE
     {
         detail::checkStoredName(fn, *this);
-        if (!fn["source"].empty())
-            setSource((int)fn["source"]);
+        detail::readParam(fn, "source", *this, &ForwardWarperImpl::setSource);
     }
     String getDefaultName() const CV_OVERRIDE { return "StereoView.ForwardWarper"; }
 

@@ -411,14 +411,8 @@ public:
             run<float>(I0, I1, V, H, D, s);
     }
 
-    int getBorderWidth() const CV_OVERRIDE { return borderWidth_; }
-    void setBorderWidth(int borderWidth) CV_OVERRIDE { borderWidth_ = borderWidth; }
-    double getGapThreshold() const CV_OVERRIDE { return gapThreshold_; }
-    void setGapThreshold(double gapThreshold) CV_OVERRIDE
-    {
-        checkGapThreshold(gapThreshold);
-        gapThreshold_ = gapThreshold;
-    }
+    STEREOVIEW_IMPL_PROPERTY(int, BorderWidth, borderWidth_)
+    STEREOVIEW_IMPL_PROPERTY_CHECKED(double, GapThreshold, gapThreshold_, checkGapThreshold(value))
     int getLastBorderWidth() const CV_OVERRIDE { return lastBorderWidth_; }
 
     void write(FileStorage& fs) const CV_OVERRIDE
@@ -429,10 +423,8 @@ public:
     void read(const FileNode& fn) CV_OVERRIDE
     {
         detail::checkStoredName(fn, *this);
-        if (!fn["borderWidth"].empty())
-            setBorderWidth((int)fn["borderWidth"]);
-        if (!fn["gapThreshold"].empty())
-            setGapThreshold((double)fn["gapThreshold"]);
+        detail::readParam(fn, "borderWidth", *this, &HoleHandlerImpl::setBorderWidth);
+        detail::readParam(fn, "gapThreshold", *this, &HoleHandlerImpl::setGapThreshold);
     }
     String getDefaultName() const CV_OVERRIDE { return "StereoView.HoleHandler"; }
 

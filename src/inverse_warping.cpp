@@ -284,12 +284,7 @@ public:
         });
     }
 
-    double getColorThreshold() const CV_OVERRIDE { return colorThreshold_; }
-    void setColorThreshold(double colorThreshold) CV_OVERRIDE
-    {
-        checkColorThreshold(colorThreshold);
-        colorThreshold_ = colorThreshold;
-    }
+    STEREOVIEW_IMPL_PROPERTY_CHECKED(double, ColorThreshold, colorThreshold_, checkColorThreshold(value))
 
     void write(FileStorage& fs) const CV_OVERRIDE
     {
@@ -299,8 +294,7 @@ public:
     void read(const FileNode& fn) CV_OVERRIDE
     {
         detail::checkStoredName(fn, *this);
-        if (!fn["colorThreshold"].empty())
-            setColorThreshold((double)fn["colorThreshold"]);
+        detail::readParam(fn, "colorThreshold", *this, &InverseWarperImpl::setColorThreshold);
     }
     String getDefaultName() const CV_OVERRIDE { return "StereoView.InverseWarper"; }
 

@@ -14,6 +14,7 @@
 #include <cfloat>
 #include <cmath>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 // OpenCV's trace macro lives in its private headers (absent from Debian's packages).
@@ -21,9 +22,32 @@
 #define CV_INSTRUMENT_REGION()
 #endif
 
+/* Accessors of one parameter, as OpenCV's own CV_IMPL_PROPERTY (core/private.hpp) writes them.
+The _CHECKED form first evaluates `check`, an expression in `value` (the new value), so the constructor, the setter and read()
+(which goes through the setter, see readParam) reject the same values with the same message. */
+#define STEREOVIEW_IMPL_PROPERTY(type, Name, member) \
+    type get##Name() const CV_OVERRIDE { return member; } \
+    void set##Name(type value) CV_OVERRIDE { member = value; }
+#define STEREOVIEW_IMPL_PROPERTY_CHECKED(type, Name, member, check) \
+    type get##Name() const CV_OVERRIDE { return member; } \
+    void set##Name(type value) CV_OVERRIDE { check; member = value; }
+
 namespace cv {
 namespace stereoview {
 namespace detail {
+
+/** Reads the optional entry `key` of `fn` through a setter: an absent key keeps the current value
+(files of earlier versions), a present one is checked like a user's value. */
+template <class Obj, class Base, typename V>
+inline void readParam(const FileNode& fn, const char* key, Obj& obj, void (Base::*set)(V))
+{
+    const FileNode n = fn[key];
+    if (n.empty())
+        return;
+    typename std::decay<V>::type value;
+    n >> value;
+    (obj.*set)(value);
+}
 
 //! Luma weights g of eq. 6, in OpenCV's B, G, R channel order.
 static const float kLumaB = 0.114f, kLumaG = 0.587f, kLumaR = 0.299f;
