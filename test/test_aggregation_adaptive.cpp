@@ -248,8 +248,7 @@ TEST(AdaptiveWeights, GuideRequiredAndSizeChecked)
 TEST(AdaptiveWeights, WriteReadRoundTrip)
 {
     Ptr<AdaptiveWeightsAggregator> agg = AdaptiveWeightsAggregator::create(21, 12.5, 30.0);
-    Ptr<AdaptiveWeightsAggregator> back = AdaptiveWeightsAggregator::create();
-    stereoview_test::readBack(*agg, *back);
+    auto back = stereoview_test::roundTrip(*agg);
     EXPECT_EQ(back->getWindowSize(), 21);
     EXPECT_DOUBLE_EQ(back->getGammaColor(), 12.5);
     EXPECT_DOUBLE_EQ(back->getGammaProximity(), 30.0);

@@ -102,30 +102,14 @@ TEST(BoundaryGuided, MatchesIteratedKernelReference)
     EXPECT_GT(withEdges, 10); // the reference really exercised wl / wr
 }
 
-// Any split into bands (as the plane sweep does) gives the whole-plane result.
-TEST(BoundaryGuided, BandsMatchWholePlane)
+// The band support the plane sweep gives BO: 2k rows, k = 5 smoothing passes at window 21
+// (any band split gives the whole plane: AggregatorRegistry.AnyBandSplitGivesTheWholePlane).
+TEST(BoundaryGuided, BandSupportRadius)
 {
-    RNG rng(22);
-    const Size sz(45, 97);
     auto bo = BoundaryGuidedAggregator::create(21);
-    bo->setGuideImage(blockyGuide(sz, rng));
-    Mat cost(sz, CV_32F), whole;
-    rng.fill(cost, RNG::UNIFORM, 0.f, 255.f);
-    bo->aggregate(cost, whole);
     const cv::stereoview::detail::BandAggregation* band = cv::stereoview::detail::bandAggregation(bo.get());
     ASSERT_TRUE(band != nullptr);
-    const int H = cost.rows, R = band->supportRadius();
-    EXPECT_EQ(R, 10); // 2k, k = 5
-    cv::stereoview::detail::BandScratch scratch;
-    for (int bh : { 1, 7, 16, 40, 97 })
-        for (int y0 = 0; y0 < H; y0 += bh)
-        {
-            const int y1 = std::min(H, y0 + bh);
-            const int c0 = std::max(0, y0 - R), c1 = std::min(H, y1 + R);
-            Mat out(y1 - y0, cost.cols, CV_32F);
-            band->aggregateBand(cost.rowRange(c0, c1), c0, y0, y1, out, scratch);
-            EXPECT_LT(norm(out, whole.rowRange(y0, y1), NORM_INF), 1e-4) << "bh=" << bh << " y0=" << y0;
-        }
+    EXPECT_EQ(band->supportRadius(), 10);
 }
 
 //! 64x48 grey guide, 60 before the step (first bright row / column `step`), 180 from it on.
@@ -254,8 +238,7 @@ TEST(BoundaryGuided, PersistsAndNames)
     bo->setWindowSize(13);
     bo->setEdgeThreshold(5.5);
     bo->setSmoothingIterations(2);
-    auto back = BoundaryGuidedAggregator::create();
-    stereoview_test::readBack(*bo, *back);
+    auto back = stereoview_test::roundTrip(*bo);
     EXPECT_EQ(back->getWindowSize(), 13);
     EXPECT_EQ(back->getEdgeThreshold(), 5.5);
     EXPECT_EQ(back->getSmoothingIterations(), 2);

@@ -319,8 +319,7 @@ TEST(SemiGlobal, DeterministicAcrossThreadCounts)
 TEST(SemiGlobal, PersistsAndIsFoundByName)
 {
     Ptr<SemiGlobalAggregator> a = SemiGlobalAggregator::create(4, 9, 300, 2.5, 5);
-    Ptr<SemiGlobalAggregator> b = SemiGlobalAggregator::create();
-    stereoview_test::readBack(*a, *b);
+    auto b = stereoview_test::roundTrip(*a);
     EXPECT_EQ(b->getNumPaths(), 4);
     EXPECT_EQ(b->getP1(), 9);
     EXPECT_EQ(b->getP2(), 300);

@@ -74,28 +74,14 @@ TEST(ShiftableWindow, MinRowMatchesClippedMin)
         }
 }
 
-// Any split into bands (as the plane sweep does) gives the whole-plane result.
-TEST(ShiftableWindow, BandsMatchWholePlane)
+// The band support the plane sweep gives SH: window radius + shift radius
+// (any band split gives the whole plane: AggregatorRegistry.AnyBandSplitGivesTheWholePlane).
+TEST(ShiftableWindow, BandSupportRadius)
 {
-    RNG rng(13);
-    Mat cost(97, 45, CV_32F), whole;
-    rng.fill(cost, RNG::UNIFORM, 0.f, 255.f);
     auto sh = ShiftableWindowAggregator::create(11, 5);
-    sh->aggregate(cost, whole);
     const cv::stereoview::detail::BandAggregation* band = cv::stereoview::detail::bandAggregation(sh.get());
     ASSERT_TRUE(band != nullptr);
-    const int H = cost.rows, R = band->supportRadius();
-    EXPECT_EQ(R, 10);
-    cv::stereoview::detail::BandScratch scratch;
-    for (int bh : { 1, 7, 16, 40, 97 })
-        for (int y0 = 0; y0 < H; y0 += bh)
-        {
-            const int y1 = std::min(H, y0 + bh);
-            const int c0 = std::max(0, y0 - R), c1 = std::min(H, y1 + R);
-            Mat out(y1 - y0, cost.cols, CV_32F);
-            band->aggregateBand(cost.rowRange(c0, c1), c0, y0, y1, out, scratch);
-            EXPECT_LT(norm(out, whole.rowRange(y0, y1), NORM_INF), 1e-4) << "bh=" << bh << " y0=" << y0;
-        }
+    EXPECT_EQ(band->supportRadius(), 10);
 }
 
 TEST(ShiftableWindow, PersistsAndNames)
@@ -106,8 +92,7 @@ TEST(ShiftableWindow, PersistsAndNames)
 
     sh->setWindowSize(7);
     sh->setShiftRadius(3);
-    auto back = ShiftableWindowAggregator::create();
-    stereoview_test::readBack(*sh, *back);
+    auto back = stereoview_test::roundTrip(*sh);
     EXPECT_EQ(back->getWindowSize(), 7);
     EXPECT_EQ(back->getShiftRadius(), 3);
     // A node of another aggregator is refused.

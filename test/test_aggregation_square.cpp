@@ -62,8 +62,7 @@ TEST(SquareWindow, ConstantStaysConstantAndPersists)
     EXPECT_FALSE(sq->usesGuideImage());
 
     sq->setWindowSize(15);
-    auto back = SquareWindowAggregator::create();
-    stereoview_test::readBack(*sq, *back);
+    auto back = stereoview_test::roundTrip(*sq);
     EXPECT_EQ(back->getWindowSize(), 15);
 }
 

@@ -157,8 +157,7 @@ TEST(TruncatedWindows, ConstantPlaneStaysConstant)
 TEST(TruncatedWindows, WriteReadRoundTrip)
 {
     Ptr<TruncatedWindowsAggregator> agg = TruncatedWindowsAggregator::create(21, 0.8, 0.05, 0.01, true);
-    Ptr<TruncatedWindowsAggregator> back = TruncatedWindowsAggregator::create();
-    stereoview_test::readBack(*agg, *back);
+    auto back = stereoview_test::roundTrip(*agg);
     EXPECT_EQ(back->getWindowSize(), 21);
     EXPECT_DOUBLE_EQ(back->getFalloff(), 0.8);
     EXPECT_DOUBLE_EQ(back->getQuadrantPenalty(), 0.05);

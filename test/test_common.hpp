@@ -74,6 +74,15 @@ inline void readBack(const cv::Algorithm& from, cv::Algorithm& to)
     to.read(in.root());
 }
 
+//! A default-made T (T::create()) that has read what `from` wrote.
+template <class T>
+inline cv::Ptr<T> roundTrip(const T& from)
+{
+    cv::Ptr<T> to = T::create();
+    readBack(from, *to);
+    return to;
+}
+
 //! Uniform random image of any type, values 0..255 (deterministic per seed).
 inline cv::Mat randomImage(cv::Size sz, int type, uint64 seed)
 {

@@ -3,6 +3,7 @@
 // tiny planes, and long rows and columns against double-precision references.
 // The per-aggregator tests are in test_aggregation_<name>.cpp, the UMat ones in ocl/test_aggregation.cpp.
 #include "test_validation_common.hpp"
+#include "aggregation.hpp" // detail::bandAggregation: drive bands directly
 
 #include <functional>
 
@@ -408,6 +409,46 @@ TEST(AggregatorRegistry, NamesCreateTheirAggregators)
     }
 }
 
+// Any split into bands (as the plane sweep does) gives the whole-plane result, for every
+// aggregator that streams bands (all but sgm), with its default parameters. Tolerance: a band
+// recomputes the same sums in the same order from its first support row on; 1e-4 of costs in
+// 0..255 leaves room for a contraction into fma.
+TEST(AggregatorRegistry, AnyBandSplitGivesTheWholePlane)
+{
+    RNG rng(22);
+    const Size sz(45, 97);
+    Mat coarse(Size(9, 12), CV_8UC3), guide, cost(sz, CV_32F);
+    rng.fill(coarse, RNG::UNIFORM, 0, 255);
+    resize(coarse, guide, sz, 0, 0, INTER_NEAREST); // blocks: edges for bo, colour steps for aw
+    rng.fill(cost, RNG::UNIFORM, 0.f, 255.f);
+    int banded = 0;
+    for (const String& name : getCostAggregatorNames())
+    {
+        Ptr<CostAggregator> agg = createCostAggregator(name);
+        const cv::stereoview::detail::BandAggregation* band = cv::stereoview::detail::bandAggregation(agg.get());
+        if (!band)
+            continue; // sgm: it aggregates a volume, not bands of a plane
+        banded++;
+        if (agg->usesGuideImage())
+            agg->setGuideImage(guide);
+        Mat whole;
+        agg->aggregate(cost, whole);
+        const int H = cost.rows, R = band->supportRadius();
+        cv::stereoview::detail::BandScratch scratch;
+        for (int bh : { 1, 7, 16, 40, 97 })
+            for (int y0 = 0; y0 < H; y0 += bh)
+            {
+                const int y1 = std::min(H, y0 + bh);
+                const int c0 = std::max(0, y0 - R), c1 = std::min(H, y1 + R);
+                Mat out(y1 - y0, cost.cols, CV_32F);
+                band->aggregateBand(cost.rowRange(c0, c1), c0, y0, y1, out, scratch);
+                EXPECT_LT(norm(out, whole.rowRange(y0, y1), NORM_INF), 1e-4)
+                    << name << " bh=" << bh << " y0=" << y0;
+            }
+    }
+    EXPECT_EQ(banded, 5); // the paper's five
+}
+
 // Each aggregator's identity: factory name, FileStorage name, guide use and the paper's window.
 TEST(AggregatorRegistry, NamesGuidesAndDefaultWindows)
 {
@@ -469,8 +510,7 @@ TEST(AggregatorRegistry, ParametersSurviveTheHolder)
 {
     Ptr<AdaptiveWeightsAggregator> aw = AdaptiveWeightsAggregator::create(21, 9.5, 12.0);
     Ptr<ViewSynthesizer> vs = ViewSynthesizer::create(aw);
-    Ptr<ViewSynthesizer> back = ViewSynthesizer::create();
-    stereoview_test::readBack(*vs, *back);
+    auto back = stereoview_test::roundTrip(*vs);
     Ptr<AdaptiveWeightsAggregator> got = back->getAggregator().dynamicCast<AdaptiveWeightsAggregator>();
     ASSERT_FALSE(got.empty());
     EXPECT_EQ(got->getWindowSize(), 21);

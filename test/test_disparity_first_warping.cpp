@@ -350,8 +350,7 @@ TEST(DisparityFirstWarping, BadInputIsRejected)
 TEST(DisparityFirstWarping, ReadWriteRoundTrip)
 {
     Ptr<DisparityFirstWarper> a = DisparityFirstWarper::create(35.0, 1.5, INTER_LINEAR);
-    Ptr<DisparityFirstWarper> b = DisparityFirstWarper::create();
-    stereoview_test::readBack(*a, *b);
+    auto b = stereoview_test::roundTrip(*a);
     EXPECT_EQ(b->getColorThreshold(), 35.0);
     EXPECT_EQ(b->getInterpolation(), (int)INTER_LINEAR);
     EXPECT_EQ(b->getGapThreshold(), 1.5);
@@ -361,8 +360,7 @@ TEST(DisparityFirstWarping, ReadWriteRoundTrip)
     EXPECT_THROW(stereoview_test::readBack(*hh, *b), cv::Exception);
     // the synthesizer keeps its mode
     Ptr<ViewSynthesizer> s1 = ViewSynthesizer::create(createCostAggregator("sq"), DISPARITY_FIRST_WARPING, 16);
-    Ptr<ViewSynthesizer> s2 = ViewSynthesizer::create();
-    stereoview_test::readBack(*s1, *s2);
+    auto s2 = stereoview_test::roundTrip(*s1);
     EXPECT_EQ(s2->getMode(), DISPARITY_FIRST_WARPING);
 }
 
