@@ -13,6 +13,8 @@ namespace cv {
 namespace stereoview {
 namespace detail {
 
+struct DeviceImages; // matching_cost.hpp
+
 /** Scratch buffers of one band, reused across disparity planes. */
 struct BandScratch
 {
@@ -84,6 +86,11 @@ public:
     it I0); throws when it is missing or of another size. */
     virtual void estimateWinners(const ImagePlanes& left, const ImagePlanes& right, double s, int S,
                                  int truncation, bool subpixel, Mat& rawDisparity) const = 0;
+    /** The same on the device from the pair `im` (to_pixels() planes), into `rawDisparity`
+    (CV_32F UMat of the image size). False: no device form for these inputs, or a kernel did
+    not build or run; the caller then runs the CPU path. */
+    virtual bool estimateWinnersDevice(const DeviceImages& im, double s, int S, int truncation, bool subpixel,
+                                       UMat& rawDisparity) const = 0;
 };
 
 //! The VolumeAggregation behind an aggregator, nullptr for the streaming ones.

@@ -105,6 +105,18 @@ inline int pathStep(const uchar* C, const ushort* prev, int minPrev, int P1, int
 #endif
 }
 
+//! P2 adapted to the guide's step g = |I(p) - I(p-r)|, for g = 0..255 (both paths use it).
+void penaltyTable(const SgmParams& p, int lut[256])
+{
+    for (int g = 0; g < 256; g++)
+    {
+        double v = p.P2;
+        if (p.gradientScale > 0)
+            v = std::floor(p.P2 / (1.0 + g / p.gradientScale));
+        lut[g] = std::max(p.P1, std::min(p.P2, (int)v));
+    }
+}
+
 //! argmin over d of acc[0..Sp) (lanes >= S hold kInf), ties to the smaller d.
 inline int winner(const ushort* acc, int Sp)
 {
@@ -151,13 +163,7 @@ public:
         padMask_.assign(Sp_, 0);
         for (int d = p.S; d < Sp_; d++)
             padMask_[d] = kInf;
-        for (int g = 0; g < 256; g++)
-        {
-            double v = p.P2;
-            if (p.gradientScale > 0)
-                v = std::floor(p.P2 / (1.0 + g / p.gradientScale));
-            lut_[g] = std::max(p.P1, std::min(p.P2, (int)v));
-        }
+        penaltyTable(p, lut_);
         for (int v = 0; v < 3; v++)
             for (int b = 0; b < 2; b++)
             {
@@ -383,6 +389,69 @@ private:
     const int S_, t_, R_;
 };
 
+// ---- OpenCL host code (kernels: src/opencl/aggregation_semiglobal.cl) -----------------------
+
+//! The device volumes and planes of the semi-global front end, per thread.
+struct SgmDeviceBuffers
+{
+    UMat plane, boxed, cost, sum, guide, lut, padMask;
+};
+
+/** The front end of semiGlobalAggregate() on the device: the 8-bit cost volume from the packed
+TAD planes (box-filtered as the CPU source when R > 0), one launch per path direction, then the
+WTA (and sub-pixel fit): one work-item per path line, 16 disparity lanes per vector as the CPU
+path. Holds an 8-bit and a 16-bit W x H x Sp volume on the device. */
+bool ocl_semiGlobalAggregate(const DeviceImages& im, const Mat& guide, const SgmParams& p, double s, int truncation,
+                             int R, bool subpixel, UMat& disparity)
+{
+    const Size size = im.left.size();
+    const int W = size.width, H = size.height, Sp = sgmPaddedRange(p.S), cn = im.left.channels();
+    const String opts = format("-D SP=%d%s", Sp, subpixel ? " -D SUBPIXEL" : "");
+    const ocl::ProgramSource& src = ocl::stereoview::aggregation_semiglobal_oclsrc;
+    SgmDeviceBuffers& b = deviceScratch<SgmDeviceBuffers>();
+    b.cost.create(H, W * Sp, CV_8U);
+    b.sum.create(H, W * Sp, CV_16U);
+    guide.copyTo(b.guide);
+    int lut[256];
+    penaltyTable(p, lut);
+    Mat(1, 256, CV_32S, lut).copyTo(b.lut);
+    Mat pad(1, Sp, CV_16U, Scalar(0));
+    pad.colRange(p.S, Sp).setTo(kInf); // lanes d >= S never win a minimum
+    pad.copyTo(b.padMask);
+
+    CostLattice lattice;
+    const bool useLattice = lattice.init(im.leftPix, im.rightPix, cn, s, kPack);
+    for (int d0 = 0; d0 < p.S; d0 += kPack)
+    {
+        if (!tadCostPacked(im.leftPix, im.rightPix, cn, d0, kPack, s, truncation, useLattice ? &lattice : nullptr,
+                           b.plane))
+            return false;
+        if (R > 0 && !deviceBoxPass(b.plane, R, kPack, b.boxed, nullptr))
+            return false;
+        Launch l("sgm_store_cost", src, opts);
+        if (!l.args(KA::ReadOnlyNoSize(R > 0 ? b.boxed : b.plane), KA::WriteOnlyNoSize(b.cost), H, W, d0,
+                    std::min(kPack, p.S - d0))
+                 .run(W, H))
+            return false;
+    }
+    // r = (dx, dy): -> <- and the vertical ones (4 paths), then the diagonals (8)
+    static const int dirs[8][2] = { { 1, 0 }, { -1, 0 }, { 0, 1 }, { 0, -1 }, { 1, 1 }, { -1, 1 }, { 1, -1 }, { -1, -1 } };
+    for (int i = 0; i < p.numPaths; i++)
+    {
+        const int dx = dirs[i][0], dy = dirs[i][1];
+        const int lines = dy == 0 ? H : dx == 0 ? W : W + H - 1;
+        Launch l("sgm_path", src, opts);
+        if (!l.args(KA::ReadOnlyNoSize(b.cost), KA::ReadWriteNoSize(b.sum), KA::ReadOnlyNoSize(b.guide), H, W,
+                    KA::PtrReadOnly(b.lut), KA::PtrReadOnly(b.padMask), lines, dx, dy, p.P1, i == 0 ? 1 : 0)
+                 .run(lines, 0))
+            return false;
+    }
+    Launch l("sgm_wta", src, opts);
+    return l.args(KA::ReadOnlyNoSize(b.sum), KA::WriteOnly(disparity), p.S).run(W, H);
+}
+
+// ---- the aggregator ---------------------------------------------------------------------
+
 void checkNumPaths(int numPaths)
 {
     if (numPaths != 4 && numPaths != 8)
@@ -452,7 +521,31 @@ public:
                          bool subpixel, Mat& rawDisparity) const CV_OVERRIDE
     {
         CV_INSTRUMENT_REGION();
-        const Size size = left.size();
+        const SgmParams p = params(left.size(), S);
+        TadCostSource source(left, right, s, S, truncation, windowSize_ / 2);
+        // The volume is kept between calls: a fresh 506 MiB volume (1080p, S = 128) cost about
+        // 1.5 s of page faults per call on this VM. A second caller of the same instance at the
+        // same time gets a volume of its own.
+        std::unique_lock<std::mutex> lock(volumeMutex_, std::try_to_lock);
+        Mat local;
+        Mat& volume = lock.owns_lock() ? volume_ : local;
+        semiGlobalAggregate(source, guide_, p, volume, rawDisparity);
+        if (subpixel)
+            fitSubpixel(volume, S, rawDisparity);
+    }
+
+    bool estimateWinnersDevice(const DeviceImages& im, double s, int S, int truncation, bool subpixel,
+                               UMat& rawDisparity) const CV_OVERRIDE
+    {
+        CV_INSTRUMENT_REGION();
+        const SgmParams p = params(im.left.size(), S);
+        return ocl_semiGlobalAggregate(im, guide_, p, s, truncation, windowSize_ / 2, subpixel, rawDisparity);
+    }
+
+private:
+    //! The checked parameters of one call on images of `size` with S disparities.
+    SgmParams params(Size size, int S) const
+    {
         if (guide_.empty())
             CV_Error(Error::StsError, "stereoview: SemiGlobalAggregator has no guide image; call setGuideImage() "
                                       "with the left view first");
@@ -469,19 +562,9 @@ public:
         p.P2 = P2_;
         p.gradientScale = gamma_;
         p.numPaths = numPaths_;
-        TadCostSource source(left, right, s, S, truncation, windowSize_ / 2);
-        // The volume is kept between calls: a fresh 506 MiB volume (1080p, S = 128) cost about
-        // 1.5 s of page faults per call on this VM. A second caller of the same instance at the
-        // same time gets a volume of its own.
-        std::unique_lock<std::mutex> lock(volumeMutex_, std::try_to_lock);
-        Mat local;
-        Mat& volume = lock.owns_lock() ? volume_ : local;
-        semiGlobalAggregate(source, guide_, p, volume, rawDisparity);
-        if (subpixel)
-            fitSubpixel(volume, S, rawDisparity);
+        return p;
     }
 
-private:
     //! Sub-pixel winners from the summed path costs around each integer winner.
     static void fitSubpixel(const Mat& volume, int S, Mat& disparity)
     {

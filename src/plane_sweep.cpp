@@ -28,6 +28,23 @@ struct SweepDeviceBuffers
 
 } // namespace
 
+//! The 3x3 median (or a copy) of the raw winners into `disparity`, timed as refinement.
+static bool refineDevice(const UMat& raw, bool median, UMat& disparity, FrontEndTimes* times)
+{
+    const int64 t = getTickCount();
+    if (median)
+    {
+        if (!deviceMedian3x3(raw, disparity))
+            return false;
+    }
+    else
+        raw.copyTo(disparity);
+    finishIf(times);
+    if (times)
+        times->refinement += (getTickCount() - t) * 1000.0 / getTickFrequency();
+    return true;
+}
+
 bool frontEndDevice(const DeviceImages& im, InputArray leftArg, double s, int S, int truncation,
                     CostAggregator& aggregator, bool median, bool subpixel, UMat& disparity, FrontEndTimes* times,
                     Ptr<DeviceAggregationPass>* framePass)
@@ -36,6 +53,21 @@ bool frontEndDevice(const DeviceImages& im, InputArray leftArg, double s, int S,
     int64 t = getTickCount();
     const Size size = im.left.size();
     const int cn = im.left.channels();
+    SweepDeviceBuffers& buf = deviceScratch<SweepDeviceBuffers>();
+    if (const VolumeAggregation* volume = volumeAggregation(&aggregator))
+    {
+        // sgm: cost, paths and WTA on its device volume (all timed as aggregation, as on the
+        // CPU); its guide, the left view's 8-bit luma, is made on the host as the CPU path's.
+        if (aggregator.usesGuideImage())
+            aggregator.setGuideImage(leftArg);
+        buf.raw.create(size, CV_32F);
+        if (!volume->estimateWinnersDevice(im, s, S, truncation, subpixel, buf.raw))
+            return false;
+        finishIf(times);
+        if (times)
+            times->aggregation += (getTickCount() - t) * tick;
+        return refineDevice(buf.raw, median, disparity, times);
+    }
     const DeviceAggregation* device = deviceAggregation(&aggregator);
     if (!device)
         return false; // an aggregator from outside the module: the CPU sweep
@@ -61,7 +93,6 @@ bool frontEndDevice(const DeviceImages& im, InputArray leftArg, double s, int S,
 
     CostLattice lattice;
     const bool useLattice = lattice.init(im.leftPix, im.rightPix, cn, s, P);
-    SweepDeviceBuffers& buf = deviceScratch<SweepDeviceBuffers>();
     UMat &cost = buf.cost, &agg = buf.agg, &best = buf.best, &raw = buf.raw;
     best.create(size, CV_32F);
     raw.create(size, CV_32F);
@@ -117,20 +148,16 @@ bool frontEndDevice(const DeviceImages& im, InputArray leftArg, double s, int S,
         times->aggregation += wall * share[1] / sum;
         times->selection += wall * share[2] / sum;
     }
-    t = getTickCount();
-    if (subpixel && !deviceSubpixelFit(best, buf.below, buf.above, raw))
-        return false;
-    if (median)
+    if (subpixel)
     {
-        if (!deviceMedian3x3(raw, disparity))
+        t = getTickCount();
+        if (!deviceSubpixelFit(best, buf.below, buf.above, raw))
             return false;
+        finishIf(times);
+        if (times)
+            times->refinement += (getTickCount() - t) * tick;
     }
-    else
-        raw.copyTo(disparity);
-    finishIf(times);
-    if (times)
-        times->refinement += (getTickCount() - t) * tick;
-    return true;
+    return refineDevice(raw, median, disparity, times);
 }
 
 bool ocl_estimateFrontEnd(InputArray left, InputArray right, double s, int S, int truncation,

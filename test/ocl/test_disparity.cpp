@@ -53,7 +53,10 @@ INSTANTIATE_TEST_CASE_P(OCL, OCL_Disparity,
                                           // s = 1 (right lattice broadcast) and s off the lattice
                                           // in colour (tad_cost_x4)
                                           FrontCase{ "sq", 1.0, 3, true }, FrontCase{ "tr", 0.3, 3, true },
-                                          FrontCase{ "sq", 0.7, 3, false }));
+                                          FrontCase{ "sq", 0.7, 3, false },
+                                          // semi-global: its own volume kernels (sgm_*)
+                                          FrontCase{ "sgm", 0.0, 3, true }, FrontCase{ "sgm", 0.5, 3, true },
+                                          FrontCase{ "sgm", 0.3, 1, false }, FrontCase{ "sgm", 1.0, 3, true }));
 
 // Sub-pixel refinement on the device (wta_store with -D SUBPIXEL, subpixel_fit) against the CPU:
 // where the integer winner agrees, the sub-pixel values agree to float rounding of the
@@ -62,7 +65,7 @@ TEST(OCL_Disparity, SubpixelMatchesMat)
 {
     OCL_REQUIRE_DEVICE();
     Pair pair(3);
-    double worst = 0;
+    double worst = 0, worstSgm = 0;
     for (const String& name : getCostAggregatorNames())
         for (double s : { 0.0, 0.5, 0.3 })
             for (int S : { 32, 13 })
@@ -82,9 +85,12 @@ TEST(OCL_Disparity, SubpixelMatchesMat)
                 diff.setTo(0, ~rounded);
                 double mx = 0;
                 minMaxLoc(diff, nullptr, &mx);
-                worst = std::max(worst, mx);
-                // measured worst 1.4e-4 (printed below); margin for float rounding of the aggregated costs
-                EXPECT_LT(mx, 2e-3) << name << " s=" << s << " S=" << S;
+                // measured worst 1.4e-4 for the paper's five (float rounding of the aggregated costs);
+                // sgm rounds its costs to 8 bits, so where the device TAD rounds one cost across
+                // a half the sums beside the winner move by whole units: measured 2.9e-3 (s = 0.3).
+                const bool sgm = name == "sgm";
+                (sgm ? worstSgm : worst) = std::max(sgm ? worstSgm : worst, mx);
+                EXPECT_LT(mx, sgm ? 6e-3 : 2e-3) << name << " s=" << s << " S=" << S;
                 // and the values are sub-pixel: most winners have a fractional part on the device too
                 int fractional = 0;
                 for (int y = 0; y < d.rows; y++)
@@ -92,7 +98,38 @@ TEST(OCL_Disparity, SubpixelMatchesMat)
                         fractional += d.at<float>(y, x) != std::floor(d.at<float>(y, x));
                 EXPECT_GT(fractional, (int)d.total() / 2) << name << " s=" << s << " S=" << S;
             }
-    std::printf("sub-pixel UMat vs Mat, same winner: max |difference| %.2e\n", worst);
+    std::printf("sub-pixel UMat vs Mat, same winner: max |difference| %.2e (sgm %.2e)\n", worst, worstSgm);
+}
+
+// The semi-global paths on the device (sgm_path: one work-item per line, 16 lanes per vector)
+// against the CPU's, for 4 and 8 paths, constant and adapted P2, a window of 1 and 5, on the
+// left lattice (s = 0: whole-pixel samples, so both paths round the same TAD values to 8 bits
+// except where a float ulp crosses a half) and off it. Measured on PoCL: identical in every case
+// (printed); bound 0.1 %, for devices whose TAD rounds a few costs across a half.
+TEST(OCL_SemiGlobal, PathsMatchCpu)
+{
+    OCL_REQUIRE_DEVICE();
+    Pair pair(3);
+    double worst = 0;
+    for (int paths : { 4, 8 })
+        for (double gamma : { 0.0, 64.0 })
+            for (int window : { 1, 5 })
+                for (double s : { 0.0, 0.5 })
+                {
+                    Ptr<DisparityEstimator> est = DisparityEstimator::create(
+                        SemiGlobalAggregator::create(paths, 16, 1024, gamma, window), 27, 32, false);
+                    Mat ref;
+                    est->compute(pair.left, pair.right, ref, s);
+                    UMat ud;
+                    const int64_t before = launches();
+                    est->compute(pair.left.getUMat(ACCESS_READ), pair.right.getUMat(ACCESS_READ), ud, s);
+                    // cost: 4 groups of 8 planes (TAD, box pair, store), then one launch per path and the WTA
+                    EXPECT_GE(launches() - before, 4 * 2 + paths + 1);
+                    const double frac = differingFraction(ud.getMat(ACCESS_READ), ref);
+                    worst = std::max(worst, frac);
+                    EXPECT_LT(frac, 0.001) << paths << " paths, gamma " << gamma << ", window " << window << ", s=" << s;
+                }
+    std::printf("sgm UMat vs Mat: at most %.3f %% of the disparities differ\n", 100 * worst);
 }
 
 // Numbers of disparities not a multiple of the packing (8 lanes): the spare lanes must not
@@ -101,10 +138,11 @@ TEST(OCL_Disparity, RangeNotMultipleOfPacking)
 {
     OCL_REQUIRE_DEVICE();
     Pair pair(3);
+    for (const char* name : { "sq", "sgm" })
     for (int S : { 1, 5, 13, 27 })
         for (double s : { 0.0, 0.5, 0.4 })
     {
-        Ptr<DisparityEstimator> est = DisparityEstimator::create(createCostAggregator("sq"), S);
+        Ptr<DisparityEstimator> est = DisparityEstimator::create(createCostAggregator(name), S);
         Mat ref;
         est->compute(pair.left, pair.right, ref, s);
         UMat ud;
@@ -113,7 +151,7 @@ TEST(OCL_Disparity, RangeNotMultipleOfPacking)
         double mx = 0;
         minMaxLoc(d, nullptr, &mx);
         EXPECT_LE(mx, S - 1);
-        EXPECT_LT(differingFraction(d, ref), 0.005) << "S=" << S << " s=" << s;
+        EXPECT_LT(differingFraction(d, ref), 0.005) << name << " S=" << S << " s=" << s;
     }
 }
 

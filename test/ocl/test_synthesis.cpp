@@ -47,7 +47,8 @@ INSTANTIATE_TEST_CASE_P(OCL, OCL_Synthesis,
                                           SynthCase{ "sh", FORWARD_WARPING }, SynthCase{ "sh", INVERSE_WARPING },
                                           SynthCase{ "bo", FORWARD_WARPING }, SynthCase{ "bo", INVERSE_WARPING },
                                           SynthCase{ "tr", FORWARD_WARPING }, SynthCase{ "tr", INVERSE_WARPING },
-                                          SynthCase{ "aw", FORWARD_WARPING }, SynthCase{ "aw", INVERSE_WARPING }));
+                                          SynthCase{ "aw", FORWARD_WARPING }, SynthCase{ "aw", INVERSE_WARPING },
+                                          SynthCase{ "sgm", FORWARD_WARPING }, SynthCase{ "sgm", INVERSE_WARPING }));
 
 // setUseOpenCL(false): UMat arguments take the CPU path: no kernel launch, the CPU result.
 TEST(OCL_Fallback, DisabledOpenCLRunsCpuPath)

@@ -184,8 +184,14 @@ S = 128) plus per-row buffers; the module's other aggregators stream plane by pl
 volume is kept by the aggregator between calls (no page faults per frame) and released with
 it. StageTimes report the whole front end (cost included) as aggregation time. aggregate()
 of a single plane is not defined for SGM (it has no neighbouring planes) and raises an
-error: use it through DisparityEstimator, ViewSynthesizer or the one-shot functions. A `UMat`
-call runs the CPU path (no OpenCL kernel). */
+error: use it through DisparityEstimator, ViewSynthesizer or the one-shot functions.
+
+OpenCL: with `UMat` images (and cv::ocl::useOpenCL()) the front end runs on the device
+(src/opencl/aggregation_semiglobal.cl): the same 8-bit cost volume from the module's TAD planes,
+one launch per path direction, then the WTA; the integer path arithmetic is the CPU's, so the
+disparities are the CPU path's wherever the two round the same float costs to the same byte
+(all pixels in the module's tests). The device holds an 8-bit and a 16-bit W x H x S' volume
+(759 MiB at 1920x1080, S = 128). The guide is computed on the host, as for the CPU path. */
 class CV_EXPORTS_W SemiGlobalAggregator : public CostAggregator
 {
 public:
