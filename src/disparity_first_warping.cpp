@@ -5,12 +5,119 @@
 // path is the single-pixel splat of ForwardWarper); it is the standard DIBR back end that the
 // peers of doc/evaluation.md use, in the module's conventions.
 #include "precomp.hpp"
-#include "warping.hpp" // sampleLinear
+#include "warping.hpp" // sampleLinear, the device forms
+#include "ocl_runtime.hpp"
 
 #include <cstring>
 
 namespace cv {
 namespace stereoview {
+
+// ---- OpenCL host code (kernels: src/opencl/disparity_first_warping.cl) -------------------------
+
+namespace detail {
+
+namespace {
+//! The device buffers of the renderer, per thread.
+struct DisparityFirstDeviceBuffers
+{
+    UMat c0, c1, d1;
+};
+
+String disparityFirstOpts(int cn, int depth, int interpolation)
+{
+    return format("-D CN=%d -D DST_T=%s%s", cn, depth == CV_8U ? "uchar -D DST_UCHAR" : "float",
+                  interpolation == INTER_CUBIC ? " -D CUBIC" : "");
+}
+} // namespace
+
+bool crossCheckDisparitiesDevice(const UMat& D0, const UMat& D1, float gap, UMat& c0, UMat& c1)
+{
+    c0.create(D0.size(), CV_32FC1);
+    c1.create(D1.size(), CV_32FC1);
+    Launch l("dfw_cross_check", ocl::stereoview::disparity_first_warping_oclsrc, disparityFirstOpts(1, CV_32F, INTER_LINEAR));
+    return l.args(KA::ReadOnlyNoSize(D0), KA::ReadOnlyNoSize(D1), KA::WriteOnlyNoSize(c0), KA::WriteOnlyNoSize(c1),
+                  D0.rows, D0.cols, gap)
+        .run(D0.rows, 0); // a row per work-item
+}
+
+bool disparityFirstWarpDevice(const DeviceImages& im, const UMat& D0, const UMat& D1, double s, double l, double gap,
+                              int interpolation, UMat& view, UMat& hole, UMat& viewDisparity)
+{
+    const Size size = im.left.size();
+    const int W = size.width, H = size.height;
+    const String opts = disparityFirstOpts(im.left.channels(), im.left.depth(), interpolation);
+    const ocl::ProgramSource& src = ocl::stereoview::disparity_first_warping_oclsrc;
+    const float fgap = (float)gap, fs = (float)s;
+    view.create(size, im.left.type());
+    hole.create(size, CV_8UC1);
+    viewDisparity.create(size, CV_32FC1);
+    const UMat* right = &D1;
+    if (D1.empty())
+    {
+        // the right camera's disparity: D0 projected to s = 1, cracks closed (as the CPU path)
+        UMat& d1 = deviceScratch<DisparityFirstDeviceBuffers>().d1;
+        d1.create(size, CV_32FC1);
+        Launch p("dfw_project", src, opts);
+        if (!p.args(KA::ReadOnlyNoSize(D0), KA::ReadOnlyNoSize(D0), KA::WriteOnlyNoSize(d1), H, W, -1.f, 0.f, 0, fgap)
+                 .run(H, 0))
+            return false;
+        right = &d1;
+    }
+    if (s == 0.0 || s == 1.0)
+    {
+        // the view is one of the cameras: its image, its disparity (exact)
+        (s == 0.0 ? im.left : im.right).copyTo(view);
+        hole.setTo(Scalar::all(0));
+        (s == 0.0 ? D0 : *right).copyTo(viewDisparity);
+        return true;
+    }
+    Launch p("dfw_project", src, opts);
+    if (!p.args(KA::ReadOnlyNoSize(D0), KA::ReadOnlyNoSize(*right), KA::WriteOnlyNoSize(viewDisparity), H, W, -fs,
+                1.f - fs, D1.empty() ? 0 : 1, fgap)
+             .run(H, 0))
+        return false;
+    Launch t("dfw_texture", src, opts);
+    return t.args(KA::ReadOnlyNoSize(im.leftPix), KA::ReadOnlyNoSize(im.rightPix), KA::ReadOnlyNoSize(D0),
+                  KA::ReadOnlyNoSize(*right), KA::ReadWriteNoSize(viewDisparity), KA::WriteOnlyNoSize(view),
+                  KA::WriteOnlyNoSize(hole), H, W, fs, (float)l, fgap)
+        .run(W, H);
+}
+
+//! The public warp() on the device: validated float maps, outputs that alias no input.
+static bool ocl_disparityFirstWarp(InputArray left, InputArray right, InputArray leftDisparity,
+                                   InputArray rightDisparity, double s, double l, double gap, int interpolation,
+                                   bool crossCheck, OutputArray _view, OutputArray _holeMask, OutputArray _viewDisparity)
+{
+    const UMat D0 = leftDisparity.getUMat(), D1 = rightDisparity.empty() ? UMat() : rightDisparity.getUMat();
+    if (!deviceDisparityLooksValid(D0, left.cols()) || (!D1.empty() && !deviceDisparityLooksValid(D1, left.cols())))
+        return false; // CV_16S, or an error the CPU path reports
+    DeviceImages im;
+    if (!im.init(left, right))
+        return false;
+    DisparityFirstDeviceBuffers& b = deviceScratch<DisparityFirstDeviceBuffers>();
+    const UMat *a0 = &D0, *a1 = &D1;
+    if (!D1.empty() && crossCheck)
+    {
+        if (!crossCheckDisparitiesDevice(D0, D1, (float)gap, b.c0, b.c1))
+            return false;
+        a0 = &b.c0;
+        a1 = &b.c1;
+    }
+    _view.create(left.size(), left.type());
+    _holeMask.create(left.size(), CV_8UC1);
+    UMat view = _view.getUMat(), hole = _holeMask.getUMat(), Ds;
+    if (view.u == im.left.u || view.u == im.right.u)
+        return false;
+    if (_viewDisparity.needed())
+    {
+        _viewDisparity.create(left.size(), CV_32FC1);
+        Ds = _viewDisparity.getUMat();
+    }
+    return disparityFirstWarpDevice(im, *a0, *a1, s, l, gap, interpolation, view, hole, Ds);
+}
+
+} // namespace detail
 
 namespace {
 
@@ -488,6 +595,11 @@ public:
                       ("stereoview: rightDisparity (D1) has type %s but leftDisparity (D0) %s; give both as CV_32FC1 "
                        "or both as CV_16SC1", typeToString(rightDisparity.type()).c_str(),
                        typeToString(leftDisparity.type()).c_str()));
+        CV_OCL_RUN(_view.isUMat() && leftDisparity.isUMat() && (!haveD1 || rightDisparity.isUMat()) &&
+                       leftDisparity.size() == size && (!haveD1 || rightDisparity.size() == size),
+                   detail::ocl_disparityFirstWarp(left, right, leftDisparity, rightDisparity, s, colorThreshold_,
+                                                  gapThreshold_, interpolation_, crossCheck_, _view, _holeMask,
+                                                  _viewDisparity))
         // float copies kept per thread between calls: a fresh 0.7 MiB map per call and view cost
         // ~1.5 ms of page faults at Teddy size on the 2-core VM
         // (the lambda below runs on other threads: it must use the headers D0, D1, not these)

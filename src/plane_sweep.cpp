@@ -45,9 +45,9 @@ static bool refineDevice(const UMat& raw, bool median, UMat& disparity, FrontEnd
     return true;
 }
 
-bool frontEndDevice(const DeviceImages& im, InputArray leftArg, double s, int S, int truncation,
+bool frontEndDevice(const DeviceImages& im, InputArray guideArg, double s, int S, int truncation,
                     CostAggregator& aggregator, bool median, bool subpixel, UMat& disparity, FrontEndTimes* times,
-                    Ptr<DeviceAggregationPass>* framePass)
+                    Ptr<DeviceAggregationPass>* framePass, int guide)
 {
     const double tick = 1000.0 / getTickFrequency();
     int64 t = getTickCount();
@@ -59,7 +59,7 @@ bool frontEndDevice(const DeviceImages& im, InputArray leftArg, double s, int S,
         // sgm: cost, paths and WTA on its device volume (all timed as aggregation, as on the
         // CPU); its guide, the left view's 8-bit luma, is made on the host as the CPU path's.
         if (aggregator.usesGuideImage())
-            aggregator.setGuideImage(leftArg);
+            aggregator.setGuideImage(guideArg);
         buf.raw.create(size, CV_32F);
         if (!volume->estimateWinnersDevice(im, s, S, truncation, subpixel, buf.raw))
             return false;
@@ -80,8 +80,8 @@ bool frontEndDevice(const DeviceImages& im, InputArray leftArg, double s, int S,
         // Per-image guide data, once per frame from I0: BO keeps its CPU boundary map (uploaded
         // once); AW weights are computed on the device from the guide pixels.
         if (aggregator.usesGuideImage() && device->guideOnHost())
-            aggregator.setGuideImage(leftArg);
-        dev = device->makeDevicePass(size, P, im.leftPix, cn);
+            aggregator.setGuideImage(guideArg);
+        dev = device->makeDevicePass(size, P, guide == GUIDE_FROM_RIGHT ? im.rightPix : im.leftPix, cn);
         if (!dev)
             return false;
         if (framePass)

@@ -40,14 +40,15 @@ void estimateFrontEnd(InputArray left, InputArray right, double s, int numDispar
                       CostAggregator& aggregator, bool median, bool subpixel, Mat& disparity, FrontEndTimes* times,
                       int guide = GUIDE_FROM_LEFT);
 
-/** The front end on the device from the pair `im` (`leftArg`: the left image as the caller
-gave it, for a guide prepared on the host): guide preparation, the packed plane sweep (eight
-disparities per float8: cost -> aggregation -> WTA), median. False: the CPU path must run.
-`framePass` (optional): the aggregator's device pass of this frame (guide data, AW weights),
-made by the first call and reused by later views of the same frame. */
-bool frontEndDevice(const DeviceImages& im, InputArray leftArg, double s, int numDisparities, int truncation,
+/** The front end on the device from the pair `im` (`guideArg`: the guide image as the caller
+gave it, for a guide prepared on the host: the left image, or the right one with
+`guide` = GUIDE_FROM_RIGHT for the right view's disparity): guide preparation, the packed plane
+sweep (eight disparities per float8: cost -> aggregation -> WTA), median. False: the CPU path
+must run. `framePass` (optional): the aggregator's device pass of this frame for this guide
+(guide data, AW weights), made by the first call and reused by later views of the same frame. */
+bool frontEndDevice(const DeviceImages& im, InputArray guideArg, double s, int numDisparities, int truncation,
                     CostAggregator& aggregator, bool median, bool subpixel, UMat& disparity, FrontEndTimes* times,
-                    Ptr<DeviceAggregationPass>* framePass = nullptr);
+                    Ptr<DeviceAggregationPass>* framePass = nullptr, int guide = GUIDE_FROM_LEFT);
 
 //! DisparityEstimator::compute() on the device (validated input, UMat output).
 bool ocl_estimateFrontEnd(InputArray left, InputArray right, double s, int numDisparities, int truncation,

@@ -69,7 +69,7 @@ public:
         prepare(left, right);
         const std::vector<double> positions(1, s);
         // The disparity-first renderer has no device path yet: UMat outputs take the CPU path.
-        if (!onDevice(view.isUMat() && mode_ != DISPARITY_FIRST_WARPING, [&] {
+        if (!onDevice(view.isUMat(), [&] {
                 DevicePath path(*this, left, right, holeMask);
                 if (!path.init() || !path.addView(view.getUMatRef()) || !runChain(path, positions, reusesDisparity()))
                     return false;
@@ -101,7 +101,7 @@ public:
         prepare(left, right);
         // std::vector<UMat> views: the whole chain on the device (D0 once in forward mode);
         // other output kinds (std::vector<Mat>, also with UMat inputs) take the CPU path.
-        if (!onDevice(views.kind() == _InputArray::STD_VECTOR_UMAT && mode_ != DISPARITY_FIRST_WARPING, [&] {
+        if (!onDevice(views.kind() == _InputArray::STD_VECTOR_UMAT, [&] {
                 DevicePath path(*this, left, right, noArray());
                 if (!path.init())
                     return false;
@@ -256,6 +256,7 @@ private:
     struct ChainDeviceBuffers
     {
         UMat D, hole, viewDisparity;
+        UMat D1, checkedD0, checkedD1; // disparity-first mode
     };
 
     /** The device path: the pair converted once, the stages' device functions on buffers kept
@@ -271,6 +272,7 @@ private:
         std::vector<UMat> views; // headers of the caller's outputs
         StageTimes st;
         Ptr<DeviceAggregationPass> framePass; // guide data of this frame, reused by every view
+        Ptr<DeviceAggregationPass> framePassRight; // the same from I1 (disparity-first mode's D1)
 
         DevicePath(const ViewSynthesizerImpl& owner, InputArray l, InputArray r, OutputArray holes)
             : vs(owner), left(l), right(r), holesBefore(holes), buf(deviceScratch<ChainDeviceBuffers>())
@@ -296,6 +298,21 @@ private:
                                 &ft, &framePass))
                 return false;
             addFrontEndTimes(ft, st);
+            if (vs.mode_ == DISPARITY_FIRST_WARPING)
+            {
+                // D1: the right view's lattice, guided by I1; then the left-right check, once
+                buf.D1.create(im.left.size(), CV_32FC1);
+                if (!frontEndDevice(im, right, 1.0, vs.S_, vs.truncation_, *vs.aggregator_, vs.median_, vs.subpixel_,
+                                    buf.D1, &ft, &framePassRight, GUIDE_FROM_RIGHT))
+                    return false;
+                addFrontEndTimes(ft, st);
+                const int64 t = getTickCount();
+                if (!crossCheckDisparitiesDevice(buf.D, buf.D1, (float)vs.twoSided_->getGapThreshold(), buf.checkedD0,
+                                                 buf.checkedD1))
+                    return false;
+                ocl::finish();
+                st.refinement += elapsedMs(t);
+            }
             return true;
         }
         bool render(int i, double s)
@@ -306,6 +323,14 @@ private:
             {
                 if (!forwardWarpDevice(im.left, im.right, buf.D, s, ForwardWarper::FROM_LEFT, view, buf.hole,
                                        buf.viewDisparity))
+                    return false;
+            }
+            else if (vs.mode_ == DISPARITY_FIRST_WARPING)
+            {
+                const DisparityFirstWarper& w = *vs.twoSided_;
+                if (!disparityFirstWarpDevice(im, buf.checkedD0, buf.checkedD1, s, w.getColorThreshold(),
+                                              w.getGapThreshold(), w.getInterpolation(), view, buf.hole,
+                                              buf.viewDisparity))
                     return false;
             }
             else

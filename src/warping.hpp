@@ -31,6 +31,16 @@ and D1: disagreeing pixels take the background neighbour's disparity. For caller
 several views from one pair of maps and check them once. */
 void crossCheckDisparities(Mat& D0, Mat& D1, float gap);
 
+//! crossCheckDisparities() on the device: c0, c1 = the checked D0, D1 (CV_32FC1, validated).
+bool crossCheckDisparitiesDevice(const UMat& D0, const UMat& D1, float gap, UMat& c0, UMat& c1);
+
+/** DisparityFirstWarper::warp() of the pair `im` on the device, without the left-right check
+(the caller runs crossCheckDisparitiesDevice() once per pair of maps): D0, D1 validated
+CV_32FC1 (D1 empty: D0 projected to the right view); view, hole mask and the view's
+disparity Ds (all of the image size, allocated here). */
+bool disparityFirstWarpDevice(const DeviceImages& im, const UMat& D0, const UMat& D1, double s, double colorThreshold,
+                              double gapThreshold, int interpolation, UMat& view, UMat& hole, UMat& viewDisparity);
+
 /** Forward splat of D (validated CV_32FC1) from `left` (source FROM_LEFT) or `right` to s:
 view, hole mask and projected disparity (all of the image size, allocated here). */
 bool forwardWarpDevice(const UMat& left, const UMat& right, const UMat& D, double s, int source, UMat& view,

@@ -1,0 +1,126 @@
+// OpenCL disparity-first renderer (DisparityFirstWarper::warp with UMat, and the
+// DISPARITY_FIRST_WARPING chain) against the CPU path, on the true D0, D1 of the synthetic
+// scene and on estimated ones.
+#include "ocl_test_common.hpp"
+#include "warping.hpp" // detail::crossCheckDisparities(Device)
+
+namespace stereoview_test {
+namespace {
+
+using namespace cv;
+using namespace cv::stereoview;
+
+struct DfwCase
+{
+    int channels;
+    int depth;
+    double s;
+    bool withD1;
+    int interpolation;
+};
+inline void PrintTo(const DfwCase& c, std::ostream* os)
+{
+    *os << c.channels << "ch_" << (c.depth == CV_8U ? "8U" : "32F") << "_s" << c.s << (c.withD1 ? "_D0D1" : "_D0")
+        << (c.interpolation == INTER_CUBIC ? "_cubic" : "_linear");
+}
+
+class OCL_DisparityFirstWarping : public ::testing::TestWithParam<DfwCase> {};
+
+// Tolerances: the projection and crack closing are the CPU's row code, so Ds is identical; the
+// texture is the CPU's per-pixel arithmetic, which the CPU runs with SIMD (fma in the colour
+// test): at most one grey level apart on all but 0.5 % of the pixels, holes identical but for
+// 0.5 % (a colour test that sits on its threshold). Measured: printed per case.
+TEST_P(OCL_DisparityFirstWarping, UMatMatchesMat)
+{
+    OCL_REQUIRE_DEVICE();
+    const DfwCase p = GetParam();
+    const Scene sc = layeredScene(p.channels, Size(192, 144));
+    Mat I0, D0, I1, D1;
+    sc.renderEnds(I0, D0, I1, D1);
+    I0.convertTo(I0, p.depth);
+    I1.convertTo(I1, p.depth);
+    Ptr<DisparityFirstWarper> w = DisparityFirstWarper::create(80.0, 2.0, p.interpolation);
+    Mat v, h, ds;
+    w->warp(I0, I1, D0, p.withD1 ? D1 : Mat(), p.s, v, h, ds);
+
+    UMat uI0 = I0.getUMat(ACCESS_READ), uI1 = I1.getUMat(ACCESS_READ), uD0 = D0.getUMat(ACCESS_READ),
+         uD1 = D1.getUMat(ACCESS_READ), uv, uh, uds;
+    const int64_t before = launches();
+    w->warp(uI0, uI1, uD0, p.withD1 ? uD1 : UMat(), p.s, uv, uh, uds);
+    EXPECT_GT(launches() - before, 0) << "the renderer did not run on the device";
+    ASSERT_EQ(uv.type(), v.type());
+    const double fv = differingFraction(uv.getMat(ACCESS_READ), v, 1.0);
+    const double fh = differingFraction(uh.getMat(ACCESS_READ), h);
+    const double fd = differingFraction(uds.getMat(ACCESS_READ), ds);
+    std::printf("view %.4f %% > 1 level, holes %.4f %%, Ds %.4f %% differ\n", 100 * fv, 100 * fh, 100 * fd);
+    EXPECT_LT(fv, 0.005);
+    EXPECT_LT(fh, 0.005);
+    EXPECT_LT(fd, 0.005);
+    if (p.s == 0.0 || p.s == 1.0) // the inputs back, exactly
+    {
+        EXPECT_EQ(maxAbsDiff(uv.getMat(ACCESS_READ), p.s == 0.0 ? I0 : I1), 0.0);
+        EXPECT_EQ(countNonZero(uh.getMat(ACCESS_READ)), 0);
+    }
+}
+
+INSTANTIATE_TEST_CASE_P(OCL, OCL_DisparityFirstWarping,
+                        ::testing::Values(DfwCase{ 3, CV_8U, 0.5, true, INTER_CUBIC },
+                                          DfwCase{ 3, CV_8U, 0.3, true, INTER_CUBIC },
+                                          DfwCase{ 3, CV_8U, 0.7, false, INTER_CUBIC },
+                                          DfwCase{ 3, CV_32F, 0.5, true, INTER_LINEAR },
+                                          DfwCase{ 1, CV_8U, 0.25, true, INTER_LINEAR },
+                                          DfwCase{ 1, CV_32F, 0.5, false, INTER_CUBIC },
+                                          DfwCase{ 3, CV_8U, 0.0, true, INTER_CUBIC },
+                                          DfwCase{ 3, CV_8U, 1.0, true, INTER_CUBIC },
+                                          DfwCase{ 3, CV_8U, 1.0, false, INTER_LINEAR }));
+
+// The left-right check on the device (estimated maps have inconsistent pixels): the checked maps
+// are the CPU's exactly (the same comparisons on the same floats, the same row fill).
+TEST(OCL_DisparityFirstWarping, CrossCheckExact)
+{
+    OCL_REQUIRE_DEVICE();
+    Pair pair(3);
+    Ptr<DisparityEstimator> est = DisparityEstimator::create(createCostAggregator("sq"), 32);
+    Mat D0, D1;
+    est->compute(pair.left, pair.right, D0, 0.0);
+    est->compute(pair.right, pair.left, D1, 0.0); // a stand-in right map: many inconsistencies
+    Mat c0 = D0.clone(), c1 = D1.clone();
+    cv::stereoview::detail::crossCheckDisparities(c0, c1, 2.f);
+    ASSERT_GT(norm(c0, D0, NORM_INF), 0.0) << "the check rejected nothing: the test shows nothing";
+    UMat u0, u1;
+    ASSERT_TRUE(cv::stereoview::detail::crossCheckDisparitiesDevice(D0.getUMat(ACCESS_READ), D1.getUMat(ACCESS_READ),
+                                                                    2.f, u0, u1));
+    EXPECT_EQ(maxAbsDiff(u0.getMat(ACCESS_READ), c0), 0.0);
+    EXPECT_EQ(maxAbsDiff(u1.getMat(ACCESS_READ), c1), 0.0);
+}
+
+// The whole chain in DISPARITY_FIRST_WARPING mode on UMat: D0 and D1 estimated on the device,
+// checked once, every view rendered and hole-filled there. Tolerances as OCL_Synthesis.
+TEST(OCL_DisparityFirstWarping, ChainMatchesCpu)
+{
+    OCL_REQUIRE_DEVICE();
+    Pair pair(3);
+    for (const char* a : { "sq", "aw", "sgm" })
+    {
+        Ptr<ViewSynthesizer> vs = ViewSynthesizer::create(createCostAggregator(a), DISPARITY_FIRST_WARPING, 32);
+        const std::vector<double> positions = { 0.25, 0.5, 0.75 };
+        std::vector<Mat> views;
+        vs->synthesizeViews(pair.left, pair.right, positions, views);
+        std::vector<UMat> uviews;
+        const int64_t before = launches();
+        vs->synthesizeViews(pair.left.getUMat(ACCESS_READ), pair.right.getUMat(ACCESS_READ), positions, uviews);
+        EXPECT_GT(launches() - before, 10) << a << ": the chain did not run on the device";
+        ASSERT_EQ(uviews.size(), views.size());
+        for (size_t i = 0; i < views.size(); i++)
+            EXPECT_LT(differingFraction(uviews[i].getMat(ACCESS_READ), views[i], 1.0), 0.01) << a << " view " << i;
+        Mat v, d;
+        vs->synthesize(pair.left, pair.right, 0.5, v, d);
+        UMat uv, ud;
+        vs->synthesize(pair.left.getUMat(ACCESS_READ), pair.right.getUMat(ACCESS_READ), 0.5, uv, ud);
+        EXPECT_LT(differingFraction(uv.getMat(ACCESS_READ), v, 1.0), 0.01) << a;
+        EXPECT_LT(differingFraction(ud.getMat(ACCESS_READ), d), 0.005) << a;
+    }
+}
+
+} // namespace
+} // namespace stereoview_test
