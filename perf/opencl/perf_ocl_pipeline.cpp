@@ -105,15 +105,21 @@ double processCpuMs()
     return (u.ru_utime.tv_sec + u.ru_stime.tv_sec) * 1e3 + (u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-3;
 }
 
+//! The mode in benchmark names: forward (the paper's splat), inverse, disparity_first.
+static std::string modeName(int mode)
+{
+    return mode == FORWARD_WARPING ? "forward" : mode == INVERSE_WARPING ? "inverse" : "disparity_first";
+}
+
 /* Compare/teddy/<aggregator>/<mode>/ocl_vs_cpu: the CPU path (Mat) and the device path (UMat)
    alternately in one loop, so both see the same machine load; counters: the best wall time
    and the best process CPU time of each path, and their ratios (device / CPU). */
 void registerComparison(const std::string& scn)
 {
     for (const String& an : getCostAggregatorNames())
-        for (int mode : { FORWARD_WARPING, INVERSE_WARPING })
+        for (int mode : { FORWARD_WARPING, INVERSE_WARPING, DISPARITY_FIRST_WARPING })
         {
-            const std::string a = an, m = mode == FORWARD_WARPING ? "forward" : "inverse";
+            const std::string a = an, m = modeName(mode);
             reg("Compare/" + scn + "/" + a + "/" + m + "/ocl_vs_cpu", [scn, a, mode](benchmark::State& st) {
                 const DeviceScene& ds = deviceScene(scn);
                 if (!sceneOk(st, *ds.sc) || !oclReady(st)) return;
@@ -156,9 +162,9 @@ void registerOpenCL()
     for (const String& an : getCostAggregatorNames())
     {
         const std::string a = an;
-        for (int mode : { FORWARD_WARPING, INVERSE_WARPING })
+        for (int mode : { FORWARD_WARPING, INVERSE_WARPING, DISPARITY_FIRST_WARPING })
         {
-            const std::string m = mode == FORWARD_WARPING ? "forward" : "inverse";
+            const std::string m = modeName(mode);
             minTime(reg("Synthesize/" + scn + "/" + a + "/" + m + "/ocl", [scn, a, mode](benchmark::State& st) {
                 const DeviceScene& ds = deviceScene(scn);
                 if (!sceneOk(st, *ds.sc) || !oclReady(st)) return;

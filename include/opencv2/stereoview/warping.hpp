@@ -108,7 +108,13 @@ holes (viewDisparity = D0 at s = 0, D1 at s = 1, D0 projected to s = 1 without D
 
 Disparities: `CV_32FC1` (pixels, #INVALID_DISPARITY for unknown) or `CV_16SC1` x16 of
 cv::StereoBM / cv::StereoSGBM (negative = unknown); finite, >= 0 or invalid, below the image
-width; D0 and D1 of the image size and of the same type. */
+width; D0 and D1 of the image size and of the same type.
+
+OpenCL: with `UMat` images, disparities (`CV_32FC1`) and view, and cv::ocl::useOpenCL(),
+warp() runs on the device (src/opencl/disparity_first_warping.cl: the check and the projection a
+row per work-item, the CPU's row code; the texture a pixel per work-item); `CV_16SC1` maps take
+the CPU path. ViewSynthesizer's #DISPARITY_FIRST_WARPING on `UMat` estimates D0 and D1, checks
+them and renders every view on the device. */
 class CV_EXPORTS_W DisparityFirstWarper : public Warper
 {
 public:
