@@ -38,7 +38,7 @@ static const char* kUsage =
     "                       ViewSynthesizer::synthesizeViews (forward: D0 and D1 once,\n"
     "                       splat: D0 once, inverse: Ds per view)\n"
     "Chain\n"
-    "  --aggregator A       sq | sh | bo | tr | aw | sgm (default tr)\n"
+    "  --aggregator A       sq | sh | bo | tr | aw | sgm (default sgm, as synthesize())\n"
     "  --mode M             forward | splat | inverse (default inverse); forward: D0 and D1\n"
     "                       once, DisparityFirstWarper from both cameras (CPU only); splat:\n"
     "                       the paper's forward path (D0 splat, ForwardWarper)\n"
@@ -144,7 +144,7 @@ int main(int argc, char** argv)
             throw UsageError("give either --s or --views, not both");
         const double s = args.real("s", 0.5, 0.0, 1.0);
         const int numViews = (int)args.integer("views", 0, 2, 10000);
-        const std::string aggName = args.choice("aggregator", "tr", aggregatorNames());
+        const std::string aggName = args.choice("aggregator", "sgm", aggregatorNames());
         const int mode = parseMode(args.choice("mode", "inverse", {"forward", "splat", "inverse"}));
         const int numDisparities = (int)args.integer("num-disparities", 0, 0, 1 << 20);
         const int truncation = (int)args.integer("truncation", 32, 1, 255);

@@ -44,6 +44,24 @@ TEST(Synthesis, SyntheticLayeredSceneCentreView)
         }
 }
 
+// The one-shot function's defaults are the evaluation's choice (doc/evaluation.md): sgm, inverse
+// warping, integer disparities, the estimated range; the same view as that ViewSynthesizer.
+TEST(Synthesis, OneShotDefaultsAreTheSemiGlobalInverseChain)
+{
+    const Scene sc = stereoview_test::layeredScene();
+    Mat I0, D0, I1, D1;
+    sc.renderEnds(I0, D0, I1, D1);
+    Mat byDefault, explicitChain;
+    synthesize(I0, I1, byDefault);
+    Ptr<ViewSynthesizer> vs = ViewSynthesizer::create(createCostAggregator("sgm"), INVERSE_WARPING, 0);
+    EXPECT_FALSE(vs->getSubpixelRefinement());
+    vs->synthesize(I0, I1, 0.5, explicitChain);
+    EXPECT_EQ(stereoview_test::maxAbsDiff(byDefault, explicitChain), 0.0);
+    Mat trView;
+    synthesize(I0, I1, trView, 0.5, "tr");
+    EXPECT_GT(stereoview_test::maxAbsDiff(byDefault, trView), 0.0); // the default is not tr's chain
+}
+
 TEST(Synthesis, EndViewsGiveBackTheInputs)
 {
     Scene sc = stereoview_test::layeredScene();
