@@ -190,14 +190,15 @@ inline float sample(__global const float* row, int W, float p, int c)
     const float fl = floor(p), t = p - fl;
     const int i = (int)fl, Wm1 = W - 1;
 #ifdef CUBIC
-    const float A = -0.75f;
-    const float w0 = ((A * (t + 1.f) - 5.f * A) * (t + 1.f) + 8.f * A) * (t + 1.f) - 4.f * A;
-    const float w1 = ((A + 2.f) * t - (A + 3.f)) * t * t + 1.f;
-    const float u = 1.f - t;
-    const float w2 = ((A + 2.f) * u - (A + 3.f)) * u * u + 1.f;
-    const float w3 = 1.f - w0 - w1 - w2;
-    return w0 * row[clamp(i - 1, 0, Wm1) * PS + c] + w1 * row[clamp(i, 0, Wm1) * PS + c] +
-           w2 * row[clamp(i + 1, 0, Wm1) * PS + c] + w3 * row[clamp(i + 2, 0, Wm1) * PS + c];
+    // the CPU's sampleCubic() operation by operation: the outer taps' polynomial at t + 1, the
+    // inner ones' at t and 1 - t (two lanes), the last weight from the sum
+    const float A = -0.75f, t1 = t + 1.f;
+    const float w0 = ((A * t1 - 5.f * A) * t1 + 8.f * A) * t1 - 4.f * A;
+    const float2 in = (float2)(t, 1.f - t);
+    const float2 w12 = ((A + 2.f) * in - (A + 3.f)) * in * in + 1.f;
+    const float w3 = 1.f - w0 - w12.x - w12.y;
+    return w0 * row[clamp(i - 1, 0, Wm1) * PS + c] + w12.x * row[clamp(i, 0, Wm1) * PS + c] +
+           w12.y * row[clamp(i + 1, 0, Wm1) * PS + c] + w3 * row[clamp(i + 2, 0, Wm1) * PS + c];
 #else
     const float l = row[clamp(i, 0, Wm1) * PS + c], h = row[clamp(i + 1, 0, Wm1) * PS + c];
     return l + t * (h - l);
