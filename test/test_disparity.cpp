@@ -247,27 +247,57 @@ TEST(DisparityEstimator, RejectsBadInput)
 } // namespace
 
 namespace {
-// The estimate on real scenes: covers the true maximum (rounded) without more than ~25 % + 12
-// extra planes. Measured S: teddy 57 (needs 54), cones 65 (56), venus 29 (21), conesH 137 (112).
+// The estimate on every shared scene (issue 12, part 4): never below the true maximum (rounded)
+// + 1, and within +15 % (at least +4 planes) of it except where stated. Measured S (needed):
+// Art 127 (113), Books 123 (112), Dolls 119 (112), Laundry 127 (117), Moebius 123 (110),
+// Reindeer 123 (102, +21 %), cones 60 (56), conesH 119 (112), teddy 54 (54), tsukuba 36 (29,
+// +24 %), venus 26 (21, +24 %); the upper bound is the measured S + 2 (the estimate is
+// deterministic; the margin absorbs a changed resize rounding).
 TEST(DisparityRange, CoversMiddleburyRanges)
 {
-    struct C { const char* left; const char* right; const char* truth; double scale; };
-    const C cases[] = { { "teddy/im2.png", "teddy/im6.png", "teddy/disp2.pgm", 4 },
-                        { "cones/im2.png", "cones/im6.png", "cones/disp2.pgm", 4 },
-                        { "venus/view1.png", "venus/view5.png", "venus/disp1__.png", 8 },
-                        { "conesH/view1.png", "conesH/view5.png", "conesH/disp1.png", 2 } };
+    struct C { const char* left; const char* right; const char* truth0; const char* truth1; double scale; int measured; };
+    const C cases[] = {
+        { "Art/view1.png", "Art/view5.png", "Art/disp1.png", "Art/disp5.png", 2, 127 },
+        { "Books/view1.png", "Books/view5.png", "Books/disp1.png", "Books/disp5.png", 2, 123 },
+        { "Dolls/view1.png", "Dolls/view5.png", "Dolls/disp1.png", "Dolls/disp5.png", 2, 119 },
+        { "Laundry/view1.png", "Laundry/view5.png", "Laundry/disp1_.png", "Laundry/disp5_.png", 2, 127 },
+        { "Moebius/view1.png", "Moebius/view5.png", "Moebius/disp1.png", "Moebius/disp5.png", 2, 123 },
+        { "Reindeer/view1.png", "Reindeer/view5.png", "Reindeer/disp1.png", "Reindeer/disp5.png", 2, 123 },
+        { "cones/im2.png", "cones/im6.png", "cones/disp2.pgm", "cones/disp6.pgm", 4, 60 },
+        { "conesH/view1.png", "conesH/view5.png", "conesH/disp1.png", "conesH/disp5.png", 2, 119 },
+        { "teddy/im2.png", "teddy/im6.png", "teddy/disp2.pgm", "teddy/disp6.pgm", 4, 54 },
+        // Tsukuba's truth is for col3; col2-col4 disparity = 2 * value / 16
+        { "tsukuba/scene1.row3.col2.ppm", "tsukuba/scene1.row3.col4.ppm", "tsukuba/truedisp.row3.col3.pgm", "", 8, 36 },
+        { "venus/view1.png", "venus/view5.png", "venus/disp1__.png", "venus/disp5__.png", 8, 26 } };
     SKIP_WITHOUT_MIDDLEBURY(cases[0].left);
     const std::string dir = stereoview_test::middleburyDir() + "/";
     for (const C& c : cases)
     {
         cv::Mat L = stereoview_io::readImage(dir + c.left), R = stereoview_io::readImage(dir + c.right);
-        double maxTruth = 0;
-        cv::minMaxLoc(stereoview_io::readGray(dir + c.truth), nullptr, &maxTruth);
-        const int needed = (int)std::floor(maxTruth / c.scale + 0.5) + 1; // WTA must reach round(max)
+        double m0 = 0, m1 = 0;
+        cv::minMaxLoc(stereoview_io::readGray(dir + c.truth0), nullptr, &m0);
+        if (*c.truth1)
+            cv::minMaxLoc(stereoview_io::readGray(dir + c.truth1), nullptr, &m1);
+        const int needed = (int)std::floor(std::max(m0, m1) / c.scale + 0.5) + 1; // WTA must reach round(max)
         const int S = cv::stereoview::estimateDisparityRange(L, R);
         EXPECT_GE(S, needed) << c.left;
-        EXPECT_LE(S, 1.25 * needed + 12) << c.left;
+        EXPECT_LE(S, c.measured + 2) << c.left << " needed " << needed;
     }
+}
+
+// The estimate at 7200x6000 (Teddy upscaled 16x per axis: true maximum 52.75 * 16 = 844, 845 planes
+// needed): measured 881 (the previous estimate gave 2069); bound +15 %.
+TEST(DisparityRange, CoversAnUpscaledPair)
+{
+    SKIP_WITHOUT_MIDDLEBURY("teddy/im2.png");
+    const std::string dir = stereoview_test::middleburyDir() + "/";
+    cv::Mat L, R;
+    cv::resize(stereoview_io::readImage(dir + "teddy/im2.png"), L, cv::Size(), 16, 16, cv::INTER_LINEAR);
+    cv::resize(stereoview_io::readImage(dir + "teddy/im6.png"), R, cv::Size(), 16, 16, cv::INTER_LINEAR);
+    ASSERT_EQ(L.size(), cv::Size(7200, 6000));
+    const int needed = 845, S = cv::stereoview::estimateDisparityRange(L, R);
+    EXPECT_GE(S, needed);
+    EXPECT_LE(S, (int)std::ceil(1.15 * needed));
 }
 } // namespace
 
