@@ -31,7 +31,7 @@ const double kMarginCoarse = 2.5;    // coarse pixels added (Teddy: its floor, 7
 struct CoarseMatcher
 {
     std::vector<Mat> L, R; // coarse float planes
-    int W = 0, H = 0, S = 0, cn = 0, r = 0, rh = 0; // vertical, horizontal window radius
+    int W = 0, H = 0, S = 0, cn = 0, rh = 0; // rh: horizontal window radius (the window is one row)
 
     //! Cost row of image row y into out[d * W + x]; x < d (no right sample) gets the truncation.
     void costRow(int y, float* out) const
@@ -77,93 +77,114 @@ struct CoarseMatcher
     void band(int y0, int y1, std::vector<int>& hist) const
     {
         const size_t n = (size_t)S * W;
-        const int ring = 2 * r + 2;
-        std::vector<float> rows((size_t)ring * n), V(n, 0.f), A(n);
-        std::vector<float> invX(W), bestL(W), secL(W), bestR(W), secR(W);
-        std::vector<int> dL(W), dR(W);
+        std::vector<float> C(n), A(n);
+        std::vector<float> invX(W), bestL(W), secL(W), bestR(W), secR(W), dL(W), dR(W);
         for (int x = 0; x < W; x++)
             invX[x] = 1.f / (float)(std::min(W - 1, x + rh) - std::max(0, x - rh) + 1);
-        auto slot = [&](int y) { return &rows[(size_t)(((y % ring) + ring) % ring) * n]; };
-        auto addRow = [&](const float* src, float sign) {
-            int i = 0;
+        const float keep = (float)(1.0 - kUniqueness);
 #if CV_SIMD
-            const int VL = v_float32::nlanes;
-            const v_float32 vs = vx_setall_f32(sign);
-            for (; i <= (int)n - VL; i += VL)
-                v_store(&V[i], v_fma(vs, vx_load(src + i), vx_load(&V[i])));
+        const int VL = v_float32::nlanes;
+        const v_float32 vone = vx_setall_f32(1.f), vinf = vx_setall_f32(FLT_MAX);
 #endif
-            for (; i < (int)n; i++)
-                V[i] += sign * src[i];
-        };
-        // rows y0-r .. y0+r-1 in V (clipped to the image); the loop adds y+r
-        for (int yy = std::max(0, y0 - r); yy < std::min(H, y0 + r); yy++)
-        {
-            costRow(yy, slot(yy));
-            addRow(slot(yy), 1.f);
-        }
         for (int y = y0; y < y1; y++)
         {
-            if (y + r < H)
-            {
-                costRow(y + r, slot(y + r));
-                addRow(slot(y + r), 1.f);
-            }
-            if (y - r - 1 >= 0)
-                addRow(slot(y - r - 1), -1.f);
-            // horizontal box (clipped, renormalised: the right WTA compares different x)
+            costRow(y, C.data());
+            // horizontal box of 2*rh+1 (clipped and renormalised: the right WTA compares
+            // different x)
             for (int d = 0; d < S; d++)
             {
-                const float* v = &V[(size_t)d * W];
+                const float* v = &C[(size_t)d * W];
                 float* a = &A[(size_t)d * W];
-                float acc = 0.f;
-                for (int x = 0; x < std::min(rh, W); x++)
-                    acc += v[x];
-                for (int x = 0; x < W; x++)
+                int x = 0;
+                for (; x < std::min(rh, W); x++)
                 {
-                    if (x + rh < W)
-                        acc += v[x + rh];
-                    if (x - rh - 1 >= 0)
-                        acc -= v[x - rh - 1];
+                    float acc = 0.f;
+                    for (int k = 0; k <= std::min(W - 1, x + rh); k++)
+                        acc += v[k];
+                    a[x] = acc * invX[x];
+                }
+#if CV_SIMD
+                for (; x <= W - rh - VL; x += VL)
+                {
+                    v_float32 acc = vx_load(v + x - rh);
+                    for (int k = -rh + 1; k <= rh; k++)
+                        acc += vx_load(v + x + k);
+                    v_store(a + x, acc * vx_load(&invX[x]));
+                }
+#endif
+                for (; x < W; x++)
+                {
+                    float acc = 0.f;
+                    for (int k = x - rh; k <= std::min(W - 1, x + rh); k++)
+                        acc += v[k];
                     a[x] = acc * invX[x];
                 }
             }
-            // left WTA over d <= x, right WTA over d <= W-1-xr; then the runner-up more than one
-            // disparity away from each winner
+            // left WTA over d <= x, right WTA over d <= W-1-xr (the first minimum), then the
+            // runner-up more than one disparity away from each winner
             std::fill(bestL.begin(), bestL.end(), FLT_MAX);
             std::fill(bestR.begin(), bestR.end(), FLT_MAX);
             std::fill(secL.begin(), secL.end(), FLT_MAX);
             std::fill(secR.begin(), secR.end(), FLT_MAX);
-            std::fill(dL.begin(), dL.end(), -1);
-            std::fill(dR.begin(), dR.end(), -1);
-            for (int d = 0; d < S; d++)
-            {
-                const float* a = &A[(size_t)d * W];
-                for (int x = d; x < W; x++)
+            std::fill(dL.begin(), dL.end(), -1.f);
+            std::fill(dR.begin(), dR.end(), -1.f);
+            for (int pass = 0; pass < 2; pass++)
+                for (int d = 0; d < S; d++)
                 {
-                    const float c = a[x];
-                    if (c < bestL[x]) { bestL[x] = c; dL[x] = d; }
-                    const int xr = x - d;
-                    if (c < bestR[xr]) { bestR[xr] = c; dR[xr] = d; }
+                    const float* a = &A[(size_t)d * W];
+                    const float fd = (float)d;
+                    float* bl = &bestL[0];
+                    float* br = &bestR[0] - d; // br[x] = bestR[x - d]
+                    float* ql = pass ? &secL[0] : &dL[0];
+                    float* qr = pass ? &secR[0] - d : &dR[0] - d;
+                    const float* wl = &dL[0];
+                    const float* wr = &dR[0] - d;
+                    int x = d;
+#if CV_SIMD
+                    const v_float32 vd = vx_setall_f32(fd);
+                    for (; x <= W - VL; x += VL)
+                    {
+                        const v_float32 c = vx_load(a + x);
+                        if (pass == 0)
+                        {
+                            const v_float32 lb = vx_load(bl + x), rb = vx_load(br + x);
+                            const v_float32 ml = c < lb, mr = c < rb;
+                            v_store(bl + x, v_select(ml, c, lb));
+                            v_store(ql + x, v_select(ml, vd, vx_load(ql + x)));
+                            v_store(br + x, v_select(mr, c, rb));
+                            v_store(qr + x, v_select(mr, vd, vx_load(qr + x)));
+                        }
+                        else
+                        {
+                            // |d - winner| > 1: the runner-up candidates
+                            const v_float32 fl = v_abs(vd - vx_load(wl + x)) > vone;
+                            const v_float32 fr = v_abs(vd - vx_load(wr + x)) > vone;
+                            v_store(ql + x, v_min(vx_load(ql + x), v_select(fl, c, vinf)));
+                            v_store(qr + x, v_min(vx_load(qr + x), v_select(fr, c, vinf)));
+                        }
+                    }
+#endif
+                    for (; x < W; x++)
+                    {
+                        const float c = a[x];
+                        if (pass == 0)
+                        {
+                            if (c < bl[x]) { bl[x] = c; ql[x] = fd; }
+                            if (c < br[x]) { br[x] = c; qr[x] = fd; }
+                        }
+                        else
+                        {
+                            if (std::abs(fd - wl[x]) > 1.f) ql[x] = std::min(ql[x], c);
+                            if (std::abs(fd - wr[x]) > 1.f) qr[x] = std::min(qr[x], c);
+                        }
+                    }
                 }
-            }
-            for (int d = 0; d < S; d++)
-            {
-                const float* a = &A[(size_t)d * W];
-                for (int x = d; x < W; x++)
-                {
-                    const float c = a[x];
-                    if (std::abs(d - dL[x]) > 1 && c < secL[x]) secL[x] = c;
-                    const int xr = x - d;
-                    if (std::abs(d - dR[xr]) > 1 && c < secR[xr]) secR[xr] = c;
-                }
-            }
-            const float keep = (float)(1.0 - kUniqueness);
             for (int x = 0; x < W; x++)
             {
-                const int d = dL[x];
+                const int d = (int)dL[x];
                 if (d < 0 || !(bestL[x] <= keep * secL[x]))
                     continue;
-                const int xr = x - d, e = dR[xr];
+                const int xr = x - d, e = (int)dR[xr];
                 if (e < 0 || std::abs(e - d) > 1 || !(bestR[xr] <= keep * secR[xr]))
                     continue;
                 hist[d]++;
@@ -218,7 +239,6 @@ int estimateDisparityRange(InputArray left, InputArray right)
     m.H = l.rows;
     m.cn = Lp.channels();
     m.S = std::max(1, std::min(m.W - 1, m.W / 2));
-    m.r = 0; // one row: the nearest points are often a floor in the last rows (Teddy: 7 of 375)
     m.rh = std::min(4, (m.W - 1) / 2);
     const double scale = (double)f; // full-size pixels per coarse pixel
     std::vector<int> hist(m.S, 0);
