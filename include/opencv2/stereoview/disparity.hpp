@@ -82,10 +82,15 @@ CV_EXPORTS_W void refineDisparityMedian(InputArray disparity, OutputArray refine
 
 /** @brief Estimates the disparity range a scene uses ("model only what the scene requires").
 
-A coarse pass: both images are reduced by 4 (cv::pyrDown twice; less for small images),
-a square-window WTA runs over the whole coarse width/2 range, and the range is
-the 99.5th percentile of the disparities of left-right-consistent coarse pixels, scaled back,
-plus a margin of two coarse pixels, at least 16 and less than the width.
+A coarse pass: both images are reduced by one area average (a power of two) to at most 256
+columns whatever their size, a 1x9-window TAD matcher searches disparities 0..coarse width/2
+for the left and the right image, and only left-right-consistent matches whose best cost is
+at most 85 % of the best cost more than one disparity away vote. The range is the largest
+voted disparity whose neighbourhood (d-1..d+1) holds 0.4 % of the votes (at least the 99th
+percentile), plus a margin of 2.5 coarse pixels, scaled back; at least 16 and less than the
+width. On the eleven shared Middlebury scenes it never falls below the true largest disparity
++ 1 and exceeds it by 0..24 % (doc/evaluation.md); a few milliseconds at 450x375, nothing of
+full size is allocated (7200x6000: about 0.1 s, mostly the reduction).
 @return S, the number of disparities to search (0..S-1). */
 CV_EXPORTS_W int estimateDisparityRange(InputArray left, InputArray right);
 
