@@ -217,9 +217,9 @@ TEST(DisparityRange, CoversTheTrueRangeWithoutWastingMuch)
         const int S = estimateDisparityRange(L, R);
         const int needed = (int)c.fg + 1; // disparities 0..fg
         EXPECT_GE(S, needed) << "fg=" << c.fg;
-        // coarse pass at 1/4 resolution: margin of 2 coarse pixels (8) + rounding, at least 16;
-        // measured S - needed = 8, 8, 7, 10 for the four cases
-        EXPECT_LE(S, std::max(16, needed + 14)) << "fg=" << c.fg;
+        // coarse level at most 256 wide (factor 1 or 2 here), margin 2.5 coarse pixels:
+        // measured S - needed = 4, 4, 8, 7 for the four cases; bound measured + 2
+        EXPECT_LE(S, needed + 10) << "fg=" << c.fg;
 
         auto est = DisparityEstimator::create(SquareWindowAggregator::create(11), 0);
         Mat d;
