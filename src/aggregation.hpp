@@ -70,7 +70,7 @@ void boxAggregateBand(const Mat& cost, int costRow0, int y0, int y1, int radius,
                       BandScratch& scratch, int scratchBase = 0);
 
 //! Aggregator implementation behind a public CostAggregator (nullptr for foreign ones).
-const BandAggregation* bandAggregation(const CostAggregator* aggregator);
+CV_EXPORTS const BandAggregation* bandAggregation(const CostAggregator* aggregator);
 
 /** An aggregator that needs the whole disparity range at once (SGM) and cannot stream plane
 by plane: the plane sweep (sweepDisparities) hands it the images and takes the raw WTA map. */
@@ -207,7 +207,7 @@ const int kBoxBlock = 32;
 inside [0, W). O(1) per pixel for large R, direct SIMD taps for small R. */
 void boxSumRow(const float* in, float* out, int W, int R);
 //! Horizontal min over in[x-R..x+R] clipped to [0, W).
-void minRow(const float* in, float* out, int W, int R);
+CV_EXPORTS void minRow(const float* in, float* out, int W, int R);
 
 /** Writes `aggregator` as the map `key` (its own write(): "name" is its getDefaultName()),
 the one format in which every class that holds an aggregator saves it. */

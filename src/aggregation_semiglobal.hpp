@@ -42,7 +42,7 @@ public:
 H x W*Sp, the summed path costs (lanes >= S undefined), and `disparity` CV_32F, the WTA
 over d < S with ties to the smaller d. Integer arithmetic: the result does not depend on the
 thread count. */
-void semiGlobalAggregate(const SgmCostSource& source, const Mat& guide, const SgmParams& p, Mat& volume,
+CV_EXPORTS void semiGlobalAggregate(const SgmCostSource& source, const Mat& guide, const SgmParams& p, Mat& volume,
                          Mat& disparity);
 
 } // namespace detail

@@ -18,7 +18,7 @@ bool handleHolesDevice(const UMat& left, const UMat& right, double s, UMat& view
 
 /** HoleHandler::handle() in place on UMat view / viewDisparity; `lastBorderWidth` (optional)
 receives the Bw used. False: the CPU path runs. */
-bool ocl_handleHoles(InputArray left, InputArray right, double s, InputOutputArray view, InputArray holeMask,
+CV_EXPORTS bool ocl_handleHoles(InputArray left, InputArray right, double s, InputOutputArray view, InputArray holeMask,
                      InputOutputArray viewDisparity, int borderWidth, double gapThreshold, int* lastBorderWidth);
 
 } // namespace detail

@@ -18,19 +18,29 @@ std::atomic<int64> g_launches(0);
 /* A program's source: common.cl, then for a last aggregation pass fused with the WTA
    (-D FUSE_WTA) disparity_selection.cl, then the stage's file; cl2cpp embeds each file on its
    own and OpenCL C cannot #include embedded text. Made once per combination. */
-const ocl::ProgramSource& programSource(const ocl::ProgramSource& stage, bool withSelection)
+const ocl::ProgramSource& programSource(const ocl::internal::ProgramEntry& stage, bool withSelection)
 {
     static std::mutex mtx;
-    static std::map<std::pair<const ocl::ProgramSource*, bool>, ocl::ProgramSource> composed;
+    typedef std::pair<const ocl::internal::ProgramEntry*, bool> Key;
+    static std::map<Key, ocl::ProgramSource> composed;
     std::lock_guard<std::mutex> lock(mtx);
-    const std::pair<const ocl::ProgramSource*, bool> key(&stage, withSelection);
-    std::map<std::pair<const ocl::ProgramSource*, bool>, ocl::ProgramSource>::iterator it = composed.find(key);
+    const Key key(&stage, withSelection);
+    std::map<Key, ocl::ProgramSource>::iterator it = composed.find(key);
     if (it == composed.end())
     {
-        String code = ocl::stereoview::common_oclsrc.source() + "\n";
+        // The entries' text (programCode): OpenCV's ProgramSource::source() refuses a source
+        // of static lifetime, which is what a ProgramEntry converts to.
+        String code = String(ocl::stereoview::common_oclsrc.programCode) + "\n";
+        String hash = ocl::stereoview::common_oclsrc.programHash;
         if (withSelection)
-            code += ocl::stereoview::disparity_selection_oclsrc.source() + "\n";
-        it = composed.insert(std::make_pair(key, ocl::ProgramSource(code + stage.source()))).first;
+        {
+            code += String(ocl::stereoview::disparity_selection_oclsrc.programCode) + "\n";
+            hash += ocl::stereoview::disparity_selection_oclsrc.programHash;
+        }
+        code += stage.programCode;
+        hash += stage.programHash;
+        const String name = String(stage.name) + (withSelection ? "+wta" : "");
+        it = composed.insert(std::make_pair(key, ocl::ProgramSource(stage.module, name, code, hash))).first;
     }
     return it->second;
 }
@@ -39,7 +49,7 @@ const ocl::ProgramSource& programSource(const ocl::ProgramSource& stage, bool wi
    them too, but keying by our own string avoids even its source hashing, and a failed build
    is remembered (no retry per call). Kernels are created per call from the cached program
    (clCreateKernel is cheap; a cv::ocl::Kernel object cannot be re-run while in flight). */
-ocl::Program getProgram(const ocl::ProgramSource& stage, const String& opts, bool withSelection)
+ocl::Program getProgram(const ocl::internal::ProgramEntry& stage, const String& opts, bool withSelection)
 {
     static std::mutex mtx;
     static std::map<std::string, ocl::Program> cache;
@@ -83,7 +93,7 @@ int64 oclKernelLaunches()
     return g_launches.load();
 }
 
-Launch::Launch(const char* name, const ocl::ProgramSource& src, const String& opts, const WtaTarget* wta)
+Launch::Launch(const char* name, const ocl::internal::ProgramEntry& src, const String& opts, const WtaTarget* wta)
 {
     const String o = !wta ? opts : opts + (wta->below ? " -D FUSE_WTA -D SUBPIXEL" : " -D FUSE_WTA");
     ocl::Program p = getProgram(src, o, wta != nullptr);
@@ -118,7 +128,7 @@ String typeOpt(int npack)
     return npack == 1 ? String("-D T=float -D NPACK=1") : format("-D T=float%d -D NPACK=%d", npack, npack);
 }
 
-bool devicePlanePass(const char* name, const ocl::ProgramSource& src, const String& opts, const UMat& in, UMat& out,
+bool devicePlanePass(const char* name, const ocl::internal::ProgramEntry& src, const String& opts, const UMat& in, UMat& out,
                      const WtaTarget* wta)
 {
     if (wta)

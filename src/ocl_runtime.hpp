@@ -67,7 +67,8 @@ struct WtaTarget
     UMat* prev;
 };
 
-/** One kernel launch: the program of `src` (composed as common.cl [+ disparity_selection.cl
+/** One kernel launch: the program of `src` (an embedded file, `ocl::stereoview::<file>_oclsrc`
+as OpenCV's cl2cpp or cmake/cl2cpp.cmake emits it; composed as common.cl [+ disparity_selection.cl
 for a fused last pass] + `src`, built once per options and context), its arguments in order,
 and a run over a 1-D or 2-D range with the module's work-group size. */
 struct Launch
@@ -75,9 +76,9 @@ struct Launch
     ocl::Kernel k;
     int n = 0; // arguments set so far
 
-    Launch(const char* name, const ocl::ProgramSource& src, const String& opts) : Launch(name, src, opts, nullptr) {}
+    Launch(const char* name, const ocl::internal::ProgramEntry& src, const String& opts) : Launch(name, src, opts, nullptr) {}
     //! Final aggregation pass: fused with the WTA update when `wta` is given.
-    Launch(const char* name, const ocl::ProgramSource& src, const String& opts, const WtaTarget* wta);
+    Launch(const char* name, const ocl::internal::ProgramEntry& src, const String& opts, const WtaTarget* wta);
 
     bool ok() const { return !k.empty(); }
     //! Appends arguments after those already set.
@@ -98,7 +99,7 @@ typedef ocl::KernelArg KA;
 
 /** One (kernel, options) pass in -> out over a whole plane of in's type, or, with `wta`,
 fused with the WTA update (out only gives the size arguments then). */
-bool devicePlanePass(const char* name, const ocl::ProgramSource& src, const String& opts, const UMat& in, UMat& out,
+bool devicePlanePass(const char* name, const ocl::internal::ProgramEntry& src, const String& opts, const UMat& in, UMat& out,
                      const WtaTarget* wta = nullptr);
 
 //! Disparity lanes per work-item in the front end's plane sweep (float8).

@@ -20,6 +20,12 @@
 #ifndef CV_INSTRUMENT_REGION
 #define CV_INSTRUMENT_REGION()
 #endif
+// OpenCV's build defines these for dispatched files (*.simd.hpp, cv_cpu_dispatch.h); the
+// standalone build compiles the one variant its CPU flags allow, in the baseline namespace.
+#ifndef CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN
+#define CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN namespace cpu_baseline {
+#define CV_CPU_OPTIMIZATION_NAMESPACE_END }
+#endif
 
 namespace cv {
 namespace stereoview {

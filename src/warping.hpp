@@ -37,7 +37,7 @@ bool forwardWarpDevice(const UMat& left, const UMat& right, const UMat& D, doubl
                        UMat& hole, UMat& viewDisparity);
 
 //! ForwardWarper::warp() on UMat (`source`: ForwardWarper::Source); false: the CPU path runs.
-bool ocl_forwardWarp(InputArray left, InputArray right, InputArray disparity, double s, int source,
+CV_EXPORTS bool ocl_forwardWarp(InputArray left, InputArray right, InputArray disparity, double s, int source,
                      OutputArray view, OutputArray holeMask, OutputArray viewDisparity);
 
 //! Inverse warping of the pair `im` through Ds = D with photometric hole detection (threshold l).
@@ -45,7 +45,7 @@ bool inverseWarpDevice(const DeviceImages& im, const UMat& D, double s, double c
                        UMat& hole);
 
 //! InverseWarper::warp() on UMat with hole detection; false: the CPU path runs.
-bool ocl_inverseWarp(InputArray left, InputArray right, InputArray disparity, double s, double colorThreshold,
+CV_EXPORTS bool ocl_inverseWarp(InputArray left, InputArray right, InputArray disparity, double s, double colorThreshold,
                      OutputArray view, OutputArray holeMask, OutputArray viewDisparity);
 
 } // namespace detail
