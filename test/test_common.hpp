@@ -3,7 +3,7 @@
 #ifndef STEREOVIEW_TEST_COMMON_HPP
 #define STEREOVIEW_TEST_COMMON_HPP
 
-#include <gtest/gtest.h>
+#include "test_precomp.hpp"
 #include <opencv2/stereoview.hpp>
 #include <opencv2/imgproc.hpp>
 #include "scene.hpp"
@@ -30,8 +30,8 @@ inline bool fileExists(const std::string& p) { return std::ifstream(p).good(); }
 #define SKIP_WITHOUT_MIDDLEBURY(file)                                                              \
     do {                                                                                           \
         if (!stereoview_test::fileExists(stereoview_test::middleburyDir() + "/" + (file)))         \
-            GTEST_SKIP() << "Middlebury data not found in " << stereoview_test::middleburyDir()    \
-                         << " (set STEREOVIEW_DATA)";                                              \
+            STEREOVIEW_TEST_SKIP("Middlebury data not found in " + stereoview_test::middleburyDir() \
+                                 + " (set STEREOVIEW_DATA)");                                      \
     } while (0)
 
 //! Fraction of pixels with |d - truth| > 1 where mask != 0 (truth > 0 if no mask).

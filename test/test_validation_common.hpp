@@ -19,10 +19,10 @@ namespace stereoview_test {
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 const double kInf = std::numeric_limits<double>::infinity();
 
-/** Runs `f` and checks that it throws cv::Exception whose message (Exception::err) holds every
-needle. Any other outcome is a failure at the caller's line. */
+/** Runs `f`: success when it throws cv::Exception whose message (Exception::err) holds every
+needle; any other outcome is a failure that says what happened (`expr` names the call). */
 template <class F>
-void expectCvError(F&& f, std::initializer_list<const char*> needles, const char* expr, const char* file, int line)
+::testing::AssertionResult cvErrorRaised(F&& f, std::initializer_list<const char*> needles, const char* expr)
 {
     try
     {
@@ -30,19 +30,25 @@ void expectCvError(F&& f, std::initializer_list<const char*> needles, const char
     }
     catch (const cv::Exception& e)
     {
+        ::testing::AssertionResult r = ::testing::AssertionSuccess();
         for (const char* n : needles)
             if (e.err.find(n) == std::string::npos)
-                ADD_FAILURE_AT(file, line) << expr << ": message \"" << e.err << "\" lacks \"" << n << "\"";
-        return;
+            {
+                if (r)
+                    r = ::testing::AssertionFailure() << expr << ": message \"" << e.err << "\"";
+                r << " lacks \"" << n << "\"";
+            }
+        return r;
     }
     catch (const std::exception& e)
     {
-        ADD_FAILURE_AT(file, line) << expr << ": threw a non-cv exception: " << e.what();
-        return;
+        return ::testing::AssertionFailure() << expr << ": threw a non-cv exception: " << e.what();
     }
-    ADD_FAILURE_AT(file, line) << expr << ": did not throw";
+    return ::testing::AssertionFailure() << expr << ": did not throw";
 }
-#define EXPECT_CV_ERROR(stmt, ...) ::stereoview_test::expectCvError([&]() { (void)(stmt); }, { __VA_ARGS__ }, #stmt, __FILE__, __LINE__)
+//! A failure at the caller's line unless `stmt` throws cv::Exception naming every needle.
+#define EXPECT_CV_ERROR(stmt, ...) \
+    EXPECT_TRUE(::stereoview_test::cvErrorRaised([&]() { (void)(stmt); }, { __VA_ARGS__ }, #stmt))
 
 const char* const kAcceptedTypes = "accepted: CV_8UC1, CV_8UC3";
 

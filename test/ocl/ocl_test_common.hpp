@@ -23,7 +23,7 @@ static const int kSelectCpuDevice = [] {
 #define OCL_REQUIRE_DEVICE()                                                                              \
     do {                                                                                                  \
         if (!cv::ocl::haveOpenCL())                                                                       \
-            GTEST_SKIP() << "no OpenCL platform on this machine (install pocl-opencl-icd to run)";        \
+            STEREOVIEW_TEST_SKIP("no OpenCL platform on this machine (install pocl-opencl-icd to run)");  \
         cv::ocl::setUseOpenCL(true);                                                                      \
         ASSERT_TRUE(cv::ocl::useOpenCL()) << "OpenCL is present but not used: no device selected "        \
                                              "(OPENCV_OPENCL_DEVICE=" << (std::getenv("OPENCV_OPENCL_DEVICE") ? std::getenv("OPENCV_OPENCL_DEVICE") : "") << ")"; \
