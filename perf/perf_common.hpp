@@ -1,7 +1,9 @@
-// Shared pieces of opencv_perf_stereoview: scenes, timing, counters, peak memory.
+// Google Benchmark helpers of the standalone opencv_perf_stereoview: timing, counters, peak
+// memory (perf_main.cpp). Scenes and the framework-neutral registration: perf_precomp.hpp.
 #ifndef STEREOVIEW_PERF_COMMON_HPP
 #define STEREOVIEW_PERF_COMMON_HPP
 
+#include "perf_precomp.hpp"
 #include <benchmark/benchmark.h>
 #include <opencv2/stereoview.hpp>
 #include <opencv2/core.hpp>
@@ -11,21 +13,6 @@
 #include <string>
 
 namespace stereoview_perf {
-
-//! A rectified input pair and the number of disparities to search.
-struct ScenePair
-{
-    std::string name;
-    cv::Mat left, right; // CV_8UC3, BGR
-    int numDisparities = 0;
-    double s = 0.5;      // the view synthesized (centre)
-    bool ok = false;
-    std::string error;
-};
-
-/** "teddy" (450x375, S = 60), "conesH" (900x750, S = 120), "synth1080" (1920x1080, S = 128,
-rendered), "synthWxHxS" (any size, rendered). Loaded once and cached. */
-const ScenePair& scene(const std::string& name);
 
 /** Extra resident memory one call needs, in MiB: VmHWM is reset to the current RSS by writing
 "5" to /proc/self/clear_refs, then fn() runs, then (VmHWM - VmRSS before) is returned.
@@ -68,7 +55,11 @@ inline void setStageCounters(benchmark::State& state, const cv::stereoview::Stag
     state.counters["t_holes"] = t.holeHandling;
 }
 
-void registerPipeline(); // perf_pipeline.cpp: Synthesize, Disparity, Stage, Peer
+//! Minimum time per scene (STEREOVIEW_PERF_TIME_SCALE scales it); perf_main.cpp.
+void applyTime(benchmark::internal::Benchmark* b, const std::string& sceneName);
+
+// Synthesize, Disparity, Peer: perf_pipeline.cpp (STEREOVIEW_PERF, both frameworks).
+void registerStages();   // perf_stages.cpp: Stage/*
 void registerGrowth();   // perf_growth.cpp: Growth/*
 void registerDisparityFirst(); // perf_disparity_first.cpp: DisparityFirst/*
 

@@ -1,4 +1,5 @@
-// opencv_perf_stereoview: Google Benchmark driver, scenes, timing and memory helpers.
+// opencv_perf_stereoview, standalone: Google Benchmark driver, timing and memory helpers, and
+// the Google Benchmark side of STEREOVIEW_PERF (perf_precomp.hpp). Scenes: perf_scenes.cpp.
 // Benchmark names (paired by scripts/perf_report.py):
 //   Synthesize/<scene>/<aggregator>/<mode>   whole chain, one view at the scene's s
 //   Disparity/<scene>/<aggregator>           front end only (D0, s = 0)
@@ -8,8 +9,6 @@
 // Counters: ms, fps, Mevals_per_s (W*H*S*fps/1e6), peak_MiB (extra resident memory of one
 // call on a fresh object, VmHWM after clear_refs; see peakExtraMiB()).
 #include "perf_common.hpp"
-#include "scene.hpp"
-#include "image_io.hpp"
 
 #include <cstdio>
 #include <cstdlib>
@@ -22,93 +21,6 @@
 #include <sstream>
 
 namespace stereoview_perf {
-
-static std::string middleburyDir()
-{
-    const char* env = std::getenv("STEREOVIEW_DATA");
-    return env && *env ? std::string(env) : std::string(STEREOVIEW_DEFAULT_DATA);
-}
-static bool exists(const std::string& p) { return std::ifstream(p).good(); }
-
-//! A textured layered scene of any size with disparities up to 0.95*S (test/scene.hpp).
-static void renderSynthetic(cv::Size size, int S, ScenePair& sc)
-{
-    stereoview_test::Scene s;
-    s.size = size;
-    s.channels = 3;
-    const double W = size.width, H = size.height;
-    // slanted background 0.1S..0.3S, three fronto-parallel boxes up to 0.95S
-    s.layers.push_back({ cv::Rect2d(0, 0, 0, 0), 0.1 * S, 0.2 * S / W, 11u });
-    s.layers.push_back({ cv::Rect2d(0.15 * W, 0.15 * H, 0.3 * W, 0.4 * H), 0.55 * S, 0.0, 23u });
-    s.layers.push_back({ cv::Rect2d(0.5 * W, 0.4 * H, 0.3 * W, 0.45 * H), 0.8 * S, 0.0, 37u });
-    s.layers.push_back({ cv::Rect2d(0.3 * W, 0.6 * H, 0.15 * W, 0.25 * H), 0.95 * S, 0.0, 41u });
-    cv::Mat d;
-    s.render(0.0, sc.left, d);
-    s.render(1.0, sc.right, d);
-    sc.numDisparities = S;
-    sc.ok = true;
-}
-
-const ScenePair& scene(const std::string& name)
-{
-    static std::map<std::string, ScenePair> cache;
-    static std::mutex mtx;
-    std::lock_guard<std::mutex> lock(mtx);
-    auto it = cache.find(name);
-    if (it != cache.end())
-        return it->second;
-    ScenePair& sc = cache[name];
-    sc.name = name;
-    try
-    {
-        const std::string dir = middleburyDir();
-        if (name == "teddy")
-        {
-            std::string l = dir + "/teddy/im2.png", r = dir + "/teddy/im6.png";
-            if (!exists(l) || !exists(r))
-            {
-                l = std::string(STEREOVIEW_BUNDLED_DATA) + "/teddy/im2.png";
-                r = std::string(STEREOVIEW_BUNDLED_DATA) + "/teddy/im6.png";
-            }
-            sc.left = stereoview_io::readImage(l);
-            sc.right = stereoview_io::readImage(r);
-            sc.numDisparities = 60;
-            sc.ok = true;
-        }
-        else if (name == "conesH")
-        {
-            sc.left = stereoview_io::readImage(dir + "/conesH/view1.png");
-            sc.right = stereoview_io::readImage(dir + "/conesH/view5.png");
-            sc.numDisparities = 120;
-            sc.ok = true;
-        }
-        else if (name == "synth1080")
-            renderSynthetic(cv::Size(1920, 1080), 128, sc);
-        else if (name.compare(0, 5, "synth") == 0)
-        {
-            int w = 0, h = 0, S = 0;
-            if (std::sscanf(name.c_str() + 5, "%dx%dx%d", &w, &h, &S) != 3)
-                throw std::runtime_error("bad synthetic scene name (synthWxHxS)");
-            renderSynthetic(cv::Size(w, h), S, sc);
-        }
-        else
-            throw std::runtime_error("unknown scene");
-        if (sc.ok && sc.left.channels() == 1)
-        {
-            cv::Mat l, r;
-            cv::merge(std::vector<cv::Mat>{ sc.left, sc.left, sc.left }, l);
-            cv::merge(std::vector<cv::Mat>{ sc.right, sc.right, sc.right }, r);
-            sc.left = l;
-            sc.right = r;
-        }
-    }
-    catch (const std::exception& e)
-    {
-        sc.ok = false;
-        sc.error = e.what();
-    }
-    return sc;
-}
 
 static bool readStatusKiB(const char* key, long& value)
 {
@@ -227,6 +139,49 @@ benchmark::internal::Benchmark* reg(const std::string& name, std::function<void(
     return benchmark::RegisterBenchmark(name.c_str(), fn)->UseRealTime()->Unit(benchmark::kMillisecond);
 }
 
+//! Iteration policy per scene; STEREOVIEW_PERF_TIME_SCALE scales the minimum times.
+void applyTime(benchmark::internal::Benchmark* b, const std::string& sceneName)
+{
+    const char* env = std::getenv("STEREOVIEW_PERF_TIME_SCALE");
+    const double k = env && *env ? std::atof(env) : 1.0;
+    if (sceneName == "teddy")
+        b->MinTime(0.4 * k);
+    else if (sceneName == "conesH")
+        b->MinTime(0.25 * k);
+    else
+        b->Iterations(2); // 1080p: two timed calls (plus the memory probe)
+}
+
+namespace {
+//! PerfRun on a benchmark::State.
+class BenchmarkRun : public PerfRun
+{
+public:
+    BenchmarkRun(benchmark::State& st, const std::string& name) : st_(st), name_(name) {}
+    void loop(const std::function<void()>& fn, double evals) override { timedLoop(st_, fn, evals); }
+    void counter(const std::string& name, double value) override { st_.counters[name] = value; }
+    void skip(const std::string& why) override { st_.SkipWithError(why.c_str()); }
+    bool peak(const std::function<void()>& fn) override { return setPeak(st_, name_, fn); }
+
+private:
+    benchmark::State& st_;
+    std::string name_;
+};
+} // namespace
+
+int registerCases(const char* label, const std::vector<PerfCase>& cases, PerfBody body)
+{
+    for (const PerfCase& c : cases)
+    {
+        const std::string name = label + c.suffix();
+        applyTime(reg(name, [name, c, body](benchmark::State& st) {
+            BenchmarkRun run(st, name);
+            body(run, c);
+        }), c.scene);
+    }
+    return (int)cases.size();
+}
+
 } // namespace stereoview_perf
 
 int main(int argc, char** argv)
@@ -241,7 +196,7 @@ int main(int argc, char** argv)
             argc--;
             break;
         }
-    stereoview_perf::registerPipeline();
+    stereoview_perf::registerStages();
     stereoview_perf::registerGrowth();
     stereoview_perf::registerDisparityFirst();
     benchmark::Initialize(&argc, argv);
