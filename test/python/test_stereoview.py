@@ -1,0 +1,114 @@
+#!/usr/bin/env python3
+"""Python bindings of the stereoview module (cv2.stereoview), in OpenCV's python-test style.
+
+Runs against the cv2 of an OpenCV build that holds the module (scripts/contrib_build.sh):
+    PYTHONPATH=build-contrib/lib/python3 OPENCV_OPENCL_DEVICE=:CPU: python3 test/python/test_stereoview.py
+Data: the Teddy pair bundled in data/teddy (im2 left, im6 right, im4 the centre view).
+"""
+import os
+import unittest
+
+import numpy as np
+import cv2 as cv
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))
+TEDDY = os.path.join(ROOT, 'data', 'teddy')
+
+# test/test_synthesis.cpp, MiddleburySynthesis.CentreViewNrmse: Teddy, inverse warping,
+# aggregator "tr", 60 disparities, measured NRMSE 1.4489; the C++ bound is measured + 5 %.
+TEDDY_INVERSE_TR_NRMSE = 1.4489 * 1.05
+TEDDY_DISPARITIES = 60
+
+
+def imread(name):
+    img = cv.imread(os.path.join(TEDDY, name), cv.IMREAD_COLOR)
+    if img is None:
+        raise unittest.SkipTest('missing ' + os.path.join(TEDDY, name))
+    return img
+
+
+class StereoviewTest(unittest.TestCase):
+
+    @classmethod
+    def setUpClass(cls):
+        cls.left, cls.right, cls.centre = imread('im2.png'), imread('im6.png'), imread('im4.png')
+        # small crops keep the per-aggregator calls short
+        cls.small_left = np.ascontiguousarray(cls.left[100:196, 120:248])
+        cls.small_right = np.ascontiguousarray(cls.right[100:196, 120:248])
+
+    def test_module_is_there(self):
+        self.assertTrue(hasattr(cv, 'stereoview'), 'cv2 was built without the stereoview module')
+
+    def test_synthesize_teddy_centre_view(self):
+        view = cv.stereoview.synthesize(self.left, self.right, s=0.5, aggregator='tr',
+                                        mode=cv.stereoview.INVERSE_WARPING,
+                                        numDisparities=TEDDY_DISPARITIES)
+        self.assertEqual(view.shape, self.left.shape)
+        self.assertEqual(view.dtype, np.uint8)
+        nrmse = cv.stereoview.computeNRMSE(view, self.centre)
+        self.assertLess(nrmse, TEDDY_INVERSE_TR_NRMSE)
+        psnr = cv.stereoview.computePSNR(view, self.centre)
+        self.assertGreater(psnr, 20.0)
+
+    def test_view_synthesizer_with_each_aggregator(self):
+        names = cv.stereoview.getCostAggregatorNames()
+        self.assertGreaterEqual(len(names), 5)
+        for name in names:
+            with self.subTest(aggregator=name):
+                agg = cv.stereoview.createCostAggregator(name)
+                self.assertEqual(agg.getShortName(), name)
+                synth = cv.stereoview.ViewSynthesizer_create(agg, cv.stereoview.INVERSE_WARPING, 16)
+                view, disparity, holes = synth.synthesize(self.small_left, self.small_right, 0.5)
+                self.assertEqual(view.shape, self.small_left.shape)
+                self.assertEqual(disparity.dtype, np.float32)
+                self.assertEqual(holes.dtype, np.uint8)
+                self.assertEqual(disparity.shape, self.small_left.shape[:2])
+
+    def test_synthesize_views(self):
+        synth = cv.stereoview.ViewSynthesizer_create(cv.stereoview.createCostAggregator('sq'),
+                                                     cv.stereoview.FORWARD_WARPING, 16)
+        positions = [0.25, 0.5, 0.75]
+        views = synth.synthesizeViews(self.small_left, self.small_right, positions)
+        self.assertEqual(len(views), len(positions))
+        for v in views:
+            self.assertEqual(v.shape, self.small_left.shape)
+        # the centre view of the batch is the one-view call's
+        single, _, _ = synth.synthesize(self.small_left, self.small_right, 0.5)
+        self.assertEqual(cv.norm(views[1], single, cv.NORM_INF), 0.0)
+
+    def test_metrics(self):
+        a = self.small_left
+        self.assertEqual(cv.stereoview.computeNRMSE(a, a), 0.0)
+        b = a.copy()
+        b[0, 0] = 255 - b[0, 0]
+        self.assertGreater(cv.stereoview.computeNRMSE(b, a), 0.0)
+        self.assertGreater(cv.stereoview.computePSNR(b, a), 30.0)
+        d = np.full(a.shape[:2], 5, np.float32)
+        truth = d.copy()
+        truth[:10] = 9
+        rate = cv.stereoview.computeBadPixelRate(d, truth, 1.0)
+        self.assertAlmostEqual(rate, 10.0 / a.shape[0], places=6)
+
+    def test_umat_call(self):
+        ul, ur = cv.UMat(self.small_left), cv.UMat(self.small_right)
+        synth = cv.stereoview.ViewSynthesizer_create(cv.stereoview.createCostAggregator('sq'),
+                                                     cv.stereoview.INVERSE_WARPING, 16)
+        view, disparity, holes = synth.synthesize(ul, ur, 0.5)
+        self.assertIsInstance(view, cv.UMat)
+        mat_view, _, _ = synth.synthesize(self.small_left, self.small_right, 0.5)
+        self.assertEqual(view.get().shape, mat_view.shape)
+        # the device path matches the CPU path within the module's tolerance
+        self.assertLess(cv.norm(view.get(), mat_view, cv.NORM_L1) / mat_view.size, 1.0)
+
+    def test_bad_argument_raises_cv_error(self):
+        with self.assertRaises(cv.error) as ctx:
+            cv.stereoview.synthesize(self.small_left, self.small_right, s=1.5)
+        self.assertIn('s = 1.5', str(ctx.exception))
+        self.assertIn('is outside [0, 1]', str(ctx.exception))
+        with self.assertRaises(cv.error) as ctx:
+            cv.stereoview.createCostAggregator('nope')
+        self.assertIn('nope', str(ctx.exception))
+
+
+if __name__ == '__main__':
+    unittest.main()
