@@ -14,17 +14,22 @@ if(COMMAND ocv_define_module)
   # The fused AVX2 sweep: OpenCV compiles it for its baseline (a stub) and with its AVX2 flags,
   # and CV_CPU_DISPATCH picks the variant at run time; no CPU flags are set here.
   ocv_add_dispatched_file(plane_sweep_fused AVX2)
-  # The tests and benchmarks the standalone build runs (not test/fuzz, test/consumer), with the
-  # image readers on imgcodecs instead of OpenImageIO.
-  file(GLOB OPENCV_TEST_opencv_stereoview_SOURCES
+  # ocv_define_module(stereoview ...) spelled out: its ocv_add_accuracy_tests() and
+  # ocv_add_perf_tests() would glob test/ and perf/ recursively (test/fuzz, test/consumer and
+  # the Google Benchmark-only files included); here they get the files the in-tree binaries
+  # build, with the image readers on imgcodecs instead of OpenImageIO.
+  file(GLOB _stereoview_test_files
        ${CMAKE_CURRENT_LIST_DIR}/test/*.cpp ${CMAKE_CURRENT_LIST_DIR}/test/ocl/*.cpp
        ${CMAKE_CURRENT_LIST_DIR}/test/*.hpp ${CMAKE_CURRENT_LIST_DIR}/test/ocl/*.hpp)
-  file(GLOB OPENCV_PERF_opencv_stereoview_SOURCES
-       ${CMAKE_CURRENT_LIST_DIR}/perf/perf_precomp.hpp ${CMAKE_CURRENT_LIST_DIR}/perf/perf_scenes.cpp
-       ${CMAKE_CURRENT_LIST_DIR}/perf/perf_pipeline.cpp)
-  list(APPEND OPENCV_TEST_opencv_stereoview_SOURCES ${CMAKE_CURRENT_LIST_DIR}/samples/common/image_io_imgcodecs.cpp)
-  list(APPEND OPENCV_PERF_opencv_stereoview_SOURCES ${CMAKE_CURRENT_LIST_DIR}/samples/common/image_io_imgcodecs.cpp)
-  ocv_define_module(stereoview opencv_core opencv_imgproc opencv_calib3d WRAP python)
+  set(_stereoview_perf_files ${CMAKE_CURRENT_LIST_DIR}/perf/perf_precomp.hpp
+      ${CMAKE_CURRENT_LIST_DIR}/perf/perf_scenes.cpp ${CMAKE_CURRENT_LIST_DIR}/perf/perf_pipeline.cpp)
+  set(_stereoview_imageio ${CMAKE_CURRENT_LIST_DIR}/samples/common/image_io_imgcodecs.cpp)
+  ocv_add_module(stereoview opencv_core opencv_imgproc opencv_calib3d WRAP python)
+  ocv_glob_module_sources()
+  ocv_module_include_directories()
+  ocv_create_module()
+  ocv_add_accuracy_tests(FILES Src ${_stereoview_test_files} ${_stereoview_imageio})
+  ocv_add_perf_tests(FILES Src ${_stereoview_perf_files} ${_stereoview_imageio})
   # The clone itself, not the link to it that OPENCV_EXTRA_MODULES_PATH may hold.
   get_filename_component(_stereoview_root "${CMAKE_CURRENT_LIST_DIR}" REALPATH)
   foreach(t opencv_test_stereoview opencv_perf_stereoview)

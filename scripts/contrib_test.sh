@@ -24,7 +24,7 @@ fi
 
 echo "== contrib: opencv_perf_stereoview (smoke)"
 filter=${CONTRIB_PERF_FILTER:-*teddy*}
-if ! "$bin/opencv_perf_stereoview" --perf_min_samples=1 --perf_force_samples=1 --perf_write_sanity \
+if ! "$bin/opencv_perf_stereoview" --perf_min_samples=1 --perf_force_samples=1 \
      --gtest_filter="$filter" --gtest_output="xml:$build/perf_smoke.xml"; then
   echo "contrib_test: opencv_perf_stereoview FAILED" >&2; status=1
 fi

@@ -28,14 +28,20 @@ enum WarpingMode
 //! Wall-clock time of each stage of the last synthesis, in milliseconds.
 struct CV_EXPORTS_W_SIMPLE StageTimes
 {
-    CV_PROP_RW double rangeEstimation = 0; //!< disparity range estimate (numDisparities = 0 only)
-    CV_PROP_RW double cost = 0;        //!< matching cost (summed over threads, scaled to wall time)
-    CV_PROP_RW double aggregation = 0; //!< cost aggregation, incl. per-image guide preparation
-    CV_PROP_RW double selection = 0;   //!< winner-takes-all
-    CV_PROP_RW double refinement = 0;  //!< median
-    CV_PROP_RW double warping = 0;     //!< forward or inverse warping, incl. hole detection
-    CV_PROP_RW double holeHandling = 0;
-    CV_PROP_RW double total = 0;       //!< end to end
+    // Zeroed here, not by default member initializers: OpenCV's Python generator would read
+    // "= 0" as part of a CV_PROP_RW name.
+    CV_WRAP StageTimes()
+        : rangeEstimation(0), cost(0), aggregation(0), selection(0), refinement(0), warping(0), holeHandling(0), total(0)
+    {
+    }
+    CV_PROP_RW double rangeEstimation; //!< disparity range estimate (numDisparities = 0 only)
+    CV_PROP_RW double cost;        //!< matching cost (summed over threads, scaled to wall time)
+    CV_PROP_RW double aggregation; //!< cost aggregation, incl. per-image guide preparation
+    CV_PROP_RW double selection;   //!< winner-takes-all
+    CV_PROP_RW double refinement;  //!< median
+    CV_PROP_RW double warping;     //!< forward or inverse warping, incl. hole detection
+    CV_PROP_RW double holeHandling;
+    CV_PROP_RW double total;       //!< end to end
 };
 
 /** @brief The whole functional chain: front end + warping + hole handling, one object.
