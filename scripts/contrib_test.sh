@@ -3,7 +3,7 @@
 #   1. opencv_test_stereoview (opencv_ts; OpenCL on PoCL with OPENCV_OPENCL_DEVICE=:CPU:),
 #   2. a perf smoke of opencv_perf_stereoview (OpenCV's perf framework, one sample per case),
 #   3. test/python/test_stereoview.py against the cv2 of that build.
-# Fails when any fails.
+# Fails when any fails. Python: /usr/bin/python3, the interpreter contrib_build.sh builds cv2 for.
 #
 # Usage: scripts/contrib_test.sh [gtest flags for the accuracy tests...]
 # Environment: CONTRIB_BUILD_DIR (default build-contrib), CONTRIB_PERF_FILTER (gtest filter of
@@ -31,7 +31,7 @@ fi
 
 echo "== contrib: test/python/test_stereoview.py"
 pydir=$(ls -d "$build"/lib/python3* 2>/dev/null | head -n 1 || true)
-if [ -z "$pydir" ] || ! PYTHONPATH="$pydir${PYTHONPATH:+:$PYTHONPATH}" python3 test/python/test_stereoview.py -v; then
+if [ -z "$pydir" ] || ! PYTHONPATH="$pydir${PYTHONPATH:+:$PYTHONPATH}" /usr/bin/python3 test/python/test_stereoview.py -v; then
   echo "contrib_test: test/python/test_stereoview.py FAILED (cv2 from '$pydir')" >&2; status=1
 fi
 exit $status
