@@ -407,7 +407,7 @@ bool ocl_semiGlobalAggregate(const DeviceImages& im, const Mat& guide, const Sgm
     const Size size = im.left.size();
     const int W = size.width, H = size.height, Sp = sgmPaddedRange(p.S), cn = im.left.channels();
     const String opts = format("-D SP=%d%s", Sp, subpixel ? " -D SUBPIXEL" : "");
-    const ocl::ProgramSource& src = ocl::stereoview::aggregation_semiglobal_oclsrc;
+    const ocl::internal::ProgramEntry& src = ocl::stereoview::aggregation_semiglobal_oclsrc;
     SgmDeviceBuffers& b = deviceScratch<SgmDeviceBuffers>();
     b.cost.create(H, W * Sp, CV_8U);
     b.sum.create(H, W * Sp, CV_16U);

@@ -47,7 +47,7 @@ bool disparityFirstWarpDevice(const DeviceImages& im, const UMat& D0, const UMat
     const Size size = im.left.size();
     const int W = size.width, H = size.height;
     const String opts = disparityFirstOpts(im.left.channels(), im.left.depth(), interpolation);
-    const ocl::ProgramSource& src = ocl::stereoview::disparity_first_warping_oclsrc;
+    const ocl::internal::ProgramEntry& src = ocl::stereoview::disparity_first_warping_oclsrc;
     const float fgap = (float)gap, fs = (float)s;
     view.create(size, im.left.type());
     hole.create(size, CV_8UC1);
