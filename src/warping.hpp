@@ -29,10 +29,10 @@ inline void sampleLinear(const T* row, int W, int cn, float p, float* out)
 /** The left-right check of DisparityFirstWarper (setCrossCheck(true)) in place on CV_32FC1 D0
 and D1: disagreeing pixels take the background neighbour's disparity. For callers that render
 several views from one pair of maps and check them once. */
-void crossCheckDisparities(Mat& D0, Mat& D1, float gap);
+CV_EXPORTS void crossCheckDisparities(Mat& D0, Mat& D1, float gap);
 
 //! crossCheckDisparities() on the device: c0, c1 = the checked D0, D1 (CV_32FC1, validated).
-bool crossCheckDisparitiesDevice(const UMat& D0, const UMat& D1, float gap, UMat& c0, UMat& c1);
+CV_EXPORTS bool crossCheckDisparitiesDevice(const UMat& D0, const UMat& D1, float gap, UMat& c0, UMat& c1);
 
 /** DisparityFirstWarper::warp() of the pair `im` on the device, without the left-right check
 (the caller runs crossCheckDisparitiesDevice() once per pair of maps): D0, D1 validated
