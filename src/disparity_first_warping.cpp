@@ -52,6 +52,14 @@ bool disparityFirstWarpDevice(const DeviceImages& im, const UMat& D0, const UMat
     view.create(size, im.left.type());
     hole.create(size, CV_8UC1);
     viewDisparity.create(size, CV_32FC1);
+    if (s == 0.0)
+    {
+        // the view is the left camera: its image, its disparity (exact; D1 is not read)
+        im.left.copyTo(view);
+        hole.setTo(Scalar::all(0));
+        D0.copyTo(viewDisparity);
+        return true;
+    }
     const UMat* right = &D1;
     if (D1.empty())
     {
@@ -64,12 +72,12 @@ bool disparityFirstWarpDevice(const DeviceImages& im, const UMat& D0, const UMat
             return false;
         right = &d1;
     }
-    if (s == 0.0 || s == 1.0)
+    if (s == 1.0)
     {
-        // the view is one of the cameras: its image, its disparity (exact)
-        (s == 0.0 ? im.left : im.right).copyTo(view);
+        // the view is the right camera: its image, its disparity (D1, or D0 projected to it)
+        im.right.copyTo(view);
         hole.setTo(Scalar::all(0));
-        (s == 0.0 ? D0 : *right).copyTo(viewDisparity);
+        right->copyTo(viewDisparity);
         return true;
     }
     Launch p("dfw_project", src, opts);
