@@ -16,13 +16,15 @@ if(COMMAND ocv_define_module)
   ocv_add_dispatched_file(plane_sweep_fused AVX2)
   # ocv_define_module(stereoview ...) spelled out: its ocv_add_accuracy_tests() and
   # ocv_add_perf_tests() would glob test/ and perf/ recursively (test/fuzz, test/consumer and
-  # the Google Benchmark-only files included); here they get the files the in-tree binaries
+  # the Google Benchmark driver included); here they get the files the in-tree binaries
   # build, with the image readers on imgcodecs instead of OpenImageIO.
   file(GLOB _stereoview_test_files
        ${CMAKE_CURRENT_LIST_DIR}/test/*.cpp ${CMAKE_CURRENT_LIST_DIR}/test/ocl/*.cpp
        ${CMAKE_CURRENT_LIST_DIR}/test/*.hpp ${CMAKE_CURRENT_LIST_DIR}/test/ocl/*.hpp)
-  set(_stereoview_perf_files ${CMAKE_CURRENT_LIST_DIR}/perf/perf_precomp.hpp
-      ${CMAKE_CURRENT_LIST_DIR}/perf/perf_scenes.cpp ${CMAKE_CURRENT_LIST_DIR}/perf/perf_pipeline.cpp)
+  # Every benchmark but perf_main.cpp (Google Benchmark's driver; OpenCV's main is in perf_scenes.cpp).
+  file(GLOB _stereoview_perf_files
+       ${CMAKE_CURRENT_LIST_DIR}/perf/*.cpp ${CMAKE_CURRENT_LIST_DIR}/perf/opencl/*.cpp ${CMAKE_CURRENT_LIST_DIR}/perf/*.hpp)
+  list(FILTER _stereoview_perf_files EXCLUDE REGEX "/perf_main\\.cpp$")
   set(_stereoview_imageio ${CMAKE_CURRENT_LIST_DIR}/samples/common/image_io_imgcodecs.cpp)
   ocv_add_module(stereoview opencv_core opencv_imgproc opencv_calib3d WRAP python)
   ocv_glob_module_sources()
@@ -37,7 +39,8 @@ if(COMMAND ocv_define_module)
       # Internal headers (tests drive stages directly), the generated kernels header, the
       # image readers; the data as in the standalone build (test/CMakeLists.txt).
       ocv_target_include_directories(${t} ${CMAKE_CURRENT_LIST_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}
-                                     ${CMAKE_CURRENT_LIST_DIR}/samples/common ${CMAKE_CURRENT_LIST_DIR}/test)
+                                     ${CMAKE_CURRENT_LIST_DIR}/samples/common ${CMAKE_CURRENT_LIST_DIR}/test
+                                     ${CMAKE_CURRENT_LIST_DIR}/perf)
       target_compile_definitions(${t} PRIVATE
         STEREOVIEW_DEFAULT_DATA="${_stereoview_root}/../shared/data/middlebury"
         STEREOVIEW_BUNDLED_DATA="${_stereoview_root}/data")

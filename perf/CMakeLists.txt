@@ -1,4 +1,5 @@
-# opencv_perf_stereoview: Google Benchmark (OpenCV's ts/perf framework is not shipped by Debian).
+# opencv_perf_stereoview: Google Benchmark (OpenCV's ts/perf framework is not shipped by Debian);
+# the same benchmark bodies run on OpenCV's perf framework in OpenCV's tree (perf_precomp.hpp).
 # Run:  build/bin/opencv_perf_stereoview --benchmark_format=json > perf.json
 #       python3 scripts/perf_report.py --input perf.json   (writes doc/performance.md)
 find_package(benchmark REQUIRED)

@@ -1,17 +1,17 @@
-// DisparityFirstWarper and the DISPARITY_FIRST_WARPING mode on Teddy: the cost of one more
-// view (warp + holes, D0 and D1 given) and of many views per frame (front ends included).
+// DisparityFirstWarper and the DISPARITY_FIRST_WARPING mode on Teddy, for both frameworks
+// (STEREOVIEW_PERF, perf_precomp.hpp): the cost of one more view (warp + holes, D0 and D1
+// given) and of many views per frame (front ends included). Names (Google Benchmark):
+//   DisparityFirst/view/teddy/D0|D0_D1,
+//   DisparityFirst/views/teddy/<aggregator>/forward|splat/<n>  (forward: disparity-first
+//   mode, splat: the paper's forward warping).
 #include "perf_common.hpp"
-
-#include <chrono>
 
 namespace stereoview_perf {
 using namespace cv;
 using namespace cv::stereoview;
 
-namespace {
-
 //! D0 (s = 0) and D1 (s = 1) of the truncated windows (the synthesizer's default), cached.
-void sceneD0D1(const ScenePair& sc, Mat& d0, Mat& d1)
+static void sceneD0D1(const ScenePair& sc, Mat& d0, Mat& d1)
 {
     static Mat c0, c1;
     if (c0.empty())
@@ -26,59 +26,69 @@ void sceneD0D1(const ScenePair& sc, Mat& d0, Mat& d1)
     d1 = c1;
 }
 
-} // namespace
-
-void registerDisparityFirst()
+//! One more view: DisparityFirstWarper::warp (D0 and D1, or D0 alone) + HoleHandler::handle.
+static std::vector<PerfCase> viewCases()
 {
-    const std::string scn = "teddy";
-    // One more view: DisparityFirstWarper::warp (D0 and D1, or D0 alone) + HoleHandler::handle.
-    for (int withD1 = 0; withD1 < 2; withD1++)
-        reg(std::string("DisparityFirst/view/") + scn + (withD1 ? "/D0_D1" : "/D0"), [scn, withD1](benchmark::State& st) {
-            const ScenePair& sc = scene(scn);
-            if (!sceneOk(st, sc)) return;
-            Mat d0, d1;
-            sceneD0D1(sc, d0, d1);
-            Ptr<DisparityFirstWarper> w = DisparityFirstWarper::create();
-            Ptr<HoleHandler> hh = HoleHandler::create();
-            Mat view, holes, vd;
-            double tWarp = 0, tHoles = 0;
-            int64_t n = 0;
-            timedLoop(st, [&] {
-                const auto t0 = std::chrono::steady_clock::now();
-                w->warp(sc.left, sc.right, d0, withD1 ? d1 : Mat(), sc.s, view, holes, vd);
-                const auto t1 = std::chrono::steady_clock::now();
-                hh->handle(sc.left, sc.right, sc.s, view, holes, vd);
-                tWarp += std::chrono::duration<double>(t1 - t0).count();
-                tHoles += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-                n++;
-            }, 0);
-            if (n)
-            {
-                st.counters["t_warping"] = tWarp / n * 1e3;
-                st.counters["t_holes"] = tHoles / n * 1e3;
-            }
-            st.counters["hole_fraction"] = (double)countNonZero(holes) / holes.total();
-        })->MinTime(0.4);
-    // Many views per frame: synthesizeViews with N evenly spaced views, front ends included.
-    for (const char* an : { "sq", "tr" })
-        for (int mode : { DISPARITY_FIRST_WARPING, FORWARD_WARPING })
-            for (int nViews : { 1, 8 })
-            {
-                const std::string a = an;
-                const std::string m = mode == DISPARITY_FIRST_WARPING ? "forward" : "splat";
-                reg("DisparityFirst/views/" + scn + "/" + a + "/" + m + "/" + std::to_string(nViews),
-                    [scn, a, mode, nViews](benchmark::State& st) {
-                        const ScenePair& sc = scene(scn);
-                        if (!sceneOk(st, sc)) return;
-                        std::vector<double> pos(nViews, 0.5);
-                        for (int i = 0; i < nViews && nViews > 1; i++)
-                            pos[i] = (double)i / (nViews - 1);
-                        Ptr<ViewSynthesizer> vs = ViewSynthesizer::create(createCostAggregator(a), mode, sc.numDisparities);
-                        std::vector<Mat> views;
-                        timedLoop(st, [&] { vs->synthesizeViews(sc.left, sc.right, pos, views); }, 0);
-                        setStageCounters(st, vs->getLastStageTimes());
-                    })->MinTime(0.4);
-            }
+    std::vector<PerfCase> cases;
+    for (const char* m : { "D0", "D0_D1" })
+        cases.push_back(PerfCase("teddy", "", m).withMinTime(0.4));
+    return cases;
 }
+static void viewBody(PerfRun& run, const PerfCase& c)
+{
+    const ScenePair* sc = sceneOrSkip(run, c);
+    if (!sc) return;
+    const bool withD1 = c.mode == "D0_D1";
+    Mat d0, d1;
+    sceneD0D1(*sc, d0, d1);
+    Ptr<DisparityFirstWarper> w = DisparityFirstWarper::create();
+    Ptr<HoleHandler> hh = HoleHandler::create();
+    Mat view, holes, vd;
+    double tWarp = 0, tHoles = 0;
+    int64_t n = 0;
+    run.loop([&] {
+        const int64_t t0 = getTickCount();
+        w->warp(sc->left, sc->right, d0, withD1 ? d1 : Mat(), sc->s, view, holes, vd);
+        const int64_t t1 = getTickCount();
+        hh->handle(sc->left, sc->right, sc->s, view, holes, vd);
+        tWarp += (double)(t1 - t0);
+        tHoles += (double)(getTickCount() - t1);
+        n++;
+    }, 0);
+    if (n)
+    {
+        run.counter("t_warping", tWarp / n * 1e3 / getTickFrequency());
+        run.counter("t_holes", tHoles / n * 1e3 / getTickFrequency());
+    }
+    holeFractionCounter(run, holes);
+}
+STEREOVIEW_PERF(DisparityFirst_view, teddy, "DisparityFirst/view", viewCases(), viewBody)
+
+//! Many views per frame: synthesizeViews with N evenly spaced views, front ends included.
+static std::vector<PerfCase> viewsCases()
+{
+    std::vector<PerfCase> cases;
+    for (const char* a : { "sq", "tr" })
+        for (const char* m : { "forward", "splat" })
+            for (int n : { 1, 8 })
+                cases.push_back(PerfCase("teddy", a, m).withValue(n).named(std::string("teddy/") + a + "/" + m + "/" + (n == 1 ? "1" : "8"))
+                                    .withMinTime(0.4));
+    return cases;
+}
+static void viewsBody(PerfRun& run, const PerfCase& c)
+{
+    const ScenePair* sc = sceneOrSkip(run, c);
+    if (!sc) return;
+    const int nViews = (int)c.value;
+    std::vector<double> pos(nViews, 0.5);
+    for (int i = 0; i < nViews && nViews > 1; i++)
+        pos[i] = (double)i / (nViews - 1);
+    const int mode = c.mode == "forward" ? DISPARITY_FIRST_WARPING : FORWARD_WARPING;
+    Ptr<ViewSynthesizer> vs = ViewSynthesizer::create(createCostAggregator(c.aggregator), mode, sc->numDisparities);
+    std::vector<Mat> views;
+    run.loop([&] { vs->synthesizeViews(sc->left, sc->right, pos, views); }, 0);
+    stageCounters(run, vs->getLastStageTimes());
+}
+STEREOVIEW_PERF(DisparityFirst_views, teddy, "DisparityFirst/views", viewsCases(), viewsBody)
 
 } // namespace stereoview_perf

@@ -1,14 +1,19 @@
-// opencv_perf_stereoview, standalone: Google Benchmark driver, timing and memory helpers, and
-// the Google Benchmark side of STEREOVIEW_PERF (perf_precomp.hpp). Scenes: perf_scenes.cpp.
-// Benchmark names (paired by scripts/perf_report.py):
+// opencv_perf_stereoview, standalone: the Google Benchmark side of STEREOVIEW_PERF
+// (perf_precomp.hpp), its timing and memory helpers, and main(); the only file that includes
+// Google Benchmark. Scenes: perf_scenes.cpp. Benchmark names (paired by scripts/perf_report.py):
 //   Synthesize/<scene>/<aggregator>/<mode>   whole chain, one view at the scene's s
 //   Disparity/<scene>/<aggregator>           front end only (D0, s = 0)
 //   Stage/<stage>/<scene>[/<aggregator>]     one module (one plane for cost/aggregate/wta)
 //   Peer/StereoBM|SGBM_3WAY|SGBM/<scene>     OpenCV's calib3d matchers, same run
 //   Growth/...                               scaling experiments (perf_growth.cpp)
+//   DisparityFirst/...                       disparity-first views (perf_disparity_first.cpp)
+//   .../ocl, Compare/...                     the UMat paths (opencl/perf_ocl_pipeline.cpp)
 // Counters: ms, fps, Mevals_per_s (W*H*S*fps/1e6), peak_MiB (extra resident memory of one
 // call on a fresh object, VmHWM after clear_refs; see peakExtraMiB()).
-#include "perf_common.hpp"
+#include "perf_precomp.hpp"
+#include <benchmark/benchmark.h>
+
+#include <chrono>
 
 #include <cstdio>
 #include <cstdlib>
@@ -36,7 +41,10 @@ static bool readStatusKiB(const char* key, long& value)
     return false;
 }
 
-double peakExtraMiB(const std::function<void()>& fn)
+/** Extra resident memory one call needs, in MiB: VmHWM is reset to the current RSS by writing
+"5" to /proc/self/clear_refs, then fn() runs, then (VmHWM - VmRSS before) is returned.
+-1 when /proc does not allow it. Covers every thread of the process (they share the mm). */
+static double peakExtraMiB(const std::function<void()>& fn)
 {
     long rss = 0, hwm = 0;
     malloc_trim(0); // give freed heap pages back, so that a call cannot reuse resident ones unseen
@@ -59,12 +67,23 @@ double peakExtraMiB(const std::function<void()>& fn)
     return std::max(0L, hwm - rss) / 1024.0;
 }
 
-void timedLoop(benchmark::State& state, const std::function<void()>& fn, double evals)
+/** Runs the benchmark loop timing only `fn` (steady clock; `setup` before each call, paused)
+and sets the counters ms (wall time per call), fps, and Mevals_per_s = evals * fps / 1e6 when
+evals > 0 (evals: disparity evaluations per call, W*H*S per estimated disparity map).
+Returns ms. */
+static double timedLoop(benchmark::State& state, const std::function<void()>& fn, double evals,
+                        const std::function<void()>& setup)
 {
     double total = 0;
     int64_t n = 0;
     for (auto _ : state)
     {
+        if (setup)
+        {
+            state.PauseTiming();
+            setup();
+            state.ResumeTiming();
+        }
         const auto t0 = std::chrono::steady_clock::now();
         fn();
         const auto t1 = std::chrono::steady_clock::now();
@@ -72,12 +91,13 @@ void timedLoop(benchmark::State& state, const std::function<void()>& fn, double 
         n++;
     }
     if (n == 0 || total <= 0)
-        return;
+        return 0.0;
     const double sec = total / n;
     state.counters["ms"] = sec * 1e3;
     state.counters["fps"] = 1.0 / sec;
     if (evals > 0)
         state.counters["Mevals_per_s"] = evals / sec / 1e6;
+    return sec * 1e3;
 }
 
 static std::string g_probeFile; // set in a probe child (--stereoview_probe=FILE)
@@ -94,7 +114,11 @@ static std::string regexEscape(const std::string& s)
     return o;
 }
 
-bool setPeak(benchmark::State& state, const std::string& name, const std::function<void()>& fn)
+/** Sets the peak-memory counter (MiB): the benchmark `name` is re-run in a child process
+(`/proc/self/exe --benchmark_filter=^name$ --stereoview_probe=FILE`), where `fn` is the first
+stereoview call of the process: the module keeps per-thread buffers between calls, which a
+probe in this process would not see. Returns true in the child (the caller must return). */
+static bool setPeak(benchmark::State& state, const std::string& name, const std::function<void()>& fn)
 {
     if (!g_probeFile.empty())
     {
@@ -134,17 +158,24 @@ bool setPeak(benchmark::State& state, const std::string& name, const std::functi
     return false;
 }
 
-benchmark::internal::Benchmark* reg(const std::string& name, std::function<void(benchmark::State&)> fn)
+//! Registers a benchmark with the module's common settings (real time, milliseconds).
+static benchmark::internal::Benchmark* reg(const std::string& name, std::function<void(benchmark::State&)> fn)
 {
     return benchmark::RegisterBenchmark(name.c_str(), fn)->UseRealTime()->Unit(benchmark::kMillisecond);
 }
 
-//! Iteration policy per scene; STEREOVIEW_PERF_TIME_SCALE scales the minimum times.
-void applyTime(benchmark::internal::Benchmark* b, const std::string& sceneName)
+/** Iteration policy of a case: its sample count or minimum time, else by scene;
+STEREOVIEW_PERF_TIME_SCALE scales the minimum times. */
+static void applyTime(benchmark::internal::Benchmark* b, const PerfCase& c)
 {
     const char* env = std::getenv("STEREOVIEW_PERF_TIME_SCALE");
     const double k = env && *env ? std::atof(env) : 1.0;
-    if (sceneName == "teddy")
+    const std::string& sceneName = c.scene;
+    if (c.iterations > 0)
+        b->Iterations(c.iterations);
+    else if (c.minTime > 0)
+        b->MinTime(c.minTime * k);
+    else if (sceneName == "teddy")
         b->MinTime(0.4 * k);
     else if (sceneName == "conesH")
         b->MinTime(0.25 * k);
@@ -158,7 +189,10 @@ class BenchmarkRun : public PerfRun
 {
 public:
     BenchmarkRun(benchmark::State& st, const std::string& name) : st_(st), name_(name) {}
-    void loop(const std::function<void()>& fn, double evals) override { timedLoop(st_, fn, evals); }
+    double loop(const std::function<void()>& fn, double evals, const std::function<void()>& setup) override
+    {
+        return timedLoop(st_, fn, evals, setup);
+    }
     void counter(const std::string& name, double value) override { st_.counters[name] = value; }
     void skip(const std::string& why) override { st_.SkipWithError(why.c_str()); }
     bool peak(const std::function<void()>& fn) override { return setPeak(st_, name_, fn); }
@@ -173,11 +207,11 @@ int registerCases(const char* label, const std::vector<PerfCase>& cases, PerfBod
 {
     for (const PerfCase& c : cases)
     {
-        const std::string name = label + c.suffix();
+        const std::string name = std::string(label) + "/" + c.path();
         applyTime(reg(name, [name, c, body](benchmark::State& st) {
             BenchmarkRun run(st, name);
             body(run, c);
-        }), c.scene);
+        }), c);
     }
     return (int)cases.size();
 }
@@ -196,9 +230,6 @@ int main(int argc, char** argv)
             argc--;
             break;
         }
-    stereoview_perf::registerStages();
-    stereoview_perf::registerGrowth();
-    stereoview_perf::registerDisparityFirst();
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv))
         return 1;

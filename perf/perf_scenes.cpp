@@ -40,6 +40,15 @@ static void renderSynthetic(cv::Size size, int S, ScenePair& sc)
     sc.ok = true;
 }
 
+void useCpuOpenCLDeviceByDefault()
+{
+    static const bool done = [] {
+        setenv("OPENCV_OPENCL_DEVICE", ":CPU:", 0);
+        return true;
+    }();
+    (void)done;
+}
+
 const ScenePair& scene(const std::string& name)
 {
     static std::map<std::string, ScenePair> cache;
