@@ -471,8 +471,10 @@ TEST(AggregatorRegistry, NamesGuidesAndDefaultWindows)
         // and it refuses the stored node of any other aggregator
         for (const E& other : table)
             if (&other != &e)
+            {
                 EXPECT_THROW(stereoview_test::readBack(*createCostAggregator(other.shortName), *a), cv::Exception)
                     << other.shortName << " into " << e.shortName;
+            }
     }
 }
 

@@ -65,7 +65,7 @@ TEST(Determinism_Repeat, sameInstanceAndFreshInstance)
     for (const String& name : getCostAggregatorNames())
         for (int mode : { FORWARD_WARPING, INVERSE_WARPING })
         {
-            SCOPED_TRACE(cv::format("%s mode %d", name, mode));
+            SCOPED_TRACE(cv::format("%s mode %d", name.c_str(), mode));
             Ptr<ViewSynthesizer> vs = ViewSynthesizer::create(createCostAggregator(name), mode, 32);
             const Output a = run(*vs, p, 0.5);
             const Output b = run(*vs, p, 0.5);
@@ -87,7 +87,7 @@ TEST(Determinism_Threads, oneVersusTwoAndMore)
     for (const String& name : getCostAggregatorNames())
         for (int mode : { FORWARD_WARPING, INVERSE_WARPING })
         {
-            SCOPED_TRACE(cv::format("%s mode %d", name, mode));
+            SCOPED_TRACE(cv::format("%s mode %d", name.c_str(), mode));
             setNumThreads(1);
             Ptr<ViewSynthesizer> vs = ViewSynthesizer::create(createCostAggregator(name), mode, 32);
             const Output one = run(*vs, p, 0.5);
@@ -135,7 +135,9 @@ TEST(Determinism_Threads, stagesOneVersusTwo)
             S[i] = estimateDisparityRange(p.left, p.right);
         }
         if (perPlane)
+        {
             EXPECT_TRUE(bitEqual(agg[0], agg[1]));
+        }
         EXPECT_TRUE(bitEqual(disp[0], disp[1]));
         EXPECT_EQ(S[0], S[1]);
     }
