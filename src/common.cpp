@@ -84,28 +84,41 @@ void checkNumDisparities(int numDisparities, int width, bool allowZero)
                                          numDisparities, allowZero ? "0 (estimate) or " : "", width - 1));
 }
 
-void toPlanes(InputArray image, ImagePlanes& out)
+void toPlanes(InputArray image, ImagePlanes& out, int pad)
 {
+    CV_Assert(pad >= 0);
     Mat m = image.getMat();
     const int cn = m.channels();
-    out.planes.resize(cn);
-    if (cn == 1)
-    {
-        m.convertTo(out.planes[0], CV_32F);
-        return;
-    }
     // Per-thread scratch: a fresh 8 MiB of planes per call costs more in page faults (~2 us per
     // 4 KiB page on this VM) than the conversion itself; `out` keeps its planes when reused.
     // Split first, then convert plane by plane: no W x H x 3 float temporary.
-    if (m.depth() == CV_32F)
+    std::vector<Mat>& flat = out.unpadded;
+    flat.resize(cn);
+    if (cn == 1)
+        m.convertTo(flat[0], CV_32F);
+    else if (m.depth() == CV_32F)
+        split(m, flat);
+    else
     {
-        split(m, out.planes);
+        thread_local std::vector<Mat> bytes;
+        split(m, bytes);
+        for (int c = 0; c < cn; c++)
+            bytes[c].convertTo(flat[c], CV_32F);
+    }
+    out.planes.resize(cn);
+    out.pad = pad;
+    if (pad == 0)
+    {
+        for (int c = 0; c < cn; c++)
+            out.planes[c] = flat[c];
         return;
     }
-    thread_local std::vector<Mat> bytes;
-    split(m, bytes);
+    out.padded.resize(cn);
     for (int c = 0; c < cn; c++)
-        bytes[c].convertTo(out.planes[c], CV_32F);
+    {
+        copyMakeBorder(flat[c], out.padded[c], 0, 0, pad, pad, BORDER_REPLICATE);
+        out.planes[c] = out.padded[c](Rect(pad, 0, m.cols, m.rows));
+    }
 }
 
 void toLuma(InputArray image, Mat& luma)

@@ -13,12 +13,7 @@ struct Shift
 {
     int i;   // floor(offset)
     float f; // offset - i, in [0, 1)
-    explicit Shift(double offset)
-    {
-        const double fl = std::floor(offset);
-        i = (int)fl;
-        f = (float)(offset - fl);
-    }
+    explicit Shift(double offset) { splitOffset(offset, i, f); }
 };
 
 inline float sampleClamped(const float* row, int W, int x, const Shift& sh)
@@ -49,9 +44,13 @@ void tadCostRow(const ImagePlanes& left, const ImagePlanes& right, int y, int d,
         L[c] = left.planes[c].ptr<float>(y);
         R[c] = right.planes[c].ptr<float>(y);
     }
-    // [xb, xe): both samples (and their interpolation partners) inside the image.
-    const int xb = std::min(W, std::max(0, std::max(-shL.i, -shR.i)));
-    const int xe = std::max(xb, std::min(W, std::min(W - shL.i - (shL.f > 0), W - shR.i - (shR.f > 0))));
+    // [xb, xe): both samples (and their interpolation partners) inside the image, or inside
+    // the replicated padding of the planes (ImagePlanes::pad), which holds what the clamped
+    // reads of scalarAt() read: then the vector body covers the whole row.
+    const int pad = std::min(left.pad, right.pad);
+    const bool inPad = std::min(shL.i, shR.i) >= -pad && std::max(shL.i, shR.i) + 1 <= pad;
+    const int xb = inPad ? 0 : std::min(W, std::max(0, std::max(-shL.i, -shR.i)));
+    const int xe = inPad ? W : std::max(xb, std::min(W, std::min(W - shL.i - (shL.f > 0), W - shR.i - (shR.f > 0))));
 
     // Scalar border part: the same operations as the SIMD body (explicit fma chain), so every
     // pixel of a plane follows one formula whatever the vector width.
@@ -101,14 +100,6 @@ struct CostBuffers
 {
     UMat leftPix, rightPix, latticeLeft, latticeRight;
 };
-
-//! The (integer, fraction) split of a sample offset, in double like tadCostRow().
-inline void splitOffset(double offset, int& i, float& f)
-{
-    const Shift sh(offset);
-    i = sh.i;
-    f = sh.f;
-}
 
 } // namespace
 

@@ -16,6 +16,30 @@ Shared by TruncatedAbsoluteDifference::compute() and the estimator's plane sweep
 void tadCostRow(const ImagePlanes& left, const ImagePlanes& right, int y, int d, double s,
                 int truncation, float* cost);
 
+/** The (integer, fraction) split of a sample offset, as tadCostRow() makes it for the samples
+x + s*d (left) and x - (1-s)*d (right): i = floor(offset), f = offset - i rounded to float,
+in double, f in [0, 1). An offset within 1e-9 of an integer is that integer (f = 0): s*d in
+double misses it by an ulp for s = 1/3, 8/9, 0.3 ..., which would interpolate with a weight
+of 1e-15 or round f up to 1. The fused box sweep checks its lattice against this split. */
+inline void splitOffset(double offset, int& i, float& f)
+{
+    const double r = std::floor(offset + 0.5);
+    if (std::abs(offset - r) < 1e-9)
+    {
+        i = (int)r;
+        f = 0.f;
+        return;
+    }
+    const double fl = std::floor(offset);
+    i = (int)fl;
+    f = (float)(offset - fl);
+    if (f >= 1.f) // offset - fl within half a float ulp of 1
+    {
+        i++;
+        f = 0.f;
+    }
+}
+
 //! Interleaved image -> float (CN=1) or float4 B,G,R,0 (CN=3) pixels (to_pixels).
 bool toPixels(const UMat& src, UMat& dst);
 

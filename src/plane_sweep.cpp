@@ -267,7 +267,7 @@ void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double 
 
     band->checkReady(Size(W, H));
     {
-        // A box aggregator (SQ) at s = 0, 0.5, 1: cost, box sums and WTA in one fused sweep.
+        // A box aggregator (SQ) at s = k/q, q <= 16: cost, box sums and WTA in one fused sweep.
         const int64 tf = getTickCount();
         const int boxR = band->boxRadius();
         if (boxR >= 0 && fusedBoxSweepDispatch(boxR, left, right, s, S, truncation, subpixel, disparity))
@@ -383,9 +383,11 @@ void estimateFrontEnd(InputArray left, InputArray right, double s, int S, int tr
         times->aggregation = (getTickCount() - t) * tick;
     // Float planes and the raw map are kept per thread between calls: re-allocating ~10 MiB
     // per frame cost ~3 ms of page faults at Teddy size on this VM.
+    // Padded by S + 1 replicated columns: every cost row (offsets up to S - 1 pixels, and the
+    // interpolation partner) is one vector loop, no clamped border part (tadCostRow).
     thread_local ImagePlanes L, R;
-    toPlanes(left, L);
-    toPlanes(right, R);
+    toPlanes(left, L, S + 1);
+    toPlanes(right, R, S + 1);
     thread_local Mat raw;
     sweepDisparities(L, R, s, S, truncation, aggregator, subpixel, median ? raw : disparity, times);
     if (median)

@@ -9,6 +9,7 @@
 #include "precomp.hpp"
 #include "aggregation.hpp"
 #include "disparity_selection.hpp"
+#include "matching_cost.hpp"
 #if defined(__AVX2__) && defined(__FMA__)
 #include <immintrin.h>
 #endif
@@ -18,8 +19,8 @@ namespace stereoview {
 namespace detail {
 CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN
 
-/** The fused SQ sweep (see below); false when it does not apply (s, width) or this variant
-was compiled without AVX2 + FMA, and the band chain runs instead. */
+/** The fused SQ sweep (see below); false when it does not apply (width) or this variant was
+compiled without AVX2 + FMA, and the band chain runs instead. */
 bool fusedBoxSweep(int R, const ImagePlanes& left, const ImagePlanes& right, double s, int S,
                    int truncation, bool subpixel, Mat& disparity);
 
@@ -57,6 +58,27 @@ void buildLatticeRow(const float* row, int W, int q, int P, bool reversed, float
             out[j + P] = f[QW - 1 - j + P];
 }
 
+/** In-register transpose of 8 rows of 8 floats (r[i] = row i) into 8 columns (r[j] = column j). */
+inline void transpose8(__m256 r[8])
+{
+    const __m256 t0 = _mm256_unpacklo_ps(r[0], r[1]), t1 = _mm256_unpackhi_ps(r[0], r[1]);
+    const __m256 t2 = _mm256_unpacklo_ps(r[2], r[3]), t3 = _mm256_unpackhi_ps(r[2], r[3]);
+    const __m256 t4 = _mm256_unpacklo_ps(r[4], r[5]), t5 = _mm256_unpackhi_ps(r[4], r[5]);
+    const __m256 t6 = _mm256_unpacklo_ps(r[6], r[7]), t7 = _mm256_unpackhi_ps(r[6], r[7]);
+    const __m256 u0 = _mm256_shuffle_ps(t0, t2, 0x44), u1 = _mm256_shuffle_ps(t0, t2, 0xEE);
+    const __m256 u2 = _mm256_shuffle_ps(t1, t3, 0x44), u3 = _mm256_shuffle_ps(t1, t3, 0xEE);
+    const __m256 u4 = _mm256_shuffle_ps(t4, t6, 0x44), u5 = _mm256_shuffle_ps(t4, t6, 0xEE);
+    const __m256 u6 = _mm256_shuffle_ps(t5, t7, 0x44), u7 = _mm256_shuffle_ps(t5, t7, 0xEE);
+    r[0] = _mm256_permute2f128_ps(u0, u4, 0x20);
+    r[1] = _mm256_permute2f128_ps(u1, u5, 0x20);
+    r[2] = _mm256_permute2f128_ps(u2, u6, 0x20);
+    r[3] = _mm256_permute2f128_ps(u3, u7, 0x20);
+    r[4] = _mm256_permute2f128_ps(u0, u4, 0x31);
+    r[5] = _mm256_permute2f128_ps(u1, u5, 0x31);
+    r[6] = _mm256_permute2f128_ps(u2, u6, 0x31);
+    r[7] = _mm256_permute2f128_ps(u3, u7, 0x31);
+}
+
 inline __m256 hmin8(__m256 v)
 {
     v = _mm256_min_ps(v, _mm256_permute2f128_ps(v, v, 1));
@@ -73,21 +95,24 @@ WTA keeps a per-pixel running minimum. Every value is computed with the operatio
 order, of the plain chain tadCostRow -> boxAggregateBand -> wtaUpdateRow, on the same bands
 (bandHeight), so the disparities are bit-identical to it. Memory: the lattice rows of one
 band and 2R+2 cost rows of 16 lanes per worker, independent of S.
-Applies to s in {0, 0.5, 1}, where every sample lies on a half-pixel lattice. */
+Cost rows: at s in {0, 0.5, 1}, where every sample lies on a half-pixel lattice, read from
+lattice rows built once per band; at any other s, 16 rows of tadCostRow itself (vectorised
+over x) transposed into the lane layout, so that the views at s = k/9 of a multi-view display
+take the fused sweep too. */
 bool fusedBoxSweep(int R, const ImagePlanes& left, const ImagePlanes& right, double s, int S,
                              int truncation, bool subpixel, Mat& disparity)
 {
-    int q, la, rb; // left lattice index q*x + la*d, right lattice index q*x - rb*d
+    int q = 0, la = 0, rb = 0; // left lattice index q*x + la*d, right lattice index q*x - rb*d
     if (s == 0.0) { q = 1; la = 0; rb = 1; }
     else if (s == 1.0) { q = 1; la = 1; rb = 0; }
     else if (s == 0.5) { q = 2; la = 1; rb = 1; }
-    else return false;
+    const bool lattice = q > 0; // else: transposed tadCostRow rows
     const int H = left.rows(), W = left.cols(), cn = left.channels();
     if (W < 2 * R + 2)
         return false;
     disparity.create(H, W, CV_32F);
     constexpr int K = 16;
-    const int P = K + 1, QW = q * W, LW = QW + 2 * P, RING = 2 * R + 2;
+    const int P = K + 1, QW = q * W, LW = lattice ? QW + 2 * P : 0, RING = 2 * R + 2;
     const int bh = bandHeight(H, R), nbands = (H + bh - 1) / bh;
     const float scale = 255.f / truncation, trunc = (float)truncation;
     const float luma[3] = { kLumaB, kLumaG, kLumaR }, gray[1] = { 1.f };
@@ -97,9 +122,11 @@ bool fusedBoxSweep(int R, const ImagePlanes& left, const ImagePlanes& right, dou
     parallel_for_(Range(0, nbands), [&](const Range& range) {
         // per worker thread, reused across calls: fresh buffers cost more in page faults
         // than the work at Teddy size
-        thread_local std::vector<float> tmp, lat, ringBuf, V, invX, bestC;
+        thread_local std::vector<float> tmp, lat, ringBuf, V, invX, bestC, planes;
         thread_local std::vector<float> subBelow, subAbove, subPrev; // sub-pixel state (wtaUpdateRowSubpixel)
         tmp.resize((size_t)LW);
+        if (!lattice)
+            planes.resize((size_t)K * W);
         ringBuf.resize((size_t)RING * W * K + 16);
         V.resize((size_t)W * K + 16);
         invX.resize(W);
@@ -111,7 +138,7 @@ bool fusedBoxSweep(int R, const ImagePlanes& left, const ImagePlanes& right, dou
             const int c0 = std::max(0, y0 - R), c1 = std::min(H, y1 + R), nr = c1 - c0;
             // lattice rows of the band: [row][image][channel][LW]
             lat.resize((size_t)nr * 2 * cn * LW);
-            for (int r = 0; r < nr; r++)
+            for (int r = 0; r < nr && lattice; r++)
                 for (int c = 0; c < cn; c++)
                 {
                     buildLatticeRow(left.planes[c].ptr<float>(c0 + r), W, q, P, false, &lat[((size_t)(r * 2 + 0) * cn + c) * LW], tmp.data());
@@ -141,7 +168,48 @@ bool fusedBoxSweep(int R, const ImagePlanes& left, const ImagePlanes& right, dou
                 }
                 // Cost row r into its ring slot; with `V`, also the column update
                 // V = (V + C_r) - C_sub (sub may be null) while C_r is in registers.
+                // The transposed form: planes[k][x] = tadCostRow(d0 + k) (0 for d >= S, masked
+                // by inval0/1 in select), then out[x][k], 8 x 8 blocks in registers.
+                auto costRowTransposed = [&](int r, float* Vu, const float* sub) {
+                    float* out = &ringBuf[(size_t)(r % RING) * W * K];
+                    for (int k = 0; k < K; k++)
+                        if (k < nvalid)
+                            tadCostRow(left, right, r, d0 + k, s, truncation, &planes[(size_t)k * W]);
+                        else
+                            std::fill(&planes[(size_t)k * W], &planes[(size_t)k * W] + W, 0.f);
+                    auto column = [&](int x, int k0, __m256 c) { // store lanes k0..k0+7 of x
+                        _mm256_storeu_ps(out + x * K + k0, c);
+                        if (Vu)
+                        {
+                            __m256 v = _mm256_add_ps(_mm256_loadu_ps(Vu + x * K + k0), c);
+                            if (sub)
+                                v = _mm256_sub_ps(v, _mm256_loadu_ps(sub + x * K + k0));
+                            _mm256_storeu_ps(Vu + x * K + k0, v);
+                        }
+                    };
+                    int x = 0;
+                    for (; x + 8 <= W; x += 8)
+                        for (int k0 = 0; k0 < K; k0 += 8)
+                        {
+                            __m256 b[8];
+                            for (int i = 0; i < 8; i++)
+                                b[i] = _mm256_loadu_ps(&planes[(size_t)(k0 + i) * W + x]);
+                            transpose8(b);
+                            for (int i = 0; i < 8; i++)
+                                column(x + i, k0, b[i]);
+                        }
+                    for (; x < W; x++)
+                        for (int k0 = 0; k0 < K; k0 += 8)
+                        {
+                            alignas(32) float c[8];
+                            for (int i = 0; i < 8; i++)
+                                c[i] = planes[(size_t)(k0 + i) * W + x];
+                            column(x, k0, _mm256_load_ps(c));
+                        }
+                };
                 auto costRow = [&](int r, float* Vu, const float* sub) {
+                    if (!lattice)
+                        return costRowTransposed(r, Vu, sub);
                     float* out = &ringBuf[(size_t)(r % RING) * W * K];
                     const float* Lr[3];
                     const float* Rr[3];

@@ -85,12 +85,19 @@ reads. Colour images keep B, G, R planes. */
 struct ImagePlanes
 {
     std::vector<Mat> planes; // CV_32FC1 each
+    /** Columns readable on each side of every row of planes[c]: ptr<float>(y)[x] for x in
+    [-pad, W + pad) holds the nearest pixel of the row (replicated borders), so that a cost row
+    shifted by up to pad - 1 pixels needs no clamping. 0: the planes are the image alone. */
+    int pad = 0;
+    std::vector<Mat> unpadded, padded; // storage (toPlanes)
     int rows() const { return planes.empty() ? 0 : planes[0].rows; }
     int cols() const { return planes.empty() ? 0 : planes[0].cols; }
     int channels() const { return (int)planes.size(); }
     Size size() const { return planes.empty() ? Size() : planes[0].size(); }
 };
-void toPlanes(InputArray image, ImagePlanes& out);
+/** The image as float planes, with `pad` replicated columns on each side of every row (see
+ImagePlanes::pad). `out` keeps its storage between calls. */
+void toPlanes(InputArray image, ImagePlanes& out, int pad = 0);
 //! Grey (luma) image as CV_32FC1, 0..255.
 void toLuma(InputArray image, Mat& luma);
 

@@ -52,8 +52,9 @@ TEST(DisparityEstimator, BandSweepEqualsPlainChain)
     Mat L, R, dl, dr;
     sc.renderEnds(L, dl, R, dr);
     const int S = 30;
+    // s = 0, 0.5, 1: SQ's fused sweep on its lattice; any other s: on transposed cost rows
     for (const char* name : { "sq", "sh", "bo", "tr", "aw" })
-        for (double s : { 0.0, 0.5 })
+        for (double s : { 0.0, 0.5, 1.0, 1.0 / 3, 4.0 / 9, 0.3, 0.123 })
         {
             Ptr<CostAggregator> agg = createCostAggregator(name);
             if (agg->getWindowSize() > 33)
@@ -74,7 +75,33 @@ TEST(DisparityEstimator, BandSweepEqualsPlainChain)
         }
 }
 
-// Sub-pixel refinement: the sweep (band chain, and SQ's fused sweep at s = 0, 0.5) equals the
+// SQ's fused sweep (cost, box sums and WTA in one pass, whose stage times show no separate
+// cost or selection) runs at every s, not only at 0, 0.5 and 1 (its half-pixel lattice): the
+// eight views at s = k/9 of a multi-view display take it too.
+TEST(DisparityEstimator, BoxSweepIsFusedAtEveryViewPosition)
+{
+    Scene sc = stereoview_test::layeredScene(3, Size(96, 80));
+    Mat L, R, dl, dr;
+    sc.renderEnds(L, dl, R, dr);
+    auto fused = [&](double s) {
+        Ptr<ViewSynthesizer> vs = ViewSynthesizer::create(createCostAggregator("sq"), INVERSE_WARPING, 30);
+        Mat view;
+        vs->synthesize(L, R, s, view);
+        const StageTimes t = vs->getLastStageTimes();
+        return t.cost == 0.0 && t.selection == 0.0 && t.aggregation > 0.0;
+    };
+    if (!fused(0.5))
+        STEREOVIEW_TEST_SKIP("this build has no fused box sweep (it needs AVX2 and FMA)");
+    for (double s : { 0.0, 1.0, 1.0 / 3, 4.0 / 9, 8.0 / 9, 0.3, 0.123, 0.7071 })
+        EXPECT_TRUE(fused(s)) << "s = " << s;
+    // the band chain still runs for other aggregators
+    Ptr<ViewSynthesizer> vs = ViewSynthesizer::create(createCostAggregator("tr"), INVERSE_WARPING, 30);
+    Mat view;
+    vs->synthesize(L, R, 4.0 / 9, view);
+    EXPECT_GT(vs->getLastStageTimes().cost, 0.0);
+}
+
+// Sub-pixel refinement: the sweep (band chain, and SQ's fused sweep at any s) equals the
 // plain chain of the public stages followed by the parabola fit written out here, bit for bit.
 TEST(DisparityEstimator, SubpixelSweepEqualsPlainChainAndFit)
 {
@@ -83,7 +110,7 @@ TEST(DisparityEstimator, SubpixelSweepEqualsPlainChainAndFit)
     sc.renderEnds(L, dl, R, dr);
     const int S = 30;
     for (const String& name : getCostAggregatorNames())
-        for (double s : { 0.0, 0.5, 0.3 })
+        for (double s : { 0.0, 0.5, 0.3, 7.0 / 9 })
         {
             Ptr<CostAggregator> agg = createCostAggregator(name);
             agg->setGuideImage(L);
