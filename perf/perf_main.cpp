@@ -115,7 +115,8 @@ static std::string regexEscape(const std::string& s)
 }
 
 /** Sets the peak-memory counter (MiB): the benchmark `name` is re-run in a child process
-(`/proc/self/exe --benchmark_filter=^name$ --stereoview_probe=FILE`), where `fn` is the first
+(`/proc/self/exe --benchmark_filter=^name(/min_time:...|$) --stereoview_probe=FILE`: that benchmark
+alone, not name/ocl beside it), where `fn` is the first
 stereoview call of the process: the module keeps per-thread buffers between calls, which a
 probe in this process would not see. Returns true in the child (the caller must return). */
 static bool setPeak(benchmark::State& state, const std::string& name, const std::function<void()>& fn)
@@ -148,7 +149,8 @@ static bool setPeak(benchmark::State& state, const std::string& name, const std:
     if (len <= 0)
         return false;
     exe[len] = 0;
-    const std::string cmd = std::string("'") + exe + "' '--benchmark_filter=^" + regexEscape(name) + "(/|$)' --stereoview_probe=" +
+    const std::string cmd = std::string("'") + exe + "' '--benchmark_filter=^" + regexEscape(name) +
+                            "(/min_time:|/iterations:|/real_time|$)' --stereoview_probe=" +
                             tmpl + " >/dev/null 2>&1";
     double v = -1;
     if (std::system(cmd.c_str()) == 0)

@@ -151,10 +151,14 @@ public:
         detail::checkViewPosition(s);
         const bool fromLeft = source_ == FROM_LEFT;
         const Size size = left.size();
-        Mat D;
-        // Values must be finite, >= 0 or INVALID_DISPARITY, and below the image width.
-        detail::toDisparity32F(disparity, D, fromLeft ? "disparity (D0, left view)" : "disparity (D1, right view)",
+        // Values must be finite, >= 0 or INVALID_DISPARITY, and below the image width. The float
+        // copy is kept per thread between calls (a fresh 0.7 MiB map per call costs page faults:
+        // 3.5 ms against 0.57 ms per warp at Teddy size with fresh outputs as well); the lambda
+        // below runs on other threads and must use the header D, not bufD.
+        thread_local Mat bufD;
+        detail::toDisparity32F(disparity, bufD, fromLeft ? "disparity (D0, left view)" : "disparity (D1, right view)",
                                size, (float)size.width);
+        Mat D = bufD;
         CV_OCL_RUN(_view.isUMat(), detail::ocl_forwardWarp(left, right, disparity, s, source_, _view, _holeMask, _viewDisparity))
         Mat src = fromLeft ? left.getMat() : right.getMat();
 

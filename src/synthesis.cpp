@@ -197,19 +197,31 @@ private:
 
     /** The CPU path: the stages through their objects on Mat, the times summed into the
     synthesizer's. Views are kept until the caller copies them out. */
+    /** The CPU path's maps and views, kept by the synthesizer between calls: fresh ones cost
+    page faults every call (at Teddy size a forward view took 3.5 ms with fresh outputs against
+    0.6 ms with reused ones). */
+    struct CpuBuffers
+    {
+        Mat D, D1; // D1: the right view's disparity (disparity-first mode)
+        Mat checkedD0, checkedD1; // disparity-first mode: D, D1 after the left-right check
+        Mat hole, viewDisparity;
+        std::vector<Mat> views;
+    };
     struct CpuPath
     {
         ViewSynthesizerImpl& vs;
         InputArray left, right;
         OutputArray holesBefore; // of view 0, when needed
-        Mat D, D1; // D1: the right view's disparity (disparity-first mode)
-        Mat checkedD0, checkedD1; // disparity-first mode: D, D1 after the left-right check
-        std::vector<Mat> views;
+        Mat &D, &D1, &checkedD0, &checkedD1, &hole, &viewDisparity;
+        std::vector<Mat>& views;
         int guide = -1; // the image whose guide data the aggregator holds (FrontEndGuide), -1 none
 
         CpuPath(ViewSynthesizerImpl& owner, InputArray l, InputArray r, int n, OutputArray holes)
-            : vs(owner), left(l), right(r), holesBefore(holes), views(n)
+            : vs(owner), left(l), right(r), holesBefore(holes), D(owner.cpu_.D), D1(owner.cpu_.D1),
+              checkedD0(owner.cpu_.checkedD0), checkedD1(owner.cpu_.checkedD1), hole(owner.cpu_.hole),
+              viewDisparity(owner.cpu_.viewDisparity), views(owner.cpu_.views)
         {
+            views.resize(n);
         }
         bool frontEnd(double s)
         {
@@ -235,7 +247,6 @@ private:
         bool render(int i, double s)
         {
             int64 t = getTickCount();
-            Mat hole, viewDisparity;
             if (vs.mode_ == FORWARD_WARPING)
                 vs.forward_->warp(left, right, D, s, views[i], hole, viewDisparity);
             else if (vs.mode_ == DISPARITY_FIRST_WARPING)
@@ -360,6 +371,7 @@ private:
     Ptr<HoleHandler> holes_;
     Ptr<DisparityFirstWarper> twoSided_;
     StageTimes times_;
+    CpuBuffers cpu_;
 };
 
 } // namespace
