@@ -161,17 +161,41 @@ void toDisparity32F(InputArray disparity, Mat& out, const char* name, Size expec
     else
     {
         d.copyTo(out);
+        // One pass: the value check and the maximum (a renderer converts D0 and D1 per view).
+        float maxVal = -FLT_MAX;
         for (int y = 0; y < out.rows; y++)
         {
             const float* p = out.ptr<float>(y);
-            for (int x = 0; x < out.cols; x++)
+            int x = 0;
+            bool rowOk = true;
+#if CV_SIMD
+            const int VL = v_float32::nlanes;
+            const v_float32 vzero = vx_setzero_f32(), vbig = vx_setall_f32(FLT_MAX), vinv = vx_setall_f32(INVALID_DISPARITY);
+            v_float32 vmax = vx_setall_f32(-FLT_MAX), vbad = vx_setzero_f32();
+            for (; x <= out.cols - VL; x += VL)
+            {
+                const v_float32 v = vx_load(p + x);
+                vbad = vbad | ~(((v >= vzero) & (v <= vbig)) | (v == vinv)); // NaN, +-inf, < 0 but -1
+                vmax = v_max(vmax, v);
+            }
+            rowOk = !v_check_any(vbad);
+            maxVal = std::max(maxVal, v_reduce_max(vmax));
+            if (!rowOk)
+                x = 0; // the scalar loop finds the pixel for the message
+#endif
+            for (; x < out.cols; x++)
             {
                 const float v = p[x];
                 if ((!(v >= 0.f) && v != INVALID_DISPARITY) || std::isinf(v))
                     CV_Error_(Error::StsBadArg, ("stereoview: %s(%d, %d) = %g; disparities must be finite and >= 0, or %g (invalid)",
                                                  name, x, y, v, INVALID_DISPARITY));
+                maxVal = std::max(maxVal, v);
             }
         }
+        if (maxDisparity > 0 && maxVal >= maxDisparity)
+            CV_Error_(Error::StsOutOfRange, ("stereoview: %s holds %g, beyond the disparity range 0..%g", name,
+                                             (double)maxVal, (double)maxDisparity));
+        return;
     }
     if (maxDisparity > 0)
     {

@@ -164,8 +164,23 @@ inline void zwrite(float* z, int W, int xi, float d)
         z[xi] = d;
 }
 
-void projectRow(const float* D, int W, float kd, float gap, float* z)
+//! Scratch of projectRow(): the positions and the reciprocal segment lengths of one row.
+struct ProjectScratch
 {
+    std::vector<float> P, inv;
+    explicit ProjectScratch(int W) : P(W), inv(W) {}
+};
+
+void projectRow(const float* D, int W, float kd, float gap, float* z, ProjectScratch& scratch)
+{
+    // Positions and reciprocal segment lengths first, in loops the compiler vectorises (the
+    // same expressions as inline: the results do not change, the divisions leave the loop below).
+    float* P = scratch.P.data();
+    float* inv = scratch.inv.data();
+    for (int x = 0; x < W; x++)
+        P[x] = (float)x + kd * D[x];
+    for (int x = 0; x + 1 < W; x++)
+        inv[x] = 1.f / (P[x + 1] - P[x]);
     bool segLeft = false; // x-1 and x form a segment
     for (int x = 0; x < W; x++)
     {
@@ -175,14 +190,14 @@ void projectRow(const float* D, int W, float kd, float gap, float* z)
             segLeft = false;
             continue; // invalid: does not project
         }
-        const float p = (float)x + kd * d;
+        const float p = P[x];
         const int fp = cvFloor(p);
         bool segRight = false;
         float q = 0.f, dn = 0.f;
         if (x + 1 < W)
         {
             dn = D[x + 1];
-            q = (float)(x + 1) + kd * dn;
+            q = P[x + 1];
             segRight = dn >= 0.f && std::abs(dn - d) <= gap && q > p;
         }
         if (!segLeft) // (p - 0.5, p]; with a left segment the segment covered it
@@ -191,10 +206,10 @@ void projectRow(const float* D, int W, float kd, float gap, float* z)
         if (segRight)
         {
             // (p, q]: the interpolated disparity
-            const float inv = 1.f / (q - p);
+            const float r = inv[x];
             const int fq = cvFloor(q);
             for (int xi = fp + 1; xi <= fq; xi++)
-                zwrite(z, W, xi, d + (dn - d) * (((float)xi - p) * inv));
+                zwrite(z, W, xi, d + (dn - d) * (((float)xi - p) * r));
         }
         else // (p, p + 0.5]
         {
@@ -471,6 +486,18 @@ void loadPlanes(const uchar* src, int cn, int W, float* const* planes)
             planes[c][x] = (float)src[x * cn + c];
 }
 
+/** True when the lanes of i are base, base + 1, ..., base + VL - 1 with base in [lo, hi]: the
+samples of one surface on consecutive pixels, every tap inside the row. */
+inline bool consecutive(const v_int32& i, const v_int32& lane, int lo, int hi, int& base)
+{
+    const v_int32 b = i - lane;
+    const int mn = v_reduce_min(b);
+    if (mn != v_reduce_max(b) || mn < lo || mn > hi)
+        return false;
+    base = mn;
+    return true;
+}
+
 /* textureRow() with universal intrinsics, VL view pixels at a time, on float planes L, R of
    the inputs: the same tests and arithmetic (cubic weights included), lane by lane. Writes
    the float planes `out`, H and z for x < the returned end; the scalar loop does the rest. */
@@ -484,9 +511,16 @@ int textureRowSimd(const Params& p, const float* const* L, const float* const* R
     const v_int32 vWm1 = vx_setall_s32(W - 1), vizero = vx_setzero_s32(), vione = vx_setall_s32(1);
     const bool preferLeft = p.s <= 0.5f;
     float laneIdx[v_float32::nlanes];
+    int laneIdxI[v_int32::nlanes];
     for (int i = 0; i < VL; i++)
+    {
         laneIdx[i] = (float)i;
+        laneIdxI[i] = i;
+    }
     const v_float32 vlane = vx_load(laneIdx);
+    const v_int32 vlaneI = vx_load(laneIdxI);
+    // the taps read beside a sample: [i - 1, i + 2] (cubic), [i, i + 1] (linear)
+    const int tapsBefore = p.cubic ? 1 : 0, tapsAfter = p.cubic ? 2 : 1;
     v_float32 vg[3];
     for (int c = 0; c < cn; c++)
         vg[c] = vx_setall_f32(p.g[c]);
@@ -503,15 +537,23 @@ int textureRowSimd(const Params& p, const float* const* L, const float* const* R
         const v_float32 xf = vx_setall_f32((float)x) + vlane;
         const v_float32 p0 = xf + vs * dd, p1 = xf - vs1 * dd;
         const v_int32 i0 = v_floor(p0), i1 = v_floor(p1);
+        // Lanes whose samples lie on consecutive pixels (one surface, the usual case), away from
+        // the borders: the table reads below are contiguous loads at base + offset, the same
+        // values as the clamped gathers.
+        int base0 = 0, base1 = 0;
+        const bool run0 = consecutive(i0, vlaneI, tapsBefore, W - VL - tapsAfter, base0);
+        const bool run1 = consecutive(i1, vlaneI, tapsBefore, W - VL - tapsAfter, base1);
+        auto at0 = [&](const float* tab, const v_int32& idx, int off) { return run0 ? vx_load(tab + base0 + off) : v_lut(tab, idx); };
+        auto at1 = [&](const float* tab, const v_int32& idx, int off) { return run1 ? vx_load(tab + base1 + off) : v_lut(tab, idx); };
         // visibility (sees()): 0 / 1 (next to an occluding edge) / 2
         const v_int32 a0 = v_min(v_max(i0, vizero), vWm1), b0 = v_min(v_max(i0 + vione, vizero), vWm1);
         const v_int32 a1 = v_min(v_max(i1, vizero), vWm1), b1 = v_min(v_max(i1 + vione, vizero), vWm1);
         const v_float32 lim = dd + vgap;
         v_float32 inL = valid & (p0 <= vWm1f) &
-                        ((v_abs(v_lut(D0, a0) - dd) <= vgap) | (v_abs(v_lut(D0, b0) - dd) <= vgap));
+                        ((v_abs(at0(D0, a0, 0) - dd) <= vgap) | (v_abs(at0(D0, b0, 1) - dd) <= vgap));
         v_float32 inR = valid & (p1 >= vzero) &
-                        ((v_abs(v_lut(D1, a1) - dd) <= vgap) | (v_abs(v_lut(D1, b1) - dd) <= vgap));
-        const v_float32 edgeL = v_lut(mx0, a0) > lim, edgeR = v_lut(mx1, a1) > lim;
+                        ((v_abs(at1(D1, a1, 0) - dd) <= vgap) | (v_abs(at1(D1, b1, 1) - dd) <= vgap));
+        const v_float32 edgeL = at0(mx0, a0, 0) > lim, edgeR = at1(mx1, a1, 0) > lim;
         // a clear view beats one next to an occluding edge
         const v_float32 clearL = inL & ~edgeL, clearR = inR & ~edgeR;
         const v_float32 dropR = clearL & inR & edgeR, dropL = clearR & inL & edgeL;
@@ -538,16 +580,16 @@ int textureRowSimd(const Params& p, const float* const* L, const float* const* R
             const v_int32 m11 = v_min(v_max(i1 - vione, vizero), vWm1), m21 = v_min(v_max(i1 + vione + vione, vizero), vWm1);
             for (int c = 0; c < cn; c++)
             {
-                v0[c] = w0[0] * v_lut(L[c], m10) + w0[1] * v_lut(L[c], a0) + w0[2] * v_lut(L[c], b0) +
-                        w0[3] * v_lut(L[c], m20);
-                v1[c] = w1[0] * v_lut(R[c], m11) + w1[1] * v_lut(R[c], a1) + w1[2] * v_lut(R[c], b1) +
-                        w1[3] * v_lut(R[c], m21);
+                v0[c] = w0[0] * at0(L[c], m10, -1) + w0[1] * at0(L[c], a0, 0) + w0[2] * at0(L[c], b0, 1) +
+                        w0[3] * at0(L[c], m20, 2);
+                v1[c] = w1[0] * at1(R[c], m11, -1) + w1[1] * at1(R[c], a1, 0) + w1[2] * at1(R[c], b1, 1) +
+                        w1[3] * at1(R[c], m21, 2);
             }
         }
         else
             for (int c = 0; c < cn; c++)
             {
-                const v_float32 l0 = v_lut(L[c], a0), h0 = v_lut(L[c], b0), l1 = v_lut(R[c], a1), h1 = v_lut(R[c], b1);
+                const v_float32 l0 = at0(L[c], a0, 0), h0 = at0(L[c], b0, 1), l1 = at1(R[c], a1, 0), h1 = at1(R[c], b1, 1);
                 v0[c] = l0 + t0 * (h0 - l0);
                 v1[c] = l1 + t1 * (h1 - l1);
             }
@@ -647,6 +689,7 @@ public:
         const int cn = p.cn;
         parallel_for_(Range(0, size.height), [&](const Range& r) {
             std::vector<float> zbuf(W), rbuf(W);
+            ProjectScratch proj(W);
             float* z = zbuf.data();
 #if CV_SIMD
             // per-row float planes of the inputs and the view, window maxima of D0, D1
@@ -673,7 +716,7 @@ public:
                 else
                 {
                     std::fill(rbuf.begin(), rbuf.end(), INVALID_DISPARITY);
-                    projectRow(d0, W, -1.f, p.gap, rbuf.data());
+                    projectRow(d0, W, -1.f, p.gap, rbuf.data(), proj);
                     closeCracks(rbuf.data(), W, p.gap);
                     d1 = rbuf.data();
                 }
@@ -690,9 +733,9 @@ public:
                     continue;
                 }
                 std::fill(zbuf.begin(), zbuf.end(), INVALID_DISPARITY);
-                projectRow(d0, W, -p.s, p.gap, z);
+                projectRow(d0, W, -p.s, p.gap, z, proj);
                 if (haveD1)
-                    projectRow(d1, W, 1.f - p.s, p.gap, z);
+                    projectRow(d1, W, 1.f - p.s, p.gap, z, proj);
                 closeCracks(z, W, p.gap);
                 int x0 = 0;
 #if CV_SIMD
