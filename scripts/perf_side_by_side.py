@@ -5,7 +5,8 @@ Both binaries run the same benchmark bodies (perf/perf_precomp.hpp): Google Benc
 standalone, OpenCV's perf framework in OpenCV's tree. This runs them alternately for
 --rounds rounds on the Teddy cases (or --gtest-filter), pairs the cases by their Google
 Benchmark name (the in-tree XML carries it as the property stereoview_name) and prints a
-Markdown table: the median over the rounds of each build's mean time per call, their ratio,
+Markdown table: the median over the rounds of each build's time per call (in-tree: the median, or
+mean, of its samples; standalone: Google Benchmark's mean), their ratio,
 and the spread of each build over the rounds (max/min), the noise the ratio is judged
 against: a ratio is "within noise" when it lies inside the larger of the two spreads.
 
@@ -27,8 +28,8 @@ import tempfile
 import xml.etree.ElementTree as ET
 
 
-def run_intree(binary, gtest_filter, samples, env):
-    """{google benchmark name: mean ms} of one in-tree run."""
+def run_intree(binary, gtest_filter, samples, env, stat):
+    """{google benchmark name: ms (the samples' median or mean)} of one in-tree run."""
     with tempfile.TemporaryDirectory() as tmp:
         xml = os.path.join(tmp, "perf.xml")
         cmd = [binary, f"--perf_min_samples={samples}", f"--perf_force_samples={samples}",
@@ -36,14 +37,12 @@ def run_intree(binary, gtest_filter, samples, env):
         subprocess.run(cmd, env=env, stdout=subprocess.DEVNULL, check=False)
         res = {}
         for tc in ET.parse(xml).getroot().iter("testcase"):
-            name = tc.get("stereoview_name")
-            if not name:  # gtest >= 1.10 writes properties as <property> children
-                for p in tc.iter("property"):
-                    if p.get("name") == "stereoview_name":
-                        name = p.get("value")
-            mean, freq = tc.get("mean"), tc.get("frequency")
-            if name and mean and freq and float(freq) > 0:
-                res[name] = float(mean) * 1e3 / float(freq)
+            # gtest >= 1.10 writes the properties as <property> children, older as attributes
+            props = dict(tc.attrib)
+            props.update({p.get("name"): p.get("value") for p in tc.iter("property")})
+            name, value, freq = props.get("stereoview_name"), props.get(stat), props.get("frequency")
+            if name and value and freq and float(freq) > 0:
+                res[name] = float(value) * 1e3 / float(freq)
         return res
 
 
@@ -63,9 +62,10 @@ def run_standalone(binary, names, env):
             data = json.load(f)
     res = {}
     for b in data.get("benchmarks", []):
-        if b.get("error_occurred") or "ms" not in b:
-            continue
-        res[norm_name(b.get("run_name", b["name"]))] = float(b["ms"])
+        name = norm_name(b.get("run_name", b["name"]))
+        if b.get("error_occurred") or "ms" not in b or name not in names:
+            continue  # the filter matches prefixes too (Stage/wta/teddy/ocl for Stage/wta/teddy)
+        res[name] = float(b["ms"])
     return res
 
 
@@ -79,7 +79,9 @@ def main():
     ap.add_argument("--intree", default="build-contrib/bin/opencv_perf_stereoview")
     ap.add_argument("--gtest-filter", default="*teddy*", help="the in-tree cases (gtest filter)")
     ap.add_argument("--rounds", type=int, default=3)
-    ap.add_argument("--samples", type=int, default=10, help="in-tree samples per case")
+    ap.add_argument("--samples", type=int, default=20, help="in-tree samples per case")
+    ap.add_argument("--intree-stat", choices=["median", "mean"], default="median",
+                    help="the in-tree statistic of the samples (OpenCV's perf framework reports both)")
     args = ap.parse_args()
     env = dict(os.environ)
     env.setdefault("OPENCV_OPENCL_DEVICE", ":CPU:")
@@ -87,16 +89,16 @@ def main():
     intree, standalone = {}, {}
     for r in range(args.rounds):
         print(f"round {r + 1}/{args.rounds}: in-tree", file=sys.stderr)
-        for k, v in run_intree(args.intree, args.gtest_filter, args.samples, env).items():
+        for k, v in run_intree(args.intree, args.gtest_filter, args.samples, env, args.intree_stat).items():
             intree.setdefault(k, []).append(v)
         print(f"round {r + 1}/{args.rounds}: standalone ({len(intree)} cases)", file=sys.stderr)
         for k, v in run_standalone(args.standalone, intree.keys(), env).items():
             standalone.setdefault(k, []).append(v)
 
     names = sorted(set(intree) & set(standalone))
-    print(f"{args.rounds} rounds, alternately in-tree then standalone; in-tree: mean of {args.samples} samples "
-          f"(OpenCV's perf framework), standalone: Google Benchmark's ms counter (mean over its minimum time). "
-          f"Times: the median over the rounds. Spread: max/min over the rounds.\n")
+    print(f"{args.rounds} rounds, alternately in-tree then standalone; in-tree: {args.intree_stat} of {args.samples} "
+          f"samples (OpenCV's perf framework), standalone: Google Benchmark's ms counter (mean over its minimum "
+          f"time). Times: the median over the rounds. Spread: max/min over the rounds.\n")
     print("| benchmark | standalone ms | in-tree ms | in-tree / standalone | spread standalone | spread in-tree | within noise |")
     print("|---|---:|---:|---:|---:|---:|:---:|")
     ratios, inside = [], 0
