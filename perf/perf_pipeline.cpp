@@ -3,7 +3,7 @@
 // perf framework in OpenCV's tree. Names (Google Benchmark):
 //   Synthesize/<scene>/<aggregator>/<mode>, Disparity/<scene>/<aggregator>,
 //   Peer/StereoBM|SGBM_3WAY|SGBM/<scene>.
-#include "perf_precomp.hpp"
+#include "perf_common.hpp"
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -57,13 +57,7 @@ static void synthesizeBody(PerfRun& run, const PerfCase& c)
     if (c.scene != "synth1080") // warm-up: guide data, buffers (1080p: the probe warmed the caches)
         vs->synthesize(sc->left, sc->right, sc->s, view);
     run.loop([&] { vs->synthesize(sc->left, sc->right, sc->s, view); }, (double)sc->left.total() * sc->numDisparities);
-    const StageTimes t = vs->getLastStageTimes();
-    run.counter("t_cost", t.cost);
-    run.counter("t_aggregation", t.aggregation);
-    run.counter("t_selection", t.selection);
-    run.counter("t_refinement", t.refinement);
-    run.counter("t_warping", t.warping);
-    run.counter("t_holes", t.holeHandling);
+    stageCounters(run, vs->getLastStageTimes());
 }
 STEREOVIEW_PERF(Synthesize, teddy, "Synthesize", aggregatorCases("teddy", true), synthesizeBody)
 STEREOVIEW_PERF(Synthesize, conesH, "Synthesize", aggregatorCases("conesH", true), synthesizeBody)
