@@ -151,6 +151,10 @@ public:
         detail::checkViewPosition(s);
         const bool fromLeft = source_ == FROM_LEFT;
         const Size size = left.size();
+        // The device path checks a UMat disparity on the device (deviceDisparityLooksValid) and
+        // leaves anything else, with a size mismatch, to the CPU path, which raises the error.
+        CV_OCL_RUN(_view.isUMat() && disparity.size() == size,
+                   detail::ocl_forwardWarp(left, right, disparity, s, source_, _view, _holeMask, _viewDisparity))
         // Values must be finite, >= 0 or INVALID_DISPARITY, and below the image width. The float
         // copy is kept per thread between calls (a fresh 0.7 MiB map per call costs page faults:
         // 3.5 ms against 0.57 ms per warp at Teddy size with fresh outputs as well); the lambda
@@ -159,7 +163,6 @@ public:
         detail::toDisparity32F(disparity, bufD, fromLeft ? "disparity (D0, left view)" : "disparity (D1, right view)",
                                size, (float)size.width);
         Mat D = bufD;
-        CV_OCL_RUN(_view.isUMat(), detail::ocl_forwardWarp(left, right, disparity, s, source_, _view, _holeMask, _viewDisparity))
         Mat src = fromLeft ? left.getMat() : right.getMat();
 
         _view.create(size, src.type());

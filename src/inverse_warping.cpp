@@ -229,12 +229,14 @@ public:
         detail::checkViewPosition(s);
         const Size size = left.size();
         const int type = left.type(), cn = CV_MAT_CN(type), depth = CV_MAT_DEPTH(type);
+        // checked on the device for the device path (see ForwardWarper::warp)
+        CV_OCL_RUN(_view.isUMat() && disparity.size() == size,
+                   detail::ocl_inverseWarp(left, right, disparity, s, colorThreshold_, _view, _holeMask, _viewDisparity))
         // kept per thread between calls (page faults, see ForwardWarper); the lambda below runs on
         // other threads and must use the header D, not bufD
         thread_local Mat bufD;
         detail::toDisparity32F(disparity, bufD, "disparity (Ds, on the view lattice)", size, (float)size.width);
         Mat D = bufD;
-        CV_OCL_RUN(_view.isUMat(), detail::ocl_inverseWarp(left, right, disparity, s, colorThreshold_, _view, _holeMask, _viewDisparity))
         Mat I0 = left.getMat(), I1 = right.getMat();
 
         _view.create(size, type);
