@@ -177,9 +177,13 @@ TEST_P(MiddleburySynthesis, CentreViewNrmse)
             const double e = computeNRMSE(view, C);
             std::printf("%s %s %s nrmse_all %.4f\n", sc.name, kModes[m].name, kAggregators[a], e);
             if (m == 1) // paper 5.4: inverse beats forward for every aggregator (measured margin >= 0.13)
+            {
                 EXPECT_LT(e, sc.nrmse[0][a]) << sc.name << " inverse vs forward " << kAggregators[a];
+            }
             if (sc.nrmse[m][a] > 0)
+            {
                 EXPECT_LT(e, sc.nrmse[m][a] * 1.05) << sc.name << " " << kModes[m].name << " " << kAggregators[a];
+            }
             else
                 ADD_FAILURE() << "no measured threshold for " << sc.name << " " << kModes[m].name << " " << kAggregators[a];
         }
