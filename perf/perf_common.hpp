@@ -12,6 +12,9 @@
 
 namespace stereoview_perf {
 
+//! The one case of a benchmark that varies only with the scene.
+inline std::vector<PerfCase> sceneCase(const char* scn) { return std::vector<PerfCase>(1, PerfCase(scn)); }
+
 //! The last call's per-stage times (ms) as counters t_cost, t_aggregation, ..., t_holes.
 inline void stageCounters(PerfRun& run, const cv::stereoview::StageTimes& t)
 {

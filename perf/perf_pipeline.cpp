@@ -34,12 +34,6 @@ static std::vector<PerfCase> aggregatorCases(const char* scn, bool withModes)
     }
     return cases;
 }
-static std::vector<PerfCase> sceneCase(const char* scn)
-{
-    PerfCase c;
-    c.scene = scn;
-    return std::vector<PerfCase>(1, c);
-}
 
 // One registration per scene ("teddy", "conesH", "synth1080"), so that the scene is part of the
 // test name in OpenCV's framework too (--gtest_filter=*teddy*).

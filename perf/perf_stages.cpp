@@ -32,7 +32,6 @@ static const Mat& sceneDs(const ScenePair& sc)
     return d;
 }
 
-static std::vector<PerfCase> sceneCase(const char* scn) { return std::vector<PerfCase>(1, PerfCase(scn)); }
 //! The scene x the aggregators with a per-plane aggregate() (sgm runs inside the front end only).
 static std::vector<PerfCase> planeAggregatorCases(const char* scn)
 {

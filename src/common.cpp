@@ -90,35 +90,40 @@ void toPlanes(InputArray image, ImagePlanes& out, int pad)
     Mat m = image.getMat();
     const int cn = m.channels();
     // Per-thread scratch: a fresh 8 MiB of planes per call costs more in page faults (~2 us per
-    // 4 KiB page on this VM) than the conversion itself; `out` keeps its planes when reused.
-    // Split first, then convert plane by plane: no W x H x 3 float temporary.
-    std::vector<Mat>& flat = out.unpadded;
-    flat.resize(cn);
+    // 4 KiB page on this VM) than the conversion itself; `out` keeps its storage when reused.
+    // Each plane is the middle of a row-padded buffer; split / convertTo write into it in place
+    // (same size and type: no reallocation). Split first, then convert plane by plane: no
+    // W x H x 3 float temporary.
+    out.pad = pad;
+    out.storage.resize(cn);
+    out.planes.resize(cn);
+    for (int c = 0; c < cn; c++)
+    {
+        out.storage[c].create(m.rows, m.cols + 2 * pad, CV_32F);
+        out.planes[c] = out.storage[c](Rect(pad, 0, m.cols, m.rows));
+    }
     if (cn == 1)
-        m.convertTo(flat[0], CV_32F);
+        m.convertTo(out.planes[0], CV_32F);
     else if (m.depth() == CV_32F)
-        split(m, flat);
+        split(m, out.planes);
     else
     {
         thread_local std::vector<Mat> bytes;
         split(m, bytes);
         for (int c = 0; c < cn; c++)
-            bytes[c].convertTo(flat[c], CV_32F);
+            bytes[c].convertTo(out.planes[c], CV_32F);
     }
-    out.planes.resize(cn);
-    out.pad = pad;
-    if (pad == 0)
-    {
-        for (int c = 0; c < cn; c++)
-            out.planes[c] = flat[c];
+    for (int c = 0; c < cn; c++) // written in place, not reallocated: the padding is readable
+        CV_Assert(out.planes[c].data == out.storage[c].data + (size_t)pad * sizeof(float));
+    if (pad == 0 || m.cols == 0)
         return;
-    }
-    out.padded.resize(cn);
     for (int c = 0; c < cn; c++)
-    {
-        copyMakeBorder(flat[c], out.padded[c], 0, 0, pad, pad, BORDER_REPLICATE);
-        out.planes[c] = out.padded[c](Rect(pad, 0, m.cols, m.rows));
-    }
+        for (int y = 0; y < m.rows; y++)
+        {
+            float* row = out.planes[c].ptr<float>(y);
+            std::fill(row - pad, row, row[0]);
+            std::fill(row + m.cols, row + m.cols + pad, row[m.cols - 1]);
+        }
 }
 
 void toLuma(InputArray image, Mat& luma)
@@ -163,14 +168,15 @@ void toDisparity32F(InputArray disparity, Mat& out, const char* name, Size expec
         d.copyTo(out);
         // One pass: the value check and the maximum (a renderer converts D0 and D1 per view).
         float maxVal = -FLT_MAX;
+#if CV_SIMD
+        const int VL = v_float32::nlanes;
+        const v_float32 vzero = vx_setzero_f32(), vbig = vx_setall_f32(FLT_MAX), vinv = vx_setall_f32(INVALID_DISPARITY);
+#endif
         for (int y = 0; y < out.rows; y++)
         {
             const float* p = out.ptr<float>(y);
             int x = 0;
-            bool rowOk = true;
 #if CV_SIMD
-            const int VL = v_float32::nlanes;
-            const v_float32 vzero = vx_setzero_f32(), vbig = vx_setall_f32(FLT_MAX), vinv = vx_setall_f32(INVALID_DISPARITY);
             v_float32 vmax = vx_setall_f32(-FLT_MAX), vbad = vx_setzero_f32();
             for (; x <= out.cols - VL; x += VL)
             {
@@ -178,9 +184,8 @@ void toDisparity32F(InputArray disparity, Mat& out, const char* name, Size expec
                 vbad = vbad | ~(((v >= vzero) & (v <= vbig)) | (v == vinv)); // NaN, +-inf, < 0 but -1
                 vmax = v_max(vmax, v);
             }
-            rowOk = !v_check_any(vbad);
             maxVal = std::max(maxVal, v_reduce_max(vmax));
-            if (!rowOk)
+            if (v_check_any(vbad))
                 x = 0; // the scalar loop finds the pixel for the message
 #endif
             for (; x < out.cols; x++)

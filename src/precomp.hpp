@@ -89,7 +89,7 @@ struct ImagePlanes
     [-pad, W + pad) holds the nearest pixel of the row (replicated borders), so that a cost row
     shifted by up to pad - 1 pixels needs no clamping. 0: the planes are the image alone. */
     int pad = 0;
-    std::vector<Mat> unpadded, padded; // storage (toPlanes)
+    std::vector<Mat> storage; // the padded rows (toPlanes); planes[c] is the middle of storage[c]
     int rows() const { return planes.empty() ? 0 : planes[0].rows; }
     int cols() const { return planes.empty() ? 0 : planes[0].cols; }
     int channels() const { return (int)planes.size(); }

@@ -68,7 +68,7 @@ public:
         times_ = StageTimes();
         prepare(left, right);
         const std::vector<double> positions(1, s);
-        // The disparity-first renderer has no device path yet: UMat outputs take the CPU path.
+        // UMat outputs: the whole chain on the device (every mode); anything else the CPU path.
         if (!onDevice(view.isUMat(), [&] {
                 DevicePath path(*this, left, right, holeMask);
                 if (!path.init() || !path.addView(view.getUMatRef()) || !runChain(path, positions, reusesDisparity()))
@@ -195,8 +195,6 @@ private:
     //! Forward and disparity-first modes estimate once per frame and render every view from it.
     bool reusesDisparity() const { return mode_ != INVERSE_WARPING; }
 
-    /** The CPU path: the stages through their objects on Mat, the times summed into the
-    synthesizer's. Views are kept until the caller copies them out. */
     /** The CPU path's maps and views, kept by the synthesizer between calls: fresh ones cost
     page faults every call (at Teddy size a forward view took 3.5 ms with fresh outputs against
     0.6 ms with reused ones). */
@@ -207,6 +205,8 @@ private:
         Mat hole, viewDisparity;
         std::vector<Mat> views;
     };
+    /** The CPU path: the stages through their objects on Mat, the times summed into the
+    synthesizer's. Views are kept (in CpuBuffers) until the caller copies them out. */
     struct CpuPath
     {
         ViewSynthesizerImpl& vs;
