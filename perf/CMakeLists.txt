@@ -5,7 +5,7 @@
 find_package(benchmark REQUIRED)
 add_executable(opencv_perf_stereoview perf_main.cpp perf_scenes.cpp perf_pipeline.cpp perf_stages.cpp perf_growth.cpp
                perf_disparity_first.cpp perf_common.hpp perf_precomp.hpp)
-target_include_directories(opencv_perf_stereoview PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/test)
+target_include_directories(opencv_perf_stereoview PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/test ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(opencv_perf_stereoview PRIVATE opencv_stereoview stereoview_imageio opencv_calib3d benchmark::benchmark)
 # Middlebury scenes: $STEREOVIEW_DATA at run time, else ../shared/data/middlebury beside the
 # checkout; Teddy falls back to the copy bundled in data/teddy.

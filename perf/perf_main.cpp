@@ -11,6 +11,7 @@
 // Counters: ms, fps, Mevals_per_s (W*H*S*fps/1e6), peak_MiB (extra resident memory of one
 // call on a fresh object, VmHWM after clear_refs; see peakExtraMiB()).
 #include "perf_precomp.hpp"
+#include "precomp.hpp" // detail::cpuPath()
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -237,6 +238,8 @@ int main(int argc, char** argv)
         return 1;
     benchmark::AddCustomContext("threads", std::to_string(cv::getNumThreads()));
     benchmark::AddCustomContext("opencv", CV_VERSION);
+    // the variant of the dispatched files (src/<name>.simd.hpp) the stages run
+    benchmark::AddCustomContext("cpu_path", cv::stereoview::detail::cpuPath());
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();
     return 0;

@@ -76,11 +76,9 @@ fi
 
 # Nothing can be downloaded here: every option that would fetch a 3rdparty package is off
 # (IPP, ADE, protobuf, ...); the configure log is checked for download attempts below.
-# CPU: an AVX2 (+ FMA3) baseline without dispatch variants, as the standalone build: OpenCV's
-# modules compile one variant instead of six, and the module's fused sweep and plain chain are
-# compiled for the same instruction set (with an SSE4.2 baseline the chain's v_fma is a multiply
-# and an add while the dispatched AVX2 sweep fuses them, and the bit-identity test between them
-# fails by 5.7e-6 px). Runtime dispatch for older CPUs is issue 14.
+# CPU: OpenCV's dispatch, as the standalone build (issue 14): an SSE4.2 baseline and AVX2 and
+# AVX-512 (SKX) variants of every dispatched file (ocv_add_dispatched_file in CMakeLists.txt),
+# chosen at run time; the module's dispatched files are listed there.
 cmake -S "$opencv_src" -B "$build" -G Ninja \
   -DCMAKE_BUILD_TYPE=Release \
   -DOPENCV_EXTRA_MODULES_PATH="$build/extra_modules" \
@@ -98,7 +96,7 @@ cmake -S "$opencv_src" -B "$build" -G Ninja \
   -DWITH_IMGCODEC_HDR=OFF -DWITH_IMGCODEC_SUNRASTER=OFF -DWITH_IMGCODEC_PXM=ON -DWITH_IMGCODEC_PFM=OFF \
   -DWITH_OPENCL=ON -DWITH_VA=OFF -DWITH_VA_INTEL=OFF -DWITH_CUDA=OFF -DWITH_TBB=OFF -DWITH_OPENMP=OFF \
   -DBUILD_ZLIB=OFF -DBUILD_PNG=OFF -DBUILD_JPEG=OFF -DBUILD_TIFF=OFF -DBUILD_WEBP=OFF \
-  -DCPU_BASELINE=AVX2 -DCPU_DISPATCH= \
+  -DCPU_BASELINE=SSE4_2 "-DCPU_DISPATCH=AVX2;AVX512_SKX" \
   -DCMAKE_CXX_FLAGS_RELEASE="-O3 -DNDEBUG" -DCMAKE_C_FLAGS_RELEASE="-O3 -DNDEBUG" \
   "${launcher[@]}" "$@" 2>&1 | tee "$build/configure.log" | tail -n 5
 [ "${PIPESTATUS[0]}" = 0 ] || { echo "contrib_build: configure failed, see $build/configure.log" >&2; exit 1; }

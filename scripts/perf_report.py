@@ -132,6 +132,7 @@ def main():
     L.append(f"- Benchmark run: {ctx.get('date', '?')}, host `{ctx.get('host_name', '?')}`, "
              f"OpenCV {ctx.get('opencv', '?')}, cv::getNumThreads() = {ctx.get('threads', '?')}, "
              f"load average at start {ctx.get('load_avg', '?')}, benchmark library built as {ctx.get('library_build_type', '?')}")
+    L.append(f"- CPU path (the variant of the dispatched files that ran): {ctx.get('cpu_path', '? (a run before issue 14)')}")
     L.append(f"- Report command: `{report_cmd}`")
     if bench_cmd:
         L.append(f"- Benchmark command: `{bench_cmd}`")

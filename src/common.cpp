@@ -2,10 +2,26 @@
 // Input validation and conversions shared by every stage.
 #include "precomp.hpp"
 #include "ocl_runtime.hpp"
+#include "cpu_path.simd.hpp"
+#include "cpu_path.simd_declarations.hpp"
 
 namespace cv {
 namespace stereoview {
 namespace detail {
+
+const char* cpuPath()
+{
+    CV_CPU_DISPATCH(cpuPathName, (), CV_CPU_DISPATCH_MODES_ALL);
+}
+
+#define STEREOVIEW_STR_(...) #__VA_ARGS__
+#define STEREOVIEW_STR(...) STEREOVIEW_STR_(__VA_ARGS__)
+const char* cpuPathsCompiled()
+{
+    return STEREOVIEW_STR(CV_CPU_DISPATCH_MODES_ALL);
+}
+#undef STEREOVIEW_STR
+#undef STEREOVIEW_STR_
 
 void checkImage(InputArray image, const char* name)
 {

@@ -1,9 +1,8 @@
 // This file is part of the stereoview module.
 // Disparity selection: winner-takes-all over a running minimum (paper 3.3, the depth-test trick).
 #include "disparity_selection.hpp"
-#if defined(__AVX2__)
-#include <immintrin.h>
-#endif
+#include "disparity_selection.simd.hpp"
+#include "disparity_selection.simd_declarations.hpp"
 
 namespace cv {
 namespace stereoview {
@@ -11,73 +10,14 @@ namespace detail {
 
 void wtaUpdateRow(const float* cost, float d, float* bestCost, float* bestDisp, int W)
 {
-    int x = 0;
-#if defined(__AVX2__)
-    {
-        const __m256 vd = _mm256_set1_ps(d);
-        for (; x <= W - 8; x += 8)
-        {
-            const __m256 c = _mm256_loadu_ps(cost + x), b = _mm256_loadu_ps(bestCost + x);
-            const __m256 better = _mm256_cmp_ps(c, b, _CMP_LT_OQ); // strict: ties keep the smaller d
-            _mm256_storeu_ps(bestCost + x, _mm256_blendv_ps(b, c, better));
-            _mm256_storeu_ps(bestDisp + x, _mm256_blendv_ps(_mm256_loadu_ps(bestDisp + x), vd, better));
-        }
-    }
-#endif
-#if CV_SIMD
-    const int VL = v_float32::nlanes;
-    const v_float32 vd = vx_setall_f32(d);
-    for (; x <= W - VL; x += VL)
-    {
-        const v_float32 c = vx_load(cost + x), b = vx_load(bestCost + x);
-        const v_float32 better = c < b; // strict: ties keep the smaller (earlier) d
-        v_store(bestCost + x, v_select(better, c, b));
-        v_store(bestDisp + x, v_select(better, vd, vx_load(bestDisp + x)));
-    }
-#endif
-    for (; x < W; x++)
-        if (cost[x] < bestCost[x])
-        {
-            bestCost[x] = cost[x];
-            bestDisp[x] = d;
-        }
+    CV_CPU_DISPATCH(wtaUpdateRow, (cost, d, bestCost, bestDisp, W), CV_CPU_DISPATCH_MODES_ALL);
 }
 
 void wtaUpdateRowSubpixel(const float* cost, float d, float* bestCost, float* bestDisp, float* costBelow,
                           float* costAbove, float* prevCost, int W)
 {
-    int x = 0;
-#if CV_SIMD
-    const int VL = v_float32::nlanes;
-    const v_float32 vd = vx_setall_f32(d), vdPrev = vx_setall_f32(d - 1.f), vinf = vx_setall_f32(INFINITY);
-    for (; x <= W - VL; x += VL)
-    {
-        const v_float32 c = vx_load(cost + x), b = vx_load(bestCost + x), bd = vx_load(bestDisp + x);
-        // this plane follows the current winner: its cost is the winner's right neighbour
-        v_float32 above = v_select(bd == vdPrev, c, vx_load(costAbove + x));
-        const v_float32 better = c < b; // strict: ties keep the smaller (earlier) d
-        above = v_select(better, vinf, above);
-        v_store(costBelow + x, v_select(better, vx_load(prevCost + x), vx_load(costBelow + x)));
-        v_store(costAbove + x, above);
-        v_store(bestCost + x, v_select(better, c, b));
-        v_store(bestDisp + x, v_select(better, vd, bd));
-        v_store(prevCost + x, c);
-    }
-#endif
-    for (; x < W; x++)
-    {
-        const float c = cost[x];
-        if (bestDisp[x] == d - 1.f)
-            costAbove[x] = c;
-        if (c < bestCost[x])
-        {
-            bestCost[x] = c;
-            bestDisp[x] = d;
-            costBelow[x] = prevCost[x];
-            costAbove[x] = INFINITY;
-        }
-        prevCost[x] = c;
-    }
+    CV_CPU_DISPATCH(wtaUpdateRowSubpixel, (cost, d, bestCost, bestDisp, costBelow, costAbove, prevCost, W),
+                    CV_CPU_DISPATCH_MODES_ALL);
 }
 
 void subpixelFitRow(float* disparity, const float* bestCost, const float* costBelow, const float* costAbove, int W)

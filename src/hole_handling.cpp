@@ -36,14 +36,27 @@
 // only at hole pixels (O(1) each).
 #include "hole_handling.hpp"
 #include "warping.hpp" // sampleLinear
-
-#include <cstdint>
-#include <cstring>
-
+#include "hole_handling.simd.hpp"
+#include "hole_handling.simd_declarations.hpp"
 
 namespace cv {
 namespace stereoview {
 namespace detail {
+
+// ---- the CPU scan of the rows: src/hole_handling.simd.hpp -----------------------------------
+
+void HoleRowInfo::addRun(const HoleRun& r)
+{
+    runs.push_back(r);
+}
+
+namespace {
+//! The widest compiled variant of scanHoleRows this CPU runs.
+void scanHoleRows(const Mat& H, const Mat& D, const Mat& V, int y0, int y1, HoleRowInfo* info)
+{
+    CV_CPU_DISPATCH(scanHoleRows, (H, D, V, y0, y1, info), CV_CPU_DISPATCH_MODES_ALL);
+}
+} // namespace
 
 // ---- OpenCL host code (kernels: src/opencl/hole_handling.cl) --------------------------------
 
@@ -124,138 +137,6 @@ void checkGapThreshold(double v)
     detail::checkFiniteParameter(v, "gapThreshold", true, "pixels, paper: 2");
 }
 
-//! A run [a, b) of non-confident pixels with the statistics of its two sides.
-struct Run
-{
-    int a, b;
-    bool hasL, hasR;
-    float dL, dR;     // 3,2,1-weighted disparities
-    float nL, nR;     // nearest confident disparities D(a-1), D(b)
-    float cL[3], cR[3]; // 3,2,1-weighted colours of the view
-};
-
-struct RowInfo
-{
-    std::vector<Run> runs;
-    float maxConfident = -1.f;
-    int badX = -1; // first invalid disparity value on the row
-};
-
-inline bool confident(const uchar* H, const float* D, int x) { return H[x] == 0 && D[x] >= 0.f; }
-
-template <typename T>
-void sideStats(const uchar* H, const float* D, const T* V, int cn, int W, int first, int step, float& d,
-               float* colour)
-{
-    static const float w[3] = { 3.f, 2.f, 1.f };
-    float sw = 0.f, sd = 0.f, sc[3] = { 0.f, 0.f, 0.f };
-    for (int k = 0; k < 3; k++)
-    {
-        const int x = first + k * step;
-        if (x < 0 || x >= W || !confident(H, D, x))
-            continue;
-        sw += w[k];
-        sd += w[k] * D[x];
-        for (int c = 0; c < cn; c++)
-            sc[c] += w[k] * (float)V[x * cn + c];
-    }
-    // first is confident by construction, so sw >= 3
-    d = sd / sw;
-    for (int c = 0; c < cn; c++)
-        colour[c] = sc[c] / sw;
-}
-
-//! True when one of the n (4, 8 or 16) mask bytes at p is non-zero (unaligned-safe).
-inline bool anyNonZero(const uchar* p, int n)
-{
-    uint64_t a = 0, b = 0;
-    if (n <= 8)
-        std::memcpy(&a, p, n);
-    else
-    {
-        std::memcpy(&a, p, 8);
-        std::memcpy(&b, p + 8, n - 8);
-    }
-    return (a | b) != 0;
-}
-
-template <typename T>
-void scanRow(const uchar* H, const float* D, const T* V, int cn, int W, RowInfo& info)
-{
-    info.runs.clear();
-    info.maxConfident = -1.f;
-    info.badX = -1;
-    const float Wf = (float)W;
-    int x = 0;
-#if CV_SIMD
-    const int VL = v_float32::nlanes;
-    const v_float32 vzero = vx_setzero_f32(), vW = vx_setall_f32(Wf);
-    v_float32 vmax = vx_setall_f32(-1.f);
-#endif
-    while (x < W)
-    {
-#if CV_SIMD
-        // fast skip over confident pixels (valid disparity, no hole), VL at a time
-        for (; x <= W - VL; x += VL)
-        {
-            const v_float32 d = vx_load(D + x);
-            if (anyNonZero(H + x, VL) || !v_check_all((d >= vzero) & (d < vW)))
-                break;
-            vmax = v_max(vmax, d);
-        }
-#endif
-        // confident stretch
-        for (; x < W; x++)
-        {
-            const float d = D[x];
-            if (!(d < Wf) || (!(d >= 0.f) && d != INVALID_DISPARITY))
-            {
-                info.badX = x;
-                return;
-            }
-            if (H[x] != 0 || d < 0.f)
-                break;
-            info.maxConfident = std::max(info.maxConfident, d);
-        }
-        if (x >= W)
-            break;
-        Run r;
-        r.a = x;
-        for (; x < W; x++)
-        {
-            const float d = D[x];
-            if (!(d < Wf) || (!(d >= 0.f) && d != INVALID_DISPARITY))
-            {
-                info.badX = x;
-                return;
-            }
-            if (H[x] == 0 && d >= 0.f)
-                break;
-        }
-        r.b = x;
-        r.hasL = r.a > 0;
-        r.hasR = r.b < W;
-        r.dL = r.dR = r.nL = r.nR = 0.f;
-        for (int c = 0; c < 3; c++)
-            r.cL[c] = r.cR[c] = 0.f;
-        if (r.hasL)
-        {
-            r.nL = D[r.a - 1];
-            sideStats(H, D, V, cn, W, r.a - 1, -1, r.dL, r.cL);
-        }
-        if (r.hasR)
-        {
-            r.nR = D[r.b];
-            sideStats(H, D, V, cn, W, r.b, +1, r.dR, r.cR);
-        }
-        info.runs.push_back(r);
-    }
-#if CV_SIMD
-    info.maxConfident = std::max(info.maxConfident, v_reduce_max(vmax));
-#endif
-}
-
-
 struct FillParams
 {
     float s, gap;
@@ -265,12 +146,12 @@ struct FillParams
 };
 
 template <typename T>
-void fillRow(const FillParams& p, const std::vector<Run>& runs, const T* I0, const T* I1, T* V, float* D)
+void fillRow(const FillParams& p, const std::vector<detail::HoleRun>& runs, const T* I0, const T* I1, T* V, float* D)
 {
     const int W = p.W, cn = p.cn;
     const float s = p.s, s1 = 1.f - p.s;
     float col[3];
-    for (const Run& r : runs)
+    for (const detail::HoleRun& r : runs)
     {
         // Centre decision for the whole run (the colour match is per pixel).
         enum { OCCLUSION, MATCH, ONE_SIDED } centreMode;
@@ -433,11 +314,10 @@ private:
     void run(const Mat& I0, const Mat& I1, Mat& V, const Mat& H, Mat& D, double s) const
     {
         const int rows = V.rows, W = V.cols, cn = V.channels();
-        std::vector<RowInfo> info(rows);
+        std::vector<detail::HoleRowInfo> info(rows);
         // Pass 1 (read only): validation, runs with their side statistics, largest disparity.
         parallel_for_(Range(0, rows), [&](const Range& r) {
-            for (int y = r.start; y < r.end; y++)
-                scanRow(H.ptr<uchar>(y), D.ptr<float>(y), V.ptr<T>(y), cn, W, info[y]);
+            detail::scanHoleRows(H, D, V, r.start, r.end, info.data());
         });
         float maxD = -1.f;
         for (int y = 0; y < rows; y++)

@@ -11,6 +11,19 @@ namespace cv {
 namespace stereoview {
 namespace detail {
 
+/** a*b + c rounded as this translation unit's v_fma rounds it: once where the variant has fused
+multiply-add (AVX2, AVX-512, AArch64), twice otherwise (SSE4.2). The scalar parts of a stage
+(borders, lattice rows) use it so that every pixel follows the vector body's formula in every
+variant. `static`: each translation unit keeps its own, compiled with its own flags. */
+static inline float fmaAsSimd(float a, float b, float c)
+{
+#if CV_SIMD128
+    return v_fma(v_setall_f32(a), v_setall_f32(b), v_setall_f32(c)).get0();
+#else
+    return a * b + c;
+#endif
+}
+
 /** One TAD cost row: cost[x] for x in [0, W) of image row y, disparity d, view position s.
 Shared by TruncatedAbsoluteDifference::compute() and the estimator's plane sweep. */
 void tadCostRow(const ImagePlanes& left, const ImagePlanes& right, int y, int d, double s,

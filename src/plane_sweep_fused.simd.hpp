@@ -1,31 +1,26 @@
 // This file is part of the stereoview module.
-// The box-window (SQ) plane sweep fused with cost and WTA, written in AVX2 + FMA intrinsics.
-// In OpenCV's build a dispatched file (ocv_add_dispatched_file(plane_sweep_fused AVX2) in
-// CMakeLists.txt): compiled for the baseline, where it is the stub below, and once more with
-// OpenCV's AVX2 flags; plane_sweep.cpp picks the variant at run time (CV_CPU_DISPATCH).
-// Standalone: compiled once, inside plane_sweep.cpp, with the project's CPU flags
-// (STEREOVIEW_CPU_BASELINE; AVX2 by default). No include guard: OpenCV's dispatch includes it
-// again for the declarations only (CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY).
+// The box-window (SQ) plane sweep fused with cost and WTA, in universal intrinsics: a
+// dispatched file (see cpu_path.simd.hpp), compiled for the baseline (SSE4.2 / NEON: 4 lanes a
+// vector), AVX2 (8) and AVX-512 (16); plane_sweep.cpp picks the variant at run time
+// (CV_CPU_DISPATCH). No include guard: the dispatch includes it again for the declarations
+// only (CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY).
 #include "precomp.hpp"
 #include "aggregation.hpp"
 #include "disparity_selection.hpp"
 #include "matching_cost.hpp"
-#if defined(__AVX2__) && defined(__FMA__)
-#include <immintrin.h>
-#endif
 
 namespace cv {
 namespace stereoview {
 namespace detail {
 CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN
 
-/** The fused SQ sweep (see below); false when it does not apply (width) or this variant was
-compiled without AVX2 + FMA, and the band chain runs instead. */
+/** The fused SQ sweep (see below); false when it does not apply (width) or this variant has
+no universal intrinsics, and the band chain runs instead. */
 bool fusedBoxSweep(int R, const ImagePlanes& left, const ImagePlanes& right, double s, int S,
                    int truncation, bool subpixel, Mat& disparity);
 
 #ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
-#if defined(__AVX2__) && defined(__FMA__)
+#if CV_SIMD && (CV_SIMD_WIDTH == 16 || CV_SIMD_WIDTH == 32 || CV_SIMD_WIDTH == 64)
 
 namespace {
 
@@ -47,10 +42,10 @@ void buildLatticeRow(const float* row, int W, int q, int P, bool reversed, float
         for (int p = 0; p < W - 1; p++)
         {
             o[2 * p] = row[p];
-            o[2 * p + 1] = std::fma(0.5f, row[p + 1] - row[p], row[p]);
+            o[2 * p + 1] = fmaAsSimd(0.5f, row[p + 1] - row[p], row[p]);
         }
         o[2 * W - 2] = row[W - 1];
-        o[2 * W - 1] = std::fma(0.5f, row[W - 1] - row[W - 1], row[W - 1]); // = row[W-1]
+        o[2 * W - 1] = fmaAsSimd(0.5f, row[W - 1] - row[W - 1], row[W - 1]); // = row[W-1]
     }
     std::fill(f + P + QW, f + QW + 2 * P, row[W - 1]);
     if (reversed) // slot j + P holds index QW-1-j, i.e. forward slot QW-1-j+P
@@ -58,32 +53,33 @@ void buildLatticeRow(const float* row, int W, int q, int P, bool reversed, float
             out[j + P] = f[QW - 1 - j + P];
 }
 
-/** In-register transpose of 8 rows of 8 floats (r[i] = row i) into 8 columns (r[j] = column j). */
-inline void transpose8(__m256 r[8])
-{
-    const __m256 t0 = _mm256_unpacklo_ps(r[0], r[1]), t1 = _mm256_unpackhi_ps(r[0], r[1]);
-    const __m256 t2 = _mm256_unpacklo_ps(r[2], r[3]), t3 = _mm256_unpackhi_ps(r[2], r[3]);
-    const __m256 t4 = _mm256_unpacklo_ps(r[4], r[5]), t5 = _mm256_unpackhi_ps(r[4], r[5]);
-    const __m256 t6 = _mm256_unpacklo_ps(r[6], r[7]), t7 = _mm256_unpackhi_ps(r[6], r[7]);
-    const __m256 u0 = _mm256_shuffle_ps(t0, t2, 0x44), u1 = _mm256_shuffle_ps(t0, t2, 0xEE);
-    const __m256 u2 = _mm256_shuffle_ps(t1, t3, 0x44), u3 = _mm256_shuffle_ps(t1, t3, 0xEE);
-    const __m256 u4 = _mm256_shuffle_ps(t4, t6, 0x44), u5 = _mm256_shuffle_ps(t4, t6, 0xEE);
-    const __m256 u6 = _mm256_shuffle_ps(t5, t7, 0x44), u7 = _mm256_shuffle_ps(t5, t7, 0xEE);
-    r[0] = _mm256_permute2f128_ps(u0, u4, 0x20);
-    r[1] = _mm256_permute2f128_ps(u1, u5, 0x20);
-    r[2] = _mm256_permute2f128_ps(u2, u6, 0x20);
-    r[3] = _mm256_permute2f128_ps(u3, u7, 0x20);
-    r[4] = _mm256_permute2f128_ps(u0, u4, 0x31);
-    r[5] = _mm256_permute2f128_ps(u1, u5, 0x31);
-    r[6] = _mm256_permute2f128_ps(u2, u6, 0x31);
-    r[7] = _mm256_permute2f128_ps(u3, u7, 0x31);
-}
+//! Lanes of a vector, and vectors of the K = 16 disparity lanes of a pass.
+constexpr int NL = CV_SIMD_WIDTH / 4, NV = 16 / NL;
 
-inline __m256 hmin8(__m256 v)
+/** In-register transpose of NL rows of NL floats (r[i] = row i) into NL columns (r[j] =
+column j): log2(NL) rounds of v_zip, r'[2i], r'[2i+1] = zip(r[i], r[i + NL/2]). */
+//! The K = 16 lanes of one pixel: NV vectors.
+struct Lanes
 {
-    v = _mm256_min_ps(v, _mm256_permute2f128_ps(v, v, 1));
-    v = _mm256_min_ps(v, _mm256_shuffle_ps(v, v, 0x4E));
-    return _mm256_min_ps(v, _mm256_shuffle_ps(v, v, 0xB1));
+    v_float32 v[NV];
+    static Lanes load(const float* p) { Lanes r; for (int i = 0; i < NV; i++) r.v[i] = vx_load(p + i * NL); return r; }
+    static Lanes all(float a) { Lanes r; for (int i = 0; i < NV; i++) r.v[i] = vx_setall_f32(a); return r; }
+    static Lanes zero() { return all(0.f); }
+    void store(float* p) const { for (int i = 0; i < NV; i++) v_store(p + i * NL, v[i]); }
+    Lanes operator+(const Lanes& b) const { Lanes r; for (int i = 0; i < NV; i++) r.v[i] = v[i] + b.v[i]; return r; }
+    Lanes operator-(const Lanes& b) const { Lanes r; for (int i = 0; i < NV; i++) r.v[i] = v[i] - b.v[i]; return r; }
+};
+
+inline void transposeBlock(v_float32 r[NL])
+{
+    for (int round = 1; round < NL; round *= 2)
+    {
+        v_float32 t[NL];
+        for (int i = 0; i < NL / 2; i++)
+            v_zip(r[i], r[i + NL / 2], t[2 * i], t[2 * i + 1]);
+        for (int i = 0; i < NL; i++)
+            r[i] = t[i];
+    }
 }
 
 } // namespace
@@ -158,18 +154,17 @@ bool fusedBoxSweep(int R, const ImagePlanes& left, const ImagePlanes& right, dou
             {
                 const int nvalid = std::min(K, S - d0);
                 const bool partial = nvalid < K;
-                __m256 inval0, inval1; // +inf in lanes d >= S
+                Lanes inval; // +inf in lanes d >= S
                 {
-                    alignas(32) float m[K];
+                    float m[K];
                     for (int k = 0; k < K; k++)
                         m[k] = k < nvalid ? 0.f : INFINITY;
-                    inval0 = _mm256_load_ps(m);
-                    inval1 = _mm256_load_ps(m + 8);
+                    inval = Lanes::load(m);
                 }
                 // Cost row r into its ring slot; with `V`, also the column update
                 // V = (V + C_r) - C_sub (sub may be null) while C_r is in registers.
                 // The transposed form: planes[k][x] = tadCostRow(d0 + k) (0 for d >= S, masked
-                // by inval0/1 in select), then out[x][k], 8 x 8 blocks in registers.
+                // by `inval` in select), then out[x][k], NL x NL blocks in registers.
                 auto costRowTransposed = [&](int r, float* Vu, const float* sub) {
                     float* out = &ringBuf[(size_t)(r % RING) * W * K];
                     for (int k = 0; k < K; k++)
@@ -177,34 +172,34 @@ bool fusedBoxSweep(int R, const ImagePlanes& left, const ImagePlanes& right, dou
                             tadCostRow(left, right, r, d0 + k, s, truncation, &planes[(size_t)k * W]);
                         else
                             std::fill(&planes[(size_t)k * W], &planes[(size_t)k * W] + W, 0.f);
-                    auto column = [&](int x, int k0, __m256 c) { // store lanes k0..k0+7 of x
-                        _mm256_storeu_ps(out + x * K + k0, c);
+                    auto column = [&](int x, int k0, const v_float32& c) { // lanes k0..k0+NL-1 of x
+                        v_store(out + x * K + k0, c);
                         if (Vu)
                         {
-                            __m256 v = _mm256_add_ps(_mm256_loadu_ps(Vu + x * K + k0), c);
+                            v_float32 v = vx_load(Vu + x * K + k0) + c;
                             if (sub)
-                                v = _mm256_sub_ps(v, _mm256_loadu_ps(sub + x * K + k0));
-                            _mm256_storeu_ps(Vu + x * K + k0, v);
+                                v = v - vx_load(sub + x * K + k0);
+                            v_store(Vu + x * K + k0, v);
                         }
                     };
                     int x = 0;
-                    for (; x + 8 <= W; x += 8)
-                        for (int k0 = 0; k0 < K; k0 += 8)
+                    for (; x + NL <= W; x += NL)
+                        for (int k0 = 0; k0 < K; k0 += NL)
                         {
-                            __m256 b[8];
-                            for (int i = 0; i < 8; i++)
-                                b[i] = _mm256_loadu_ps(&planes[(size_t)(k0 + i) * W + x]);
-                            transpose8(b);
-                            for (int i = 0; i < 8; i++)
+                            v_float32 b[NL];
+                            for (int i = 0; i < NL; i++)
+                                b[i] = vx_load(&planes[(size_t)(k0 + i) * W + x]);
+                            transposeBlock(b);
+                            for (int i = 0; i < NL; i++)
                                 column(x + i, k0, b[i]);
                         }
                     for (; x < W; x++)
-                        for (int k0 = 0; k0 < K; k0 += 8)
+                        for (int k0 = 0; k0 < K; k0 += NL)
                         {
-                            alignas(32) float c[8];
-                            for (int i = 0; i < 8; i++)
+                            float c[NL];
+                            for (int i = 0; i < NL; i++)
                                 c[i] = planes[(size_t)(k0 + i) * W + x];
-                            column(x, k0, _mm256_load_ps(c));
+                            column(x, k0, vx_load(c));
                         }
                 };
                 auto costRow = [&](int r, float* Vu, const float* sub) {
@@ -218,41 +213,32 @@ bool fusedBoxSweep(int R, const ImagePlanes& left, const ImagePlanes& right, dou
                         Lr[c] = &lat[((size_t)((r - c0) * 2 + 0) * cn + c) * LW + P];
                         Rr[c] = &lat[((size_t)((r - c0) * 2 + 1) * cn + c) * LW + P];
                     }
-                    const __m256 vscale = _mm256_set1_ps(scale), vtrunc = _mm256_set1_ps(trunc);
-                    const __m256 absMask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
+                    const v_float32 vscale = vx_setall_f32(scale), vtrunc = vx_setall_f32(trunc);
                     for (int x = 0; x < W; x++)
                     {
                         // lattice start indices of lanes k = 0..15, clamped into the padding
                         int mL = q * x + la * d0, mR = QW - 1 - q * x + rb * d0;
                         mL = std::min(std::max(mL, -P), QW);
                         mR = std::min(std::max(mR, -P), QW);
-                        __m256 s0 = _mm256_setzero_ps(), s1 = _mm256_setzero_ps();
+                        Lanes sum = Lanes::zero();
                         for (int c = 0; c < cn; c++)
                         {
-                            __m256 a0, a1, b0, b1;
-                            if (la) { a0 = _mm256_loadu_ps(Lr[c] + mL); a1 = _mm256_loadu_ps(Lr[c] + mL + 8); }
-                            else a0 = a1 = _mm256_broadcast_ss(Lr[c] + mL);
-                            if (rb) { b0 = _mm256_loadu_ps(Rr[c] + mR); b1 = _mm256_loadu_ps(Rr[c] + mR + 8); }
-                            else b0 = b1 = _mm256_broadcast_ss(Rr[c] + mR);
-                            const __m256 gc = _mm256_set1_ps(g[c]);
-                            s0 = _mm256_fmadd_ps(gc, _mm256_and_ps(_mm256_sub_ps(a0, b0), absMask), s0);
-                            s1 = _mm256_fmadd_ps(gc, _mm256_and_ps(_mm256_sub_ps(a1, b1), absMask), s1);
+                            const Lanes a = la ? Lanes::load(Lr[c] + mL) : Lanes::all(Lr[c][mL]);
+                            const Lanes b = rb ? Lanes::load(Rr[c] + mR) : Lanes::all(Rr[c][mR]);
+                            const v_float32 gc = vx_setall_f32(g[c]);
+                            for (int i = 0; i < NV; i++) // as tadCostRow: fma(g, |a - b|, sum)
+                                sum.v[i] = v_fma(gc, v_absdiff(a.v[i], b.v[i]), sum.v[i]);
                         }
-                        const __m256 c0v = _mm256_mul_ps(vscale, _mm256_min_ps(s0, vtrunc));
-                        const __m256 c1v = _mm256_mul_ps(vscale, _mm256_min_ps(s1, vtrunc));
-                        _mm256_storeu_ps(out + x * K, c0v);
-                        _mm256_storeu_ps(out + x * K + 8, c1v);
+                        Lanes cost;
+                        for (int i = 0; i < NV; i++)
+                            cost.v[i] = vscale * v_min(sum.v[i], vtrunc);
+                        cost.store(out + x * K);
                         if (Vu)
                         {
-                            __m256 v0 = _mm256_add_ps(_mm256_loadu_ps(Vu + x * K), c0v);
-                            __m256 v1 = _mm256_add_ps(_mm256_loadu_ps(Vu + x * K + 8), c1v);
+                            Lanes v = Lanes::load(Vu + x * K) + cost;
                             if (sub)
-                            {
-                                v0 = _mm256_sub_ps(v0, _mm256_loadu_ps(sub + x * K));
-                                v1 = _mm256_sub_ps(v1, _mm256_loadu_ps(sub + x * K + 8));
-                            }
-                            _mm256_storeu_ps(Vu + x * K, v0);
-                            _mm256_storeu_ps(Vu + x * K + 8, v1);
+                                v = v - Lanes::load(sub + x * K);
+                            v.store(Vu + x * K);
                         }
                     }
                 };
@@ -262,7 +248,7 @@ bool fusedBoxSweep(int R, const ImagePlanes& left, const ImagePlanes& right, dou
                 for (int y = y0; y < y1; y++)
                 {
                     const int a = std::max(c0, y - R), b = std::min(c1 - 1, y + R);
-                    const int n = W * K;
+                    const int n = W * K; // a multiple of K, so of NL
                     const bool restart = top < 0 || (y - y0) % 64 == 0;
                     if (!restart && b > bottom && next == b)
                     {
@@ -278,8 +264,8 @@ bool fusedBoxSweep(int R, const ImagePlanes& left, const ImagePlanes& right, dou
                         for (int yy = a + 1; yy <= b; yy++)
                         {
                             const float* rr = slot(yy);
-                            for (int i = 0; i < n; i += 8)
-                                _mm256_storeu_ps(Vp + i, _mm256_add_ps(_mm256_loadu_ps(Vp + i), _mm256_loadu_ps(rr + i)));
+                            for (int i = 0; i < n; i += NL)
+                                v_store(Vp + i, vx_load(Vp + i) + vx_load(rr + i));
                         }
                     }
                     else
@@ -289,44 +275,45 @@ bool fusedBoxSweep(int R, const ImagePlanes& left, const ImagePlanes& right, dou
                         const float* ad = b > bottom ? slot(b) : nullptr;
                         const float* sb = a > top ? slot(top) : nullptr;
                         if (ad && sb)
-                            for (int i = 0; i < n; i += 8)
-                                _mm256_storeu_ps(Vp + i, _mm256_sub_ps(_mm256_add_ps(_mm256_loadu_ps(Vp + i), _mm256_loadu_ps(ad + i)), _mm256_loadu_ps(sb + i)));
+                            for (int i = 0; i < n; i += NL)
+                                v_store(Vp + i, (vx_load(Vp + i) + vx_load(ad + i)) - vx_load(sb + i));
                         else if (ad)
-                            for (int i = 0; i < n; i += 8)
-                                _mm256_storeu_ps(Vp + i, _mm256_add_ps(_mm256_loadu_ps(Vp + i), _mm256_loadu_ps(ad + i)));
+                            for (int i = 0; i < n; i += NL)
+                                v_store(Vp + i, vx_load(Vp + i) + vx_load(ad + i));
                         else if (sb)
-                            for (int i = 0; i < n; i += 8)
-                                _mm256_storeu_ps(Vp + i, _mm256_sub_ps(_mm256_loadu_ps(Vp + i), _mm256_loadu_ps(sb + i)));
+                            for (int i = 0; i < n; i += NL)
+                                v_store(Vp + i, vx_load(Vp + i) - vx_load(sb + i));
                     }
                     top = a;
                     bottom = b;
 
-                    const __m256 vcy = _mm256_set1_ps(1.f / (float)(b - a + 1));
+                    const v_float32 vcy = vx_setall_f32(1.f / (float)(b - a + 1));
                     float* bc = &bestC[(size_t)(y - y0) * W];
                     float* bd = disparity.ptr<float>(y);
-                    auto select = [&](int x, __m256 h0, __m256 h1) {
-                        const __m256 ix = _mm256_broadcast_ss(&invX[x]);
-                        __m256 o0 = _mm256_mul_ps(_mm256_mul_ps(h0, ix), vcy);
-                        __m256 o1 = _mm256_mul_ps(_mm256_mul_ps(h1, ix), vcy);
+                    auto select = [&](int x, const Lanes& h) {
+                        const v_float32 ix = vx_setall_f32(invX[x]);
+                        Lanes o;
+                        for (int i = 0; i < NV; i++)
+                            o.v[i] = (h.v[i] * ix) * vcy;
                         if (partial)
-                        {
-                            o0 = _mm256_add_ps(o0, inval0);
-                            o1 = _mm256_add_ps(o1, inval1);
-                        }
-                        const __m256 m = hmin8(_mm256_min_ps(o0, o1));
-                        const float mv = _mm256_cvtss_f32(m);
+                            o = o + inval;
+                        v_float32 mn = o.v[0];
+                        for (int i = 1; i < NV; i++)
+                            mn = v_min(mn, o.v[i]);
+                        const float mv = v_reduce_min(mn);
                         // branch-free: which lane wins is unpredictable
-                        const unsigned mask = (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(o0, m, _CMP_EQ_OQ)) |
-                                              ((unsigned)_mm256_movemask_ps(_mm256_cmp_ps(o1, m, _CMP_EQ_OQ)) << 8);
+                        const v_float32 vm = vx_setall_f32(mv);
+                        unsigned mask = 0;
+                        for (int i = 0; i < NV; i++)
+                            mask |= (unsigned)v_signmask(o.v[i] == vm) << (i * NL);
                         const int k = __builtin_ctz(mask | 0x10000u);
                         const float dv = (float)(d0 + k);
                         const bool better = mv < bc[x];
                         if (subpixel)
                         {
                             // as wtaUpdateRowSubpixel() plane by plane: the costs beside the winner
-                            alignas(32) float lane[K];
-                            _mm256_store_ps(lane, o0);
-                            _mm256_store_ps(lane + 8, o1);
+                            float lane[K];
+                            o.store(lane);
                             const size_t i = (size_t)(y - y0) * W + x;
                             if (bd[x] == (float)(d0 - 1))
                                 subAbove[i] = lane[0];
@@ -342,33 +329,24 @@ bool fusedBoxSweep(int R, const ImagePlanes& left, const ImagePlanes& right, dou
                     };
                     auto clipped = [&](int x) {
                         const int ka = std::max(0, x - R), kb = std::min(W - 1, x + R);
-                        __m256 h0 = _mm256_setzero_ps(), h1 = _mm256_setzero_ps();
+                        Lanes h = Lanes::zero();
                         for (int k = ka; k <= kb; k++)
-                        {
-                            h0 = _mm256_add_ps(h0, _mm256_loadu_ps(Vp + k * K));
-                            h1 = _mm256_add_ps(h1, _mm256_loadu_ps(Vp + k * K + 8));
-                        }
-                        select(x, h0, h1);
+                            h = h + Lanes::load(Vp + k * K);
+                        select(x, h);
                     };
                     for (int x = 0; x < xb; x++)
                         clipped(x);
                     for (int x = xb; x < xe;)
                     {
                         const int stop = std::min(xe, x + B);
-                        __m256 h0 = _mm256_setzero_ps(), h1 = _mm256_setzero_ps();
+                        Lanes h = Lanes::zero();
                         for (int k = -R; k <= R; k++)
-                        {
-                            h0 = _mm256_add_ps(h0, _mm256_loadu_ps(Vp + (x + k) * K));
-                            h1 = _mm256_add_ps(h1, _mm256_loadu_ps(Vp + (x + k) * K + 8));
-                        }
-                        select(x, h0, h1);
+                            h = h + Lanes::load(Vp + (x + k) * K);
+                        select(x, h);
                         for (x++; x < stop; x++)
                         {
-                            const float* pa = Vp + (x + R) * K;
-                            const float* ps = Vp + (x - R - 1) * K;
-                            h0 = _mm256_add_ps(h0, _mm256_sub_ps(_mm256_loadu_ps(pa), _mm256_loadu_ps(ps)));
-                            h1 = _mm256_add_ps(h1, _mm256_sub_ps(_mm256_loadu_ps(pa + 8), _mm256_loadu_ps(ps + 8)));
-                            select(x, h0, h1);
+                            h = h + (Lanes::load(Vp + (x + R) * K) - Lanes::load(Vp + (x - R - 1) * K));
+                            select(x, h);
                         }
                     }
                     for (int x = xe; x < W; x++)

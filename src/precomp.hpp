@@ -3,6 +3,11 @@
 #ifndef OPENCV_STEREOVIEW_PRECOMP_HPP
 #define OPENCV_STEREOVIEW_PRECOMP_HPP
 
+// Outside OpenCV's build its headers include only <emmintrin.h> (SSE2); the instruction sets
+// of the variant being compiled (CMakeLists.txt's CV_<feature> macros) need the rest.
+#if !defined(__OPENCV_BUILD) && (defined(__x86_64__) || defined(__i386__))
+#include <immintrin.h>
+#endif
 #include "opencv2/stereoview.hpp"
 #include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
@@ -21,11 +26,29 @@
 #ifndef CV_INSTRUMENT_REGION
 #define CV_INSTRUMENT_REGION()
 #endif
-// OpenCV's build defines these for dispatched files (*.simd.hpp, cv_cpu_dispatch.h); the
-// standalone build compiles the one variant its CPU flags allow, in the baseline namespace.
-#ifndef CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN
+// CPU dispatch (src/<name>.simd.hpp). OpenCV's build defines these in cv_cpu_dispatch.h; the
+// standalone build spells out the same ones: the namespace of the variant being compiled
+// (cpu_baseline, or opt_<mode> in a generated <name>.<mode>.cpp) and CV_CPU_DISPATCH, which
+// cv_cpu_helper.h expands from the CV_CPU_(DISPATCH_)COMPILE_<feature> macros of CMakeLists.txt.
+#ifndef __OPENCV_BUILD
+#ifdef CV_CPU_DISPATCH_MODE
+#define CV_CPU_OPTIMIZATION_NAMESPACE __CV_CAT(opt_, CV_CPU_DISPATCH_MODE)
+#define CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN namespace __CV_CAT(opt_, CV_CPU_DISPATCH_MODE) {
+#define CV_CPU_OPTIMIZATION_NAMESPACE_END }
+#else
+#define CV_CPU_OPTIMIZATION_NAMESPACE cpu_baseline
 #define CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN namespace cpu_baseline {
 #define CV_CPU_OPTIMIZATION_NAMESPACE_END }
+#define CV_CPU_BASELINE_MODE 1
+#endif
+#ifndef CV_ENABLE_INTRINSICS
+#define CV_ENABLE_INTRINSICS 1
+#endif
+#include <opencv2/core/cv_cpu_helper.h>
+#define __CV_CPU_DISPATCH_CHAIN_END(fn, args, mode, ...) /* done */
+#define __CV_CPU_DISPATCH(fn, args, mode, ...) __CV_EXPAND(__CV_CPU_DISPATCH_CHAIN_##mode(fn, args, __VA_ARGS__))
+#define __CV_CPU_DISPATCH_EXPAND(fn, args, ...) __CV_EXPAND(__CV_CPU_DISPATCH(fn, args, __VA_ARGS__))
+#define CV_CPU_DISPATCH(fn, args, ...) __CV_CPU_DISPATCH_EXPAND(fn, args, __VA_ARGS__, END)
 #endif
 
 /* Accessors of one parameter, as OpenCV's own CV_IMPL_PROPERTY (core/private.hpp) writes them.
@@ -41,6 +64,13 @@ The _CHECKED form first evaluates `check`, an expression in `value` (the new val
 namespace cv {
 namespace stereoview {
 namespace detail {
+
+/** The variant of the dispatched files (src/<name>.simd.hpp) the stages run on this CPU now, e.g.
+"AVX2 (256-bit universal intrinsics)": the best one compiled that cv::checkHardwareSupport
+allows (OpenCV's OPENCV_CPU_DISABLE and cv::setUseOptimized(false) lower it). */
+const char* cpuPath();
+//! The variants compiled, best first, as CV_CPU_DISPATCH tries them: e.g. "AVX512_SKX, AVX2, BASELINE".
+const char* cpuPathsCompiled();
 
 /** Reads the optional entry `key` of `fn` through a setter: an absent key keeps the current value
 (files of earlier versions), a present one is checked like a user's value. */

@@ -16,6 +16,22 @@ gtest_discover_tests(opencv_test_stereoview
   PROPERTIES ENVIRONMENT "OPENCV_OPENCL_DEVICE=:CPU:" TIMEOUT 600
   DISCOVERY_TIMEOUT 60)
 
+# Every compiled CPU variant (issue 14): opencv_test_stereoview above runs the best one this CPU
+# has; these runs lower it with OpenCV's OPENCV_CPU_DISABLE, so that the CPU tests (the
+# bit-identity of the fused sweeps and plain chains, the stages, the extremes, the chain
+# against the baseline in test_cpu_dispatch.cpp: every test but the OpenCL and Middlebury
+# ones, 170 cases in 8 s) also run on AVX2 where the CPU has AVX-512, and on the baseline.
+# OpenCV's feature names: AVX512-SKX, AVX2.
+set(_cpu_tests "-OCL*:*OCL_*:Validation_UMat*:Scenes/*")
+if("AVX512_SKX" IN_LIST STEREOVIEW_DISPATCH_MODES)
+  add_test(NAME cpu_path_avx2 COMMAND opencv_test_stereoview --gtest_filter=${_cpu_tests})
+  set_tests_properties(cpu_path_avx2 PROPERTIES ENVIRONMENT "OPENCV_CPU_DISABLE=AVX512-SKX" TIMEOUT 900)
+endif()
+if(STEREOVIEW_DISPATCH_MODES)
+  add_test(NAME cpu_path_baseline COMMAND opencv_test_stereoview --gtest_filter=${_cpu_tests})
+  set_tests_properties(cpu_path_baseline PROPERTIES ENVIRONMENT "OPENCV_CPU_DISABLE=AVX512-SKX,AVX2" TIMEOUT 900)
+endif()
+
 # Install the library into a scratch prefix and build a downstream project against it.
 add_test(NAME install_consumer
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer

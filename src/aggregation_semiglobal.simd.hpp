@@ -1,0 +1,457 @@
+// This file is part of the stereoview module.
+// Semi-global aggregation (SGM), the CPU paths and the 8-bit cost blocks: a dispatched file
+// (see cpu_path.simd.hpp), called through sgmPathAggregation() and sgmCostBlock() in
+// aggregation_semiglobal.cpp. No include guard (cpu_include_simd_declarations.hpp).
+#include "aggregation_semiglobal.hpp"
+#include "matching_cost.hpp" // tadCostRow
+
+#include <cstring>
+
+namespace cv {
+namespace stereoview {
+namespace detail {
+CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN
+
+/** The two passes of the path aggregation and the WTA (semiGlobalAggregate()), `lut` the P2 of
+each guide step g = 0..255; `volume` and `disparity` allocated by the caller. */
+void sgmPathAggregation(const SgmCostSource& source, const Mat& guide, const SgmParams& p, const int* lut,
+                        Mat& volume, Mat& disparity);
+
+/** Part `part` (disparities 16 part .. 16 part + 15) of block `k` of the module's TAD cost
+(optionally box-filtered, radius R), rounded to 8 bits, for S disparities (SgmCostSource::
+computeBlock() of blocks of B rows). */
+void sgmCostBlock(const ImagePlanes& left, const ImagePlanes& right, double s, int S, int truncation, int R, int B,
+                  int k, int part, Mat& buffer);
+
+#ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
+namespace {
+
+//! The cost of lanes that never win a minimum (the padding lanes d >= S, the slot guards).
+const ushort kInf = 0xFFFF;
+
+#if CV_SIMD_WIDTH == 64 && defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
+// GCC 12.2 reports the undefined upper half inside avx512fintrin.h's _mm512_castsi512_si256
+// (_mm256_undefined_pd) as uninitialised wherever v_reduce_min of a v_uint16x32 is inlined, a
+// false positive (GCC PR 105593): silenced for the helpers below.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#define STEREOVIEW_SGM_DIAGNOSTIC_POP
+#endif
+
+#if CV_SIMD
+/** The 16-bit lanes of one vector type: v_uint16 (every variant) and, in the 512-bit variant,
+v_uint16x16: Sp is a multiple of 16, not always of 32, so there the last 16 lanes of a pixel
+may take a 256-bit vector. */
+template <typename V>
+struct U16Lanes;
+template <>
+struct U16Lanes<v_uint16>
+{
+    static v_uint16 load(const ushort* p) { return vx_load(p); }
+    static v_uint16 loadExpand(const uchar* p) { return vx_load_expand(p); }
+    static v_uint16 all(ushort v) { return vx_setall_u16(v); }
+};
+#if CV_SIMD_WIDTH == 64 // the AVX-512 variant has the 256-bit types too
+template <>
+struct U16Lanes<v_uint16x16>
+{
+    static v_uint16x16 load(const ushort* p) { return v256_load(p); }
+    static v_uint16x16 loadExpand(const uchar* p) { return v256_load_expand(p); }
+    static v_uint16x16 all(ushort v) { return v256_setall_u16(v); }
+};
+#endif
+
+//! Stores one vector of path costs: cur = l, and acc = l (ACC 1) or acc += l (ACC 2).
+template <int ACC, typename V>
+inline void storePathCosts(const V& l, ushort* cur, ushort* acc)
+{
+    v_store(cur, l);
+    if (ACC == 1)
+        v_store(acc, l);
+    else if (ACC == 2)
+        v_store(acc, U16Lanes<V>::load(acc) + l);
+}
+
+//! pathStep() on the lanes [d0, d1) (whole vectors of V); returns their minimum of cur.
+template <int ACC, typename V>
+inline int pathLanes(const uchar* C, const ushort* prev, int minPrev, int P1, int P2p, ushort* cur, ushort* acc,
+                     int d0, int d1, const ushort* padMask)
+{
+    typedef U16Lanes<V> T;
+    const int VL = V::nlanes;
+    V vbest = T::all(kInf);
+    if (!prev)
+    {
+        for (int d = d0; d < d1; d += VL)
+        {
+            const V l = T::loadExpand(C + d) | T::load(padMask + d);
+            vbest = v_min(vbest, l);
+            storePathCosts<ACC>(l, cur + d, acc + d);
+        }
+        return (int)v_reduce_min(vbest);
+    }
+    const V vP1 = T::all((ushort)P1), vMin = T::all((ushort)minPrev);
+    const V vMinP2 = T::all((ushort)(minPrev + P2p));
+    for (int d = d0; d < d1; d += VL)
+    {
+        const V a = T::load(prev + d);
+        const V b = T::load(prev + d - 1) + vP1; // saturating: kInf + P1 stays kInf
+        const V e = T::load(prev + d + 1) + vP1;
+        const V m = v_min(v_min(a, b), v_min(e, vMinP2)); // >= minPrev
+        const V l = (T::loadExpand(C + d) + (m - vMin)) | T::load(padMask + d);
+        vbest = v_min(vbest, l);
+        storePathCosts<ACC>(l, cur + d, acc + d);
+    }
+    return (int)v_reduce_min(vbest);
+}
+
+//! Per lane of V over [d0, d1) (whole vectors): the minimum of acc and its first d.
+template <typename V>
+inline void laneMinima(const ushort* acc, int d0, int d1, V& vbest, V& vbd)
+{
+    typedef U16Lanes<V> T;
+    const int VL = V::nlanes;
+    ushort iota[V::nlanes];
+    for (int i = 0; i < VL; i++)
+        iota[i] = (ushort)(d0 + i);
+    V vd = T::load(iota);
+    vbd = T::all(0);
+    vbest = T::all(kInf);
+    const V vstep = T::all((ushort)VL);
+    for (int d = d0; d < d1; d += VL)
+    {
+        const V v = T::load(acc + d);
+        const V less = v < vbest; // strict: the earlier (smaller) d of a lane stays
+        vbest = v_min(vbest, v);
+        vbd = v_select(less, vd, vbd);
+        vd = vd + vstep;
+    }
+}
+#endif
+
+/** One path step at pixel p, vectorised over d:
+cur[d] = C[d] + min(prev[d], prev[d-1] + P1, prev[d+1] + P1, minPrev + P2p) - minPrev.
+`prev`, `cur` point at lane 0 of a slot whose lanes -1 and Sp are kInf; lanes S..Sp-1 are
+forced to kInf by `padMask`, so they never win a minimum. ACC 1: acc = cur, 2: acc += cur.
+Returns min over d of cur. With prev == nullptr the path starts here: cur = C. */
+template <int ACC>
+inline int pathStep(const uchar* C, const ushort* prev, int minPrev, int P1, int P2p, ushort* cur, ushort* acc,
+                    int Sp, const ushort* padMask)
+{
+#if CV_SIMD
+    // Whole vectors of 8, 16 or 32 lanes, then (512-bit variant) 16 lanes of a 256-bit one.
+    const int Sv = Sp - Sp % v_uint16::nlanes;
+    int best = pathLanes<ACC, v_uint16>(C, prev, minPrev, P1, P2p, cur, acc, 0, Sv, padMask);
+#if CV_SIMD_WIDTH == 64
+    if (Sv < Sp)
+        best = std::min(best, pathLanes<ACC, v_uint16x16>(C, prev, minPrev, P1, P2p, cur, acc, Sv, Sp, padMask));
+#endif
+    return best;
+#else
+    int best = kInf;
+    for (int d = 0; d < Sp; d++)
+    {
+        int l;
+        if (!prev)
+            l = C[d];
+        else
+        {
+            int m = std::min((int)prev[d], minPrev + P2p);
+            m = std::min(m, std::min((int)prev[d - 1], (int)prev[d + 1]) + P1);
+            l = C[d] + m - minPrev;
+        }
+        if (padMask[d])
+            l = kInf;
+        cur[d] = (ushort)l;
+        best = std::min(best, l);
+        if (ACC == 1)
+            acc[d] = (ushort)l;
+        else if (ACC == 2)
+            acc[d] = (ushort)std::min(65535, acc[d] + l);
+    }
+    return best;
+#endif
+}
+
+//! argmin over d of acc[0..Sp) (lanes >= S hold kInf), ties to the smaller d.
+inline int winner(const ushort* acc, int Sp)
+{
+#if CV_SIMD
+    // Per lane the first d of its minimum; of the lanes holding the overall minimum m the
+    // smallest such d. Whole vectors, then (512-bit variant) 16 lanes of a 256-bit one.
+    const int Sv = Sp - Sp % v_uint16::nlanes;
+    v_uint16 vbest, vbd;
+    laneMinima(acc, 0, Sv, vbest, vbd);
+    int m = (int)v_reduce_min(vbest);
+#if CV_SIMD_WIDTH == 64
+    v_uint16x16 tbest, tbd;
+    if (Sv < Sp)
+    {
+        laneMinima(acc, Sv, Sp, tbest, tbd);
+        m = std::min(m, (int)v_reduce_min(tbest));
+    }
+#endif
+    int best = (int)v_reduce_min(v_select(vbest == vx_setall_u16((ushort)m), vbd, vx_setall_u16(kInf)));
+#if CV_SIMD_WIDTH == 64
+    if (Sv < Sp)
+        best = std::min(best, (int)v_reduce_min(v_select(tbest == v256_setall_u16((ushort)m), tbd,
+                                                         v256_setall_u16(kInf))));
+#endif
+    return best;
+#else
+    int best = 0;
+    for (int d = 1; d < Sp; d++)
+        if (acc[d] < acc[best])
+            best = d;
+    return best;
+#endif
+}
+
+#ifdef STEREOVIEW_SGM_DIAGNOSTIC_POP
+#pragma GCC diagnostic pop
+#undef STEREOVIEW_SGM_DIAGNOSTIC_POP
+#endif
+
+/** The two passes. Row buffers: per vertical/diagonal direction the previous and the current
+row's L (W slots of Sp + 2 lanes, guards at both ends) and minima; the horizontal path a
+running pair of slots. */
+class PathAggregator
+{
+public:
+    PathAggregator(const SgmCostSource& source, const Mat& guide, const SgmParams& p, const int* lut, Mat& volume,
+                   Mat& disparity)
+        : src_(source), guide_(guide), p_(p), volume_(volume), disp_(disparity)
+    {
+        H_ = guide.rows;
+        W_ = guide.cols;
+        Sp_ = sgmPaddedRange(p.S);
+        Ls_ = Sp_ + 2;
+        nv_ = p.numPaths == 8 ? 3 : 1;
+        padMask_.assign(Sp_, 0);
+        for (int d = p.S; d < Sp_; d++)
+            padMask_[d] = kInf;
+        std::copy(lut, lut + 256, lut_);
+        for (int v = 0; v < 3; v++)
+            for (int b = 0; b < 2; b++)
+            {
+                rowL_[v][b].assign((size_t)W_ * Ls_, kInf);
+                rowMin_[v][b].assign(W_, 0);
+            }
+        for (int b = 0; b < 2; b++)
+            h_[b].assign(Ls_, kInf);
+        B_ = std::max(1, source.blockRows());
+        nb_ = (H_ + B_ - 1) / B_;
+        for (int b = 0; b < 2; b++)
+            block_[b] = Mat::zeros(B_, W_ * Sp_, CV_8U);
+    }
+
+    void run()
+    {
+        pass(true);
+        pass(false);
+    }
+
+private:
+    void pass(bool forward)
+    {
+        auto blockAt = [&](int i) { return forward ? i : nb_ - 1 - i; };
+        const int parts = std::max(1, src_.blockParts());
+        parallel_for_(Range(0, parts), [&](const Range& r) {
+            for (int t = r.start; t < r.end; t++)
+                src_.computeBlock(blockAt(0), t, block_[0]);
+        });
+        for (int i = 0; i < nb_; i++)
+        {
+            const int k = blockAt(i);
+            Mat& cur = block_[i & 1];
+            if (i + 1 < nb_)
+            {
+                // Task 0: the paths of this block; tasks 1..parts: the next block's cost, taken
+                // by the other workers (and by the first one when its paths are done).
+                Mat& next = block_[(i + 1) & 1];
+                const int kn = blockAt(i + 1);
+                parallel_for_(Range(0, parts + 1), [&](const Range& r) {
+                    for (int t = r.start; t < r.end; t++)
+                        if (t == 0)
+                            rows(k, cur, forward);
+                        else
+                            src_.computeBlock(kn, t - 1, next);
+                }, parts + 1);
+            }
+            else
+                rows(k, cur, forward);
+        }
+    }
+
+    void rows(int k, const Mat& block, bool forward)
+    {
+        const int y0 = k * B_, y1 = std::min(H_, y0 + B_);
+        if (forward)
+            for (int y = y0; y < y1; y++)
+                row(y, block.ptr<uchar>(y - y0), true);
+        else
+            for (int y = y1 - 1; y >= y0; y--)
+                row(y, block.ptr<uchar>(y - y0), false);
+    }
+
+    void row(int y, const uchar* Crow, bool forward)
+    {
+        const int W = W_, Sp = Sp_, Ls = Ls_, P1 = p_.P1;
+        const int step = forward ? 1 : -1;
+        const bool firstRow = forward ? y == 0 : y == H_ - 1;
+        const uchar* g = guide_.ptr<uchar>(y);
+        const uchar* gp = firstRow ? nullptr : guide_.ptr<uchar>(y - step);
+        ushort* vol = volume_.ptr<ushort>(y);
+        float* disp = disp_.ptr<float>(y);
+        const ushort* mask = padMask_.data();
+        // prev x of the vertical (0) and the two diagonal directions
+        static const int offsets[3] = { 0, -1, 1 };
+        const int cb = cur_, pb = cur_ ^ 1;
+        int hmin = 0, hb = 0;
+        for (int i = 0; i < W; i++)
+        {
+            const int x = forward ? i : W - 1 - i;
+            const uchar* C = Crow + (size_t)x * Sp;
+            ushort* acc = vol + (size_t)x * Sp;
+            // horizontal: -> in the first pass (stores), <- in the second (adds)
+            {
+                const ushort* prev = i == 0 ? nullptr : h_[hb].data() + 1;
+                ushort* cur = h_[hb ^ 1].data() + 1;
+                const int P2p = i == 0 ? 0 : lut_[std::abs(g[x] - g[x - step])];
+                hmin = forward ? pathStep<1>(C, prev, hmin, P1, P2p, cur, acc, Sp, mask)
+                               : pathStep<2>(C, prev, hmin, P1, P2p, cur, acc, Sp, mask);
+                hb ^= 1;
+            }
+            for (int v = 0; v < nv_; v++)
+            {
+                const int px = x + offsets[v];
+                ushort* cur = rowL_[v][cb].data() + (size_t)x * Ls + 1;
+                if (firstRow || px < 0 || px >= W)
+                    rowMin_[v][cb][x] = pathStep<2>(C, nullptr, 0, P1, 0, cur, acc, Sp, mask);
+                else
+                    rowMin_[v][cb][x] = pathStep<2>(C, rowL_[v][pb].data() + (size_t)px * Ls + 1, rowMin_[v][pb][px], P1,
+                                                    lut_[std::abs(g[x] - gp[px])], cur, acc, Sp, mask);
+            }
+            if (!forward)
+                disp[x] = (float)winner(acc, Sp);
+        }
+        cur_ ^= 1;
+    }
+
+    const SgmCostSource& src_;
+    const Mat& guide_;
+    const SgmParams p_;
+    Mat& volume_;
+    Mat& disp_;
+    int H_ = 0, W_ = 0, Sp_ = 0, Ls_ = 0, nv_ = 1, B_ = 1, nb_ = 0, cur_ = 0;
+    int lut_[256];
+    std::vector<ushort> padMask_;
+    std::vector<ushort> rowL_[3][2], h_[2];
+    std::vector<int> rowMin_[3][2];
+    Mat block_[2];
+};
+
+} // namespace
+
+void sgmPathAggregation(const SgmCostSource& source, const Mat& guide, const SgmParams& p, const int* lut,
+                        Mat& volume, Mat& disparity)
+{
+    PathAggregator agg(source, guide, p, lut, volume, disparity);
+    agg.run();
+}
+
+void sgmCostBlock(const ImagePlanes& left, const ImagePlanes& right, double s, int S, int truncation, int R, int B,
+                  int k, int part, Mat& buffer)
+{
+    const int H = left.rows(), W = left.cols();
+    const int Sp = sgmPaddedRange(S), G = 16;
+    const int y0 = k * B, y1 = std::min(H, y0 + B);
+    const int c0 = std::max(0, y0 - R), c1 = std::min(H, y1 + R);
+    const int d0 = part * G, nd = std::min(S - d0, G);
+    // per worker thread, reused: the B float rows of 16 planes (the box output, or the TAD
+    // rows themselves without a window; the TAD rows of one plane with its margins before
+    // the box), then one 16-byte store per pixel
+    thread_local Mat fcost, fagg;
+    thread_local BandScratch scratch;
+    const int nrows = B + 2 * R;
+    if (fcost.rows < (R > 0 ? nrows : G * B) || fcost.cols != W)
+        fcost.create(R > 0 ? nrows : G * B, W, CV_32F);
+    if (R > 0 && (fagg.rows < G * B || fagg.cols != W))
+        fagg.create(G * B, W, CV_32F);
+    const float* rowsOf[16][64];
+    CV_Assert(B <= 64);
+    for (int j = 0; j < nd; j++)
+    {
+        Mat fc = R > 0 ? fcost.rowRange(0, c1 - c0) : fcost.rowRange(j * B, j * B + (c1 - c0));
+        for (int y = c0; y < c1; y++)
+            tadCostRow(left, right, y, d0 + j, s, truncation, fc.ptr<float>(y - c0));
+        if (R > 0)
+        {
+            Mat out = fagg.rowRange(j * B, j * B + (y1 - y0));
+            boxAggregateBand(fc, c0, y0, y1, R, out, scratch);
+            for (int y = y0; y < y1; y++)
+                rowsOf[j][y - y0] = out.ptr<float>(y - y0);
+        }
+        else // c0 == y0 without a window
+            for (int y = y0; y < y1; y++)
+                rowsOf[j][y - y0] = fc.ptr<float>(y - c0);
+    }
+    thread_local std::vector<float> zeros;
+    zeros.assign(W + 16, 0.f);
+    for (int y = y0; y < y1; y++)
+    {
+        uchar* o = buffer.ptr<uchar>(y - y0) + d0;
+        const float* rp[16];
+        for (int j = 0; j < G; j++) // lanes >= S read zeros (ignored by the paths)
+            rp[j] = j < nd ? rowsOf[j][y - y0] : zeros.data();
+        int x = 0;
+#if CV_SIMD
+        // 16 x 16 tiles: 16 planes x 16 pixels rounded to bytes (floor(c + 0.5), saturated
+        // to 255 by the packs), then transposed by four rounds of byte interleaving, so that
+        // each pixel gets one 16-byte store of its 16 disparity lanes.
+        const int NL = v_float32::nlanes, NB = v_uint8::nlanes; // NB = 4 NL: 16, 32 or 64 bytes
+        const v_float32 half = vx_setall_f32(0.5f);
+        uchar tile[16 * 16]; // row j: plane j
+        for (; x <= W - 16; x += 16)
+        {
+            // The tile's 256 bytes NB at a time (1, 2 or 4 planes): four float vectors, each
+            // inside one plane's 16 pixels, make the lanes of one v_uint8.
+            for (int f = 0; f < 16 * 16; f += NB)
+            {
+                v_int32 q[4];
+                for (int i = 0; i < 4; i++)
+                {
+                    const int e = f + i * NL; // plane e / 16, pixel x + e % 16
+                    q[i] = v_trunc(vx_load(rp[e / 16] + x + e % 16) + half);
+                }
+                v_store(tile + f, v_pack_u(v_pack(q[0], q[1]), v_pack(q[2], q[3])));
+            }
+            v_uint8x16 t[16], u[16];
+            for (int j = 0; j < 16; j++)
+                t[j] = v_load(tile + 16 * j);
+            for (int round = 0; round < 4; round++)
+            {
+                for (int i = 0; i < 8; i++)
+                    v_zip(t[i], t[i + 8], u[2 * i], u[2 * i + 1]);
+                for (int i = 0; i < 16; i++)
+                    t[i] = u[i];
+            }
+            for (int i = 0; i < 16; i++)
+                v_store(o + (size_t)(x + i) * Sp, t[i]);
+        }
+#endif
+        for (; x < W; x++)
+        {
+            uchar tmp[16];
+            for (int j = 0; j < G; j++)
+                tmp[j] = (uchar)std::min(255, (int)(rp[j][x] + 0.5f));
+            std::memcpy(o + (size_t)x * Sp, tmp, G);
+        }
+    }
+}
+
+#endif // CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
+
+CV_CPU_OPTIMIZATION_NAMESPACE_END
+} // namespace detail
+}} // namespace cv::stereoview

@@ -1,0 +1,607 @@
+// This file is part of the stereoview module.
+// Disparity-first warping, the CPU rows (projection, crack closing, texture) and the left-right
+// check: a dispatched file (see cpu_path.simd.hpp), called through disparityFirstWarpCpu() and
+// crossCheckDisparities() in disparity_first_warping.cpp. No include guard.
+#include "precomp.hpp"
+#include "warping.hpp" // sampleLinear
+
+#include <cstring>
+
+namespace cv {
+namespace stereoview {
+namespace detail {
+CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN
+
+//! crossCheckDisparities() (warping.hpp): the left-right check in place on CV_32FC1 D0 and D1.
+void crossCheckDisparities(Mat& D0, Mat& D1, float gap);
+
+/** DisparityFirstWarper::warp() on the host, after the left-right check: view (of I0's type),
+hole mask (CV_8UC1) and, unless Ds is empty, the view's disparity Ds (CV_32FC1) of the pair
+I0, I1 through the CV_32FC1 maps D0 and D1 (D1 empty: D0 projected to the right view), all of
+one size and allocated by the caller. */
+void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Mat& D1, double s,
+                           float colorThreshold, float gapThreshold, bool cubic, Mat& view, Mat& H, Mat& Ds);
+
+#ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
+namespace {
+
+/* Step 1, projection of one disparity row to the view. Source pixel x with a valid d lands
+   at p(x) = x + kd*d (left: kd = -s, right: kd = 1 - s). Two neighbours x, x+1 of one surface
+   (|d(x+1) - d(x)| <= gap, order kept: p(x+1) > p(x)) span the segment [p(x), p(x+1)], and every
+   lattice pixel on it takes the linearly interpolated disparity: a surface that the change of
+   view stretches leaves no cracks, and a slanted plane gets its exact disparity. A side of a
+   pixel without such a neighbour (a depth edge, an invalid neighbour, the image border) extends
+   it by half a pixel, (p - 0.5, p] or (p, p + 0.5]: an isolated pixel lands on round(p) =
+   floor(p + 0.5), the nearest lattice pixel. The z-buffer keeps the larger disparity. */
+inline void zwrite(float* z, int W, int xi, float d)
+{
+    if ((unsigned)xi < (unsigned)W && d > z[xi])
+        z[xi] = d;
+}
+
+//! Scratch of projectRow(): the positions and the reciprocal segment lengths of one row.
+struct ProjectScratch
+{
+    std::vector<float> P, inv;
+    explicit ProjectScratch(int W) : P(W), inv(W) {}
+};
+
+void projectRow(const float* D, int W, float kd, float gap, float* z, ProjectScratch& scratch)
+{
+    // Positions and reciprocal segment lengths first, in loops the compiler vectorises (the
+    // same expressions as inline: the results do not change, the divisions leave the loop below).
+    float* P = scratch.P.data();
+    float* inv = scratch.inv.data();
+    for (int x = 0; x < W; x++)
+        P[x] = (float)x + kd * D[x];
+    for (int x = 0; x + 1 < W; x++)
+        inv[x] = 1.f / (P[x + 1] - P[x]);
+    bool segLeft = false; // x-1 and x form a segment
+    for (int x = 0; x < W; x++)
+    {
+        const float d = D[x];
+        if (!(d >= 0.f))
+        {
+            segLeft = false;
+            continue; // invalid: does not project
+        }
+        const float p = P[x];
+        const int fp = cvFloor(p);
+        bool segRight = false;
+        float q = 0.f, dn = 0.f;
+        if (x + 1 < W)
+        {
+            dn = D[x + 1];
+            q = P[x + 1];
+            segRight = dn >= 0.f && std::abs(dn - d) <= gap && q > p;
+        }
+        if (!segLeft) // (p - 0.5, p]; with a left segment the segment covered it
+            for (int xi = cvFloor(p - 0.5f) + 1; xi <= fp; xi++)
+                zwrite(z, W, xi, d);
+        if (segRight)
+        {
+            // (p, q]: the interpolated disparity
+            const float r = inv[x];
+            const int fq = cvFloor(q);
+            for (int xi = fp + 1; xi <= fq; xi++)
+                zwrite(z, W, xi, d + (dn - d) * (((float)xi - p) * r));
+        }
+        else // (p, p + 0.5]
+        {
+            const int e = cvFloor(p + 0.5f);
+            for (int xi = fp + 1; xi <= e; xi++)
+                zwrite(z, W, xi, d);
+        }
+        segLeft = segRight;
+    }
+}
+
+/* Step 2, crack closing on the projected row. A pixel is "open" when it is empty or more than
+   `gap` behind the disparities on both sides of its run (background seen through a crack of
+   the foreground). A run of one or two open pixels between valid neighbours zl = z[a-1],
+   zr = z[b] with |zl - zr| <= gap (one surface) takes their disparity, interpolated linearly.
+   Longer runs and runs between neighbours further apart (a depth gap) are left as they are. */
+void closeCracks(float* z, int W, float gap)
+{
+    for (int a = 1; a < W - 1; a++)
+    {
+        const float zl = z[a - 1];
+        if (!(zl >= 0.f) || z[a] >= zl - gap)
+            continue; // z[a] is not behind its left neighbour: no crack starts here
+        for (int len = 1; len <= 2; len++)
+        {
+            const int b = a + len;
+            if (b >= W)
+                break;
+            const float zr = z[b];
+            if (!(zr >= 0.f) || std::abs(zl - zr) > gap)
+                continue;
+            const float behind = std::min(zl, zr) - gap;
+            bool open = true;
+            for (int x = a; x < b && open; x++)
+                open = z[x] < behind; // INVALID_DISPARITY (-1) < behind as well
+            if (!open)
+                continue;
+            for (int x = a; x < b; x++)
+                z[x] = zl + (zr - zl) * (float)(x - a + 1) / (float)(len + 1);
+            break;
+        }
+    }
+}
+
+/* Visibility of the view point (disparity d) in one camera whose disparity row is D, at the
+   sample position p: 0 = not seen (D at both lattice neighbours of p further than `gap` from d),
+   1 = seen next to an occluding edge (D within kEdgeRadius px of p holds a disparity more than
+   `gap` above d: the sample may be a mixed foreground/background pixel of that camera),
+   2 = seen clearly. */
+const int kEdgeRadius = 2;
+inline int sees(const float* D, int W, float p, float d, float gap)
+{
+    const int i = (int)std::floor(p);
+    const int i0 = std::min(std::max(i, 0), W - 1), i1 = std::min(std::max(i + 1, 0), W - 1);
+    if (!(std::abs(D[i0] - d) <= gap || std::abs(D[i1] - d) <= gap))
+        return 0;
+    const int a = std::max(i - kEdgeRadius + 1, 0), b = std::min(i + kEdgeRadius, W - 1);
+    const float limit = d + gap;
+    for (int k = a; k <= b; k++)
+        if (D[k] > limit)
+            return 1;
+    return 2;
+}
+
+/* Texture sample at p on a row: cubic convolution (Keys, a = -0.75 as cv::INTER_CUBIC) over
+   the four lattice neighbours, replicated border. Sharper than linear interpolation at the
+   half-pixel positions that s = 0.5 and odd disparities give; exact at integer p. */
+
+template <typename T>
+inline void sampleCubic(const T* row, int W, int cn, float p, float* out)
+{
+    const float fl = std::floor(p), t = p - fl;
+    const int i = (int)fl;
+    const float A = -0.75f;
+    const float w0 = ((A * (t + 1.f) - 5.f * A) * (t + 1.f) + 8.f * A) * (t + 1.f) - 4.f * A;
+    const float w1 = ((A + 2.f) * t - (A + 3.f)) * t * t + 1.f;
+    const float u = 1.f - t;
+    const float w2 = ((A + 2.f) * u - (A + 3.f)) * u * u + 1.f;
+    const float w3 = 1.f - w0 - w1 - w2;
+    const int Wm1 = W - 1;
+    const int x0 = std::min(std::max(i - 1, 0), Wm1), x1 = std::min(std::max(i, 0), Wm1),
+              x2 = std::min(std::max(i + 1, 0), Wm1), x3 = std::min(std::max(i + 2, 0), Wm1);
+    for (int c = 0; c < cn; c++)
+        out[c] = w0 * (float)row[x0 * cn + c] + w1 * (float)row[x1 * cn + c] + w2 * (float)row[x2 * cn + c] +
+                 w3 * (float)row[x3 * cn + c];
+}
+
+struct Params
+{
+    int W, cn;
+    float s, l, gap;
+    bool cubic;
+    const float* g; // luma weights (B, G, R) or 1 for grey
+};
+
+/* Step 3, texture: per view pixel x with d = z[x], the left sample at x + s*d and the right one
+   at x - (1-s)*d; blend where both cameras see the point and agree, one camera otherwise. */
+template <typename T>
+void textureRow(const Params& p, const T* I0, const T* I1, const float* D0, const float* D1, float* z, T* V,
+                uchar* H, int xStart = 0)
+{
+    const int W = p.W, cn = p.cn;
+    const float s = p.s, s1 = 1.f - p.s, Wm1 = (float)(W - 1);
+    const bool preferLeft = s <= 0.5f;
+    float v0[3], v1[3];
+    for (int x = xStart; x < W; x++)
+    {
+        const float d = z[x];
+        int visL = 0, visR = 0;
+        float p0 = 0.f, p1 = 0.f;
+        if (d >= 0.f)
+        {
+            p0 = (float)x + s * d;
+            p1 = (float)x - s1 * d;
+            visL = p0 <= Wm1 ? sees(D0, W, p0, d, p.gap) : 0;
+            visR = p1 >= 0.f ? sees(D1, W, p1, d, p.gap) : 0;
+            // a clear view beats one next to an occluding edge (mixed pixels at depth edges)
+            if (visL == 2 && visR == 1)
+                visR = 0;
+            else if (visR == 2 && visL == 1)
+                visL = 0;
+        }
+        const bool inL = visL > 0, inR = visR > 0;
+        T* out = V + x * cn;
+        if (!inL && !inR)
+        {
+            for (int c = 0; c < cn; c++)
+                out[c] = T(0);
+            H[x] = 255;
+            z[x] = INVALID_DISPARITY;
+            continue;
+        }
+        H[x] = 0;
+        if (inL)
+            p.cubic ? sampleCubic(I0, W, cn, p0, v0) : sampleLinear(I0, W, cn, p0, v0);
+        if (inR)
+            p.cubic ? sampleCubic(I1, W, cn, p1, v1) : sampleLinear(I1, W, cn, p1, v1);
+        bool blend = inL && inR;
+        if (blend)
+        {
+            float diff = 0.f;
+            for (int c = 0; c < cn; c++)
+                diff += p.g[c] * std::abs(v0[c] - v1[c]);
+            blend = diff <= p.l;
+        }
+        if (blend)
+            for (int c = 0; c < cn; c++)
+                out[c] = saturate_cast<T>(s1 * v0[c] + s * v1[c]);
+        else
+        {
+            const float* v = (inL && (preferLeft || !inR)) ? v0 : v1;
+            for (int c = 0; c < cn; c++)
+                out[c] = saturate_cast<T>(v[c]);
+        }
+    }
+}
+
+//! Runs of flagged pixels take the smaller (background) of the valid disparities on their two ends.
+void fillBackground(float* d, const uchar* flag, int W)
+{
+    int x = 0;
+    while (x < W)
+    {
+        if (!flag[x])
+        {
+            x++;
+            continue;
+        }
+        const int a = x;
+        while (x < W && flag[x])
+            x++;
+        const float l = a > 0 ? d[a - 1] : -1.f, r = x < W ? d[x] : -1.f;
+        const float v = l >= 0.f && r >= 0.f ? std::min(l, r) : std::max(l, r);
+        for (int k = a; k < x; k++)
+            d[k] = v >= 0.f ? v : INVALID_DISPARITY;
+    }
+}
+
+#if CV_SIMD
+//! mx[i] = the largest D over [i - kEdgeRadius + 1, i + kEdgeRadius] (clamped): the edge test of sees().
+void windowMax(const float* D, int W, float* mx)
+{
+    CV_StaticAssert(kEdgeRadius == 2, "windowMax: the interior loop is unrolled for kEdgeRadius = 2");
+    int i = 0;
+    const int VL = v_float32::nlanes;
+    for (; i < 1; i++)
+        mx[i] = std::max(std::max(D[0], D[std::min(1, W - 1)]), D[std::min(2, W - 1)]);
+    for (; i + VL + 2 <= W; i += VL)
+        v_store(mx + i, v_max(v_max(vx_load(D + i - 1), vx_load(D + i)), v_max(vx_load(D + i + 1), vx_load(D + i + 2))));
+    for (; i < W; i++)
+    {
+        const int a = std::max(i - kEdgeRadius + 1, 0), b = std::min(i + kEdgeRadius, W - 1);
+        float m = D[a];
+        for (int k = a + 1; k <= b; k++)
+            m = std::max(m, D[k]);
+        mx[i] = m;
+    }
+}
+
+//! One row as float planes (B, G, R for colour).
+template <typename T>
+void loadPlanes(const T* src, int cn, int W, float* const* planes)
+{
+    for (int x = 0; x < W; x++)
+        for (int c = 0; c < cn; c++)
+            planes[c][x] = (float)src[x * cn + c];
+}
+
+void loadPlanes(const uchar* src, int cn, int W, float* const* planes)
+{
+    int x = 0;
+    const int VL = v_uint8::nlanes;
+    if (cn == 3)
+        for (; x <= W - VL; x += VL)
+        {
+            v_uint8 b, g, r;
+            v_load_deinterleave(src + 3 * x, b, g, r);
+            const v_uint8* ch[3] = { &b, &g, &r };
+            for (int c = 0; c < 3; c++)
+            {
+                v_uint16 lo, hi;
+                v_expand(*ch[c], lo, hi);
+                v_uint32 a0, a1, a2, a3;
+                v_expand(lo, a0, a1);
+                v_expand(hi, a2, a3);
+                float* dst = planes[c] + x;
+                const int q = v_float32::nlanes;
+                v_store(dst, v_cvt_f32(v_reinterpret_as_s32(a0)));
+                v_store(dst + q, v_cvt_f32(v_reinterpret_as_s32(a1)));
+                v_store(dst + 2 * q, v_cvt_f32(v_reinterpret_as_s32(a2)));
+                v_store(dst + 3 * q, v_cvt_f32(v_reinterpret_as_s32(a3)));
+            }
+        }
+    for (; x < W; x++)
+        for (int c = 0; c < cn; c++)
+            planes[c][x] = (float)src[x * cn + c];
+}
+
+/** True when the lanes of i are base, base + 1, ..., base + VL - 1 with base in [lo, hi]: the
+samples of one surface on consecutive pixels, every tap inside the row. */
+inline bool consecutive(const v_int32& i, const v_int32& lane, int lo, int hi, int& base)
+{
+    const v_int32 b = i - lane;
+    const int mn = v_reduce_min(b);
+    if (mn != v_reduce_max(b) || mn < lo || mn > hi)
+        return false;
+    base = mn;
+    return true;
+}
+
+/* textureRow() with universal intrinsics, VL view pixels at a time, on float planes L, R of
+   the inputs: the same tests and arithmetic (cubic weights included), lane by lane. Writes
+   the float planes `out`, H and z for x < the returned end; the scalar loop does the rest. */
+int textureRowSimd(const Params& p, const float* const* L, const float* const* R, const float* D0, const float* D1,
+                   const float* mx0, const float* mx1, float* z, float* const* out, uchar* H)
+{
+    const int W = p.W, cn = p.cn, VL = v_float32::nlanes;
+    const v_float32 vs = vx_setall_f32(p.s), vs1 = vx_setall_f32(1.f - p.s), vgap = vx_setall_f32(p.gap),
+                    vl = vx_setall_f32(p.l), vzero = vx_setzero_f32(), vone = vx_setall_f32(1.f),
+                    vWm1f = vx_setall_f32((float)(W - 1)), vinv = vx_setall_f32(INVALID_DISPARITY);
+    const v_int32 vWm1 = vx_setall_s32(W - 1), vizero = vx_setzero_s32(), vione = vx_setall_s32(1);
+    const bool preferLeft = p.s <= 0.5f;
+    float laneIdx[v_float32::nlanes];
+    int laneIdxI[v_int32::nlanes];
+    for (int i = 0; i < VL; i++)
+    {
+        laneIdx[i] = (float)i;
+        laneIdxI[i] = i;
+    }
+    const v_float32 vlane = vx_load(laneIdx);
+    const v_int32 vlaneI = vx_load(laneIdxI);
+    // the taps read beside a sample: [i - 1, i + 2] (cubic), [i, i + 1] (linear)
+    const int tapsBefore = p.cubic ? 1 : 0, tapsAfter = p.cubic ? 2 : 1;
+    v_float32 vg[3];
+    for (int c = 0; c < cn; c++)
+        vg[c] = vx_setall_f32(p.g[c]);
+    const float A = -0.75f;
+    const v_float32 vA = vx_setall_f32(A), vA2 = vx_setall_f32(A + 2.f), vA3 = vx_setall_f32(A + 3.f),
+                    v5A = vx_setall_f32(5.f * A), v8A = vx_setall_f32(8.f * A), v4A = vx_setall_f32(4.f * A);
+    int maskBuf[v_int32::nlanes];
+    int x = 0;
+    for (; x <= W - VL; x += VL)
+    {
+        const v_float32 d = vx_load(z + x);
+        const v_float32 valid = d >= vzero;
+        const v_float32 dd = v_max(d, vzero);
+        const v_float32 xf = vx_setall_f32((float)x) + vlane;
+        const v_float32 p0 = xf + vs * dd, p1 = xf - vs1 * dd;
+        const v_int32 i0 = v_floor(p0), i1 = v_floor(p1);
+        // Lanes whose samples lie on consecutive pixels (one surface, the usual case), away from
+        // the borders: the table reads below are contiguous loads at base + offset, the same
+        // values as the clamped gathers.
+        int base0 = 0, base1 = 0;
+        const bool run0 = consecutive(i0, vlaneI, tapsBefore, W - VL - tapsAfter, base0);
+        const bool run1 = consecutive(i1, vlaneI, tapsBefore, W - VL - tapsAfter, base1);
+        auto at0 = [&](const float* tab, const v_int32& idx, int off) { return run0 ? vx_load(tab + base0 + off) : v_lut(tab, idx); };
+        auto at1 = [&](const float* tab, const v_int32& idx, int off) { return run1 ? vx_load(tab + base1 + off) : v_lut(tab, idx); };
+        // visibility (sees()): 0 / 1 (next to an occluding edge) / 2
+        const v_int32 a0 = v_min(v_max(i0, vizero), vWm1), b0 = v_min(v_max(i0 + vione, vizero), vWm1);
+        const v_int32 a1 = v_min(v_max(i1, vizero), vWm1), b1 = v_min(v_max(i1 + vione, vizero), vWm1);
+        const v_float32 lim = dd + vgap;
+        v_float32 inL = valid & (p0 <= vWm1f) &
+                        ((v_abs(at0(D0, a0, 0) - dd) <= vgap) | (v_abs(at0(D0, b0, 1) - dd) <= vgap));
+        v_float32 inR = valid & (p1 >= vzero) &
+                        ((v_abs(at1(D1, a1, 0) - dd) <= vgap) | (v_abs(at1(D1, b1, 1) - dd) <= vgap));
+        const v_float32 edgeL = at0(mx0, a0, 0) > lim, edgeR = at1(mx1, a1, 0) > lim;
+        // a clear view beats one next to an occluding edge
+        const v_float32 clearL = inL & ~edgeL, clearR = inR & ~edgeR;
+        const v_float32 dropR = clearL & inR & edgeR, dropL = clearR & inL & edgeL;
+        inL = inL & ~dropL;
+        inR = inR & ~dropR;
+        // samples
+        v_float32 v0[3], v1[3];
+        const v_float32 t0 = p0 - v_cvt_f32(i0), t1 = p1 - v_cvt_f32(i1);
+        if (p.cubic)
+        {
+            v_float32 w0[4], w1[4];
+            const v_float32* tt[2] = { &t0, &t1 };
+            v_float32* ww[2] = { w0, w1 };
+            for (int k = 0; k < 2; k++)
+            {
+                const v_float32 t = *tt[k], tp = t + vone, u = vone - t;
+                v_float32* w = ww[k];
+                w[0] = ((vA * tp - v5A) * tp + v8A) * tp - v4A;
+                w[1] = (vA2 * t - vA3) * t * t + vone;
+                w[2] = (vA2 * u - vA3) * u * u + vone;
+                w[3] = vone - w[0] - w[1] - w[2];
+            }
+            const v_int32 m10 = v_min(v_max(i0 - vione, vizero), vWm1), m20 = v_min(v_max(i0 + vione + vione, vizero), vWm1);
+            const v_int32 m11 = v_min(v_max(i1 - vione, vizero), vWm1), m21 = v_min(v_max(i1 + vione + vione, vizero), vWm1);
+            for (int c = 0; c < cn; c++)
+            {
+                v0[c] = w0[0] * at0(L[c], m10, -1) + w0[1] * at0(L[c], a0, 0) + w0[2] * at0(L[c], b0, 1) +
+                        w0[3] * at0(L[c], m20, 2);
+                v1[c] = w1[0] * at1(R[c], m11, -1) + w1[1] * at1(R[c], a1, 0) + w1[2] * at1(R[c], b1, 1) +
+                        w1[3] * at1(R[c], m21, 2);
+            }
+        }
+        else
+            for (int c = 0; c < cn; c++)
+            {
+                const v_float32 l0 = at0(L[c], a0, 0), h0 = at0(L[c], b0, 1), l1 = at1(R[c], a1, 0), h1 = at1(R[c], b1, 1);
+                v0[c] = l0 + t0 * (h0 - l0);
+                v1[c] = l1 + t1 * (h1 - l1);
+            }
+        v_float32 diff = vzero;
+        for (int c = 0; c < cn; c++)
+            diff = v_fma(vg[c], v_absdiff(v0[c], v1[c]), diff);
+        const v_float32 blend = inL & inR & (diff <= vl);
+        const v_float32 useLeft = preferLeft ? inL : (inL & ~inR);
+        const v_float32 any = inL | inR;
+        for (int c = 0; c < cn; c++)
+        {
+            const v_float32 one = v_select(useLeft, v0[c], v1[c]);
+            const v_float32 v = v_select(blend, vs1 * v0[c] + vs * v1[c], one);
+            v_store(out[c] + x, v_select(any, v, vzero));
+        }
+        v_store(z + x, v_select(any, d, vinv));
+        v_store(maskBuf, v_reinterpret_as_s32(any));
+        for (int i = 0; i < VL; i++)
+            H[x + i] = (uchar)~maskBuf[i]; // seen lanes are all ones -> 0, the others -> 255
+    }
+    return x;
+}
+#endif
+
+} // namespace
+
+/* Left-right consistency (crossCheck on, D0 and D1 given): a left pixel x whose match
+   x - D0(x) in the right view has a disparity further than `gap` from D0(x) is rejected, and
+   likewise a right pixel x1 whose match x1 + D1(x1) disagrees. Both maps are read before either
+   is changed. Estimated maps are wrong at half-occlusions (the front end has no visibility
+   model); a rejected run takes the smaller disparity of its two ends (the background, which
+   is what a half-occlusion shows), as DIBR renderers fill StereoSGBM's rejected pixels.
+   Measured (forward, venus/teddy/cones/Books/Moebius/Reindeer x tr/sq/bo, mean NRMSE all /
+   nonocc): rejected pixels left as holes 2.571 / 1.717, filled with the background 2.543 / 1.621. */
+void crossCheckDisparities(Mat& D0, Mat& D1, float gap)
+{
+    const int W = D0.cols;
+    parallel_for_(Range(0, D0.rows), [&](const Range& r) {
+        std::vector<uchar> bad0(W), bad1(W);
+        for (int y = r.start; y < r.end; y++)
+        {
+            float* d0 = D0.ptr<float>(y);
+            float* d1 = D1.ptr<float>(y);
+            for (int x = 0; x < W; x++)
+            {
+                const float a = d0[x], b = d1[x];
+                const int x1 = (int)std::floor((float)x - a + 0.5f), x0 = (int)std::floor((float)x + b + 0.5f);
+                bad0[x] = a >= 0.f && !((unsigned)x1 < (unsigned)W && std::abs(d1[x1] - a) <= gap);
+                bad1[x] = b >= 0.f && !((unsigned)x0 < (unsigned)W && std::abs(d0[x0] - b) <= gap);
+            }
+            for (int x = 0; x < W; x++)
+            {
+                if (bad0[x])
+                    d0[x] = INVALID_DISPARITY;
+                if (bad1[x])
+                    d1[x] = INVALID_DISPARITY;
+            }
+            // the rejected runs take the background neighbour (half-occlusions are background)
+            fillBackground(d0, bad0.data(), W);
+            fillBackground(d1, bad1.data(), W);
+        }
+    });
+}
+
+void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Mat& D1, double s,
+                           float colorThreshold, float gapThreshold, bool cubic, Mat& view, Mat& H, Mat& Ds)
+{
+    static const float gray[1] = { 1.f };
+    static const float luma[3] = { kLumaB, kLumaG, kLumaR };
+    const int W = I0.cols, type = I0.type();
+    const bool haveD1 = !D1.empty();
+    Params p;
+    p.W = W;
+    p.cn = CV_MAT_CN(type);
+    p.s = (float)s;
+    p.l = colorThreshold;
+    p.gap = gapThreshold;
+    p.g = p.cn == 1 ? gray : luma;
+    p.cubic = cubic;
+    const bool is8u = CV_MAT_DEPTH(type) == CV_8U;
+
+    const int cn = p.cn;
+    parallel_for_(Range(0, I0.rows), [&](const Range& r) {
+        std::vector<float> zbuf(W), rbuf(W);
+        ProjectScratch proj(W);
+        float* z = zbuf.data();
+#if CV_SIMD
+        // per-row float planes of the inputs and the view, window maxima of D0, D1
+        std::vector<float> buf((size_t)W * (3 * cn + 2));
+        float* Lp[3];
+        float* Rp[3];
+        float* Op[3];
+        for (int c = 0; c < cn; c++)
+        {
+            Lp[c] = buf.data() + (size_t)c * W;
+            Rp[c] = buf.data() + (size_t)(cn + c) * W;
+            Op[c] = buf.data() + (size_t)(2 * cn + c) * W;
+        }
+        float* mx0 = buf.data() + (size_t)3 * cn * W;
+        float* mx1 = mx0 + W;
+#endif
+        for (int y = r.start; y < r.end; y++)
+        {
+            const float* d0 = D0.ptr<float>(y);
+            // the right camera's disparity: D1, or D0 projected to s = 1
+            const float* d1 = nullptr;
+            if (haveD1)
+                d1 = D1.ptr<float>(y);
+            else
+            {
+                std::fill(rbuf.begin(), rbuf.end(), INVALID_DISPARITY);
+                projectRow(d0, W, -1.f, p.gap, rbuf.data(), proj);
+                closeCracks(rbuf.data(), W, p.gap);
+                d1 = rbuf.data();
+            }
+            if (s == 0.0 || s == 1.0)
+            {
+                // the view is one of the cameras: its image, its disparity (exact)
+                const bool l = s == 0.0;
+                const Mat& I = l ? I0 : I1;
+                const float* d = l ? d0 : d1;
+                std::memcpy(view.ptr(y), I.ptr(y), (size_t)W * I.elemSize());
+                std::memset(H.ptr(y), 0, W);
+                if (!Ds.empty())
+                    std::memcpy(Ds.ptr(y), d, W * sizeof(float));
+                continue;
+            }
+            std::fill(zbuf.begin(), zbuf.end(), INVALID_DISPARITY);
+            projectRow(d0, W, -p.s, p.gap, z, proj);
+            if (haveD1)
+                projectRow(d1, W, 1.f - p.s, p.gap, z, proj);
+            closeCracks(z, W, p.gap);
+            int x0 = 0;
+#if CV_SIMD
+            if (is8u)
+            {
+                loadPlanes(I0.ptr<uchar>(y), cn, W, Lp);
+                loadPlanes(I1.ptr<uchar>(y), cn, W, Rp);
+            }
+            else
+            {
+                loadPlanes(I0.ptr<float>(y), cn, W, Lp);
+                loadPlanes(I1.ptr<float>(y), cn, W, Rp);
+            }
+            windowMax(d0, W, mx0);
+            windowMax(d1, W, mx1);
+            x0 = textureRowSimd(p, Lp, Rp, d0, d1, mx0, mx1, z, Op, H.ptr<uchar>(y));
+            if (is8u)
+            {
+                uchar* v = view.ptr<uchar>(y);
+                for (int x = 0; x < x0; x++)
+                    for (int c = 0; c < cn; c++)
+                        v[x * cn + c] = saturate_cast<uchar>(Op[c][x]);
+            }
+            else
+            {
+                float* v = view.ptr<float>(y);
+                for (int x = 0; x < x0; x++)
+                    for (int c = 0; c < cn; c++)
+                        v[x * cn + c] = Op[c][x];
+            }
+#endif
+            if (is8u)
+                textureRow<uchar>(p, I0.ptr<uchar>(y), I1.ptr<uchar>(y), d0, d1, z, view.ptr<uchar>(y),
+                                  H.ptr<uchar>(y), x0);
+            else
+                textureRow<float>(p, I0.ptr<float>(y), I1.ptr<float>(y), d0, d1, z, view.ptr<float>(y),
+                                  H.ptr<uchar>(y), x0);
+            if (!Ds.empty())
+                std::memcpy(Ds.ptr(y), z, W * sizeof(float));
+        }
+    });
+}
+#endif // CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
+
+CV_CPU_OPTIMIZATION_NAMESPACE_END
+} // namespace detail
+}} // namespace cv::stereoview
