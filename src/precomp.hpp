@@ -68,9 +68,9 @@ namespace detail {
 /** The variant of the dispatched files (src/<name>.simd.hpp) the stages run on this CPU now, e.g.
 "AVX2 (256-bit universal intrinsics)": the best one compiled that cv::checkHardwareSupport
 allows (OpenCV's OPENCV_CPU_DISABLE and cv::setUseOptimized(false) lower it). */
-const char* cpuPath();
+CV_EXPORTS const char* cpuPath();
 //! The variants compiled, best first, as CV_CPU_DISPATCH tries them: e.g. "AVX512_SKX, AVX2, BASELINE".
-const char* cpuPathsCompiled();
+CV_EXPORTS const char* cpuPathsCompiled();
 
 /** Reads the optional entry `key` of `fn` through a setter: an absent key keeps the current value
 (files of earlier versions), a present one is checked like a user's value. */
