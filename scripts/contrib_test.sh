@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Runs the in-tree test sets of the build scripts/contrib_build.sh made:
-#   1. opencv_test_stereoview (opencv_ts; OpenCL on PoCL with OPENCV_OPENCL_DEVICE=:CPU:),
+#   1. opencv_test_stereoview (opencv_ts; OpenCL on PoCL with OPENCV_OPENCL_DEVICE=:CPU:), then
+#      its CPU tests again on the lower dispatched variants (OPENCV_CPU_DISABLE: AVX2, baseline),
+#      as test/CMakeLists.txt does standalone,
 #   2. a perf smoke of opencv_perf_stereoview (OpenCV's perf framework, one sample per case),
 #   3. test/python/test_stereoview.py against the cv2 of that build.
 # Fails when any fails. Python: /usr/bin/python3, the interpreter contrib_build.sh builds cv2 for.
@@ -21,6 +23,15 @@ echo "== contrib: opencv_test_stereoview"
 if ! "$bin/opencv_test_stereoview" "$@"; then
   echo "contrib_test: opencv_test_stereoview FAILED" >&2; status=1
 fi
+
+# The CPU tests on the lower variants of the dispatched files (OpenCV's CPU_DISPATCH of
+# contrib_build.sh: AVX2 and AVX512_SKX over an SSE4.2 baseline); the filter as test/CMakeLists.txt.
+for disable in AVX512-SKX AVX512-SKX,AVX2; do
+  echo "== contrib: opencv_test_stereoview, CPU tests with OPENCV_CPU_DISABLE=$disable"
+  if ! OPENCV_CPU_DISABLE=$disable "$bin/opencv_test_stereoview" --gtest_filter='-OCL*:*OCL_*:Validation_UMat*:Scenes/*'; then
+    echo "contrib_test: opencv_test_stereoview (OPENCV_CPU_DISABLE=$disable) FAILED" >&2; status=1
+  fi
+done
 
 echo "== contrib: opencv_perf_stereoview (smoke)"
 filter=${CONTRIB_PERF_FILTER:-*teddy*}

@@ -223,6 +223,19 @@ void writeAggregator(FileStorage& fs, const String& key, const CostAggregator& a
 its "name", with its parameters. Throws for an unknown name. */
 Ptr<CostAggregator> readAggregator(const FileNode& node);
 
+//! TR's recursion constants of one set of parameters (makeCoeffs() in aggregation_truncated.cpp),
+//! shared by its caller and every variant of aggregation_truncated.simd.hpp.
+struct TrCoeffs
+{
+    int r;
+    double qd, qr1d; // per-tap decay q and q^(r+1) (the leaving tap's weight), for the double chains
+    float q, qr1;    // the same for the float chains; qr1 = q^(r+1) of the rounded q
+    std::vector<float> qpow;    // qpow[v] = q^v, v = 0..r (direct sums at restarts)
+    std::vector<double> invGeo; // invGeo[n-1] = 1 / sum_{k<n} q^k, n = 1..r+1 in-image taps
+    int restart;                // vertical chains are recomputed directly every `restart` rows
+};
+
+
 } // namespace detail
 }} // namespace cv::stereoview
 #endif

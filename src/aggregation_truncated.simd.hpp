@@ -1,29 +1,7 @@
 // This file is part of the stereoview module.
 // Truncated windows (TR), the CPU band: a dispatched file (see cpu_path.simd.hpp), called
-// through truncatedWindowsBand() in aggregation_truncated.cpp. No include guard, but for the
-// recursion constants the caller shares with every variant (one type, so a guard of their own).
+// through truncatedWindowsBand() in aggregation_truncated.cpp. No include guard.
 #include "aggregation.hpp"
-
-#ifndef OPENCV_STEREOVIEW_SRC_AGGREGATION_TRUNCATED_COEFFS
-#define OPENCV_STEREOVIEW_SRC_AGGREGATION_TRUNCATED_COEFFS
-namespace cv {
-namespace stereoview {
-namespace detail {
-
-//! Recursion constants of one set of parameters (makeCoeffs() in aggregation_truncated.cpp).
-struct TrCoeffs
-{
-    int r;
-    double qd, qr1d; // per-tap decay q and q^(r+1) (the leaving tap's weight), for the double chains
-    float q, qr1;    // the same for the float chains; qr1 = q^(r+1) of the rounded q
-    std::vector<float> qpow;    // qpow[v] = q^v, v = 0..r (direct sums at restarts)
-    std::vector<double> invGeo; // invGeo[n-1] = 1 / sum_{k<n} q^k, n = 1..r+1 in-image taps
-    int restart;                // vertical chains are recomputed directly every `restart` rows
-};
-
-} // namespace detail
-}} // namespace cv::stereoview
-#endif // OPENCV_STEREOVIEW_SRC_AGGREGATION_TRUNCATED_COEFFS
 
 namespace cv {
 namespace stereoview {

@@ -1,43 +1,12 @@
 // This file is part of the stereoview module.
 // Hole handling, the CPU scan of the rows (pass 1: validation, runs, largest disparity): a
 // dispatched file (see cpu_path.simd.hpp), called through scanHoleRows() in hole_handling.cpp.
-// No include guard, but for the types the caller shares with every variant (one type each,
-// so a guard of their own).
-#include "precomp.hpp"
+// No include guard.
+#include "hole_handling.hpp"
 
 #include <cstdint>
 #include <cstring>
 
-#ifndef OPENCV_STEREOVIEW_SRC_HOLE_HANDLING_ROWS
-#define OPENCV_STEREOVIEW_SRC_HOLE_HANDLING_ROWS
-namespace cv {
-namespace stereoview {
-namespace detail {
-
-//! A run [a, b) of non-confident pixels with the statistics of its two sides.
-struct HoleRun
-{
-    int a, b;
-    bool hasL, hasR;
-    float dL, dR;     // 3,2,1-weighted disparities
-    float nL, nR;     // nearest confident disparities D(a-1), D(b)
-    float cL[3], cR[3]; // 3,2,1-weighted colours of the view
-};
-
-struct HoleRowInfo
-{
-    std::vector<HoleRun> runs;
-    float maxConfident = -1.f;
-    int badX = -1; // first invalid disparity value on the row
-    /** runs.push_back(r), defined in hole_handling.cpp: the vector's growth is then compiled
-    once, for the baseline. An instantiation in each variant would be compiled with that
-    variant's instruction set (AVX moves), and the linker keeps any one of the copies. */
-    void addRun(const HoleRun& r);
-};
-
-} // namespace detail
-}} // namespace cv::stereoview
-#endif // OPENCV_STEREOVIEW_SRC_HOLE_HANDLING_ROWS
 
 namespace cv {
 namespace stereoview {
