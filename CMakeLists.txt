@@ -199,13 +199,17 @@ endforeach()
 file(GLOB STEREOVIEW_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 file(GLOB_RECURSE STEREOVIEW_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/*.hpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/*.simd.hpp)
+# The variants come last: an inline function that a variant object emits out of line (std::vector
+# growth, say) is compiled with that variant's instructions, and the linker keeps the first copy
+# it meets, the baseline's. The generated declarations (dispatch/) come before the build folder
+# in the include path, ahead of any stale copy an older layout left there.
 add_library(opencv_stereoview SHARED ${STEREOVIEW_SOURCES} ${STEREOVIEW_HEADERS}
             ${STEREOVIEW_CL_OUT}.cpp ${STEREOVIEW_CL_OUT}.hpp ${STEREOVIEW_DISPATCH_SOURCES})
 add_library(stereoview::opencv_stereoview ALIAS opencv_stereoview)
 target_include_directories(opencv_stereoview
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/opencv4>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/dispatch)
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/dispatch ${CMAKE_BINARY_DIR})
 target_link_libraries(opencv_stereoview PUBLIC opencv_core opencv_imgproc PRIVATE opencv_calib3d)
 target_compile_options(opencv_stereoview PRIVATE -Wall -Wextra -Wno-unused-parameter)
 set_target_properties(opencv_stereoview PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
