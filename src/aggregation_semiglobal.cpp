@@ -31,8 +31,6 @@ namespace detail {
 
 namespace {
 
-//! The device pad mask's lanes d >= S: kInf of aggregation_semiglobal.simd.hpp.
-const ushort kInf = 0xFFFF;
 //! Each L_r <= 255 + P2, and 8 * (255 + 7936) = 65528 < 65535: the 16-bit sum never saturates.
 const int kMaxP2 = 7936;
 
@@ -112,7 +110,7 @@ bool ocl_semiGlobalAggregate(const DeviceImages& im, const Mat& guide, const Sgm
     penaltyTable(p, lut);
     Mat(1, 256, CV_32S, lut).copyTo(b.lut);
     Mat pad(1, Sp, CV_16U, Scalar(0));
-    pad.colRange(p.S, Sp).setTo(kInf); // lanes d >= S never win a minimum
+    pad.colRange(p.S, Sp).setTo(kSgmInf); // lanes d >= S never win a minimum
     pad.copyTo(b.padMask);
 
     CostLattice lattice;

@@ -10,6 +10,10 @@ namespace cv {
 namespace stereoview {
 namespace detail {
 
+//! The cost of lanes that never win a minimum (the padding lanes d >= S, the slot guards), on
+//! the CPU (aggregation_semiglobal.simd.hpp) and in the device pad mask.
+const ushort kSgmInf = 0xFFFF;
+
 //! SGM parameters, validated by the aggregator.
 struct SgmParams
 {

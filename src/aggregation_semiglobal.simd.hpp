@@ -26,9 +26,6 @@ void sgmCostBlock(const ImagePlanes& left, const ImagePlanes& right, double s, i
 #ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
 namespace {
 
-//! The cost of lanes that never win a minimum (the padding lanes d >= S, the slot guards).
-const ushort kInf = 0xFFFF;
-
 #if CV_SIMD_WIDTH == 64 && defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
 // GCC 12.2 reports the undefined upper half inside avx512fintrin.h's _mm512_castsi512_si256
 // (_mm256_undefined_pd) as uninitialised wherever v_reduce_min of a v_uint16x32 is inlined, a
@@ -79,7 +76,7 @@ inline int pathLanes(const uchar* C, const ushort* prev, int minPrev, int P1, in
 {
     typedef U16Lanes<V> T;
     const int VL = V::nlanes;
-    V vbest = T::all(kInf);
+    V vbest = T::all(kSgmInf);
     if (!prev)
     {
         for (int d = d0; d < d1; d += VL)
@@ -95,7 +92,7 @@ inline int pathLanes(const uchar* C, const ushort* prev, int minPrev, int P1, in
     for (int d = d0; d < d1; d += VL)
     {
         const V a = T::load(prev + d);
-        const V b = T::load(prev + d - 1) + vP1; // saturating: kInf + P1 stays kInf
+        const V b = T::load(prev + d - 1) + vP1; // saturating: kSgmInf + P1 stays kSgmInf
         const V e = T::load(prev + d + 1) + vP1;
         const V m = v_min(v_min(a, b), v_min(e, vMinP2)); // >= minPrev
         const V l = (T::loadExpand(C + d) + (m - vMin)) | T::load(padMask + d);
@@ -116,7 +113,7 @@ inline void laneMinima(const ushort* acc, int d0, int d1, V& vbest, V& vbd)
         iota[i] = (ushort)(d0 + i);
     V vd = T::load(iota);
     vbd = T::all(0);
-    vbest = T::all(kInf);
+    vbest = T::all(kSgmInf);
     const V vstep = T::all((ushort)VL);
     for (int d = d0; d < d1; d += VL)
     {
@@ -131,8 +128,8 @@ inline void laneMinima(const ushort* acc, int d0, int d1, V& vbest, V& vbd)
 
 /** One path step at pixel p, vectorised over d:
 cur[d] = C[d] + min(prev[d], prev[d-1] + P1, prev[d+1] + P1, minPrev + P2p) - minPrev.
-`prev`, `cur` point at lane 0 of a slot whose lanes -1 and Sp are kInf; lanes S..Sp-1 are
-forced to kInf by `padMask`, so they never win a minimum. ACC 1: acc = cur, 2: acc += cur.
+`prev`, `cur` point at lane 0 of a slot whose lanes -1 and Sp are kSgmInf; lanes S..Sp-1 are
+forced to kSgmInf by `padMask`, so they never win a minimum. ACC 1: acc = cur, 2: acc += cur.
 Returns min over d of cur. With prev == nullptr the path starts here: cur = C. */
 template <int ACC>
 inline int pathStep(const uchar* C, const ushort* prev, int minPrev, int P1, int P2p, ushort* cur, ushort* acc,
@@ -148,7 +145,7 @@ inline int pathStep(const uchar* C, const ushort* prev, int minPrev, int P1, int
 #endif
     return best;
 #else
-    int best = kInf;
+    int best = kSgmInf;
     for (int d = 0; d < Sp; d++)
     {
         int l;
@@ -161,7 +158,7 @@ inline int pathStep(const uchar* C, const ushort* prev, int minPrev, int P1, int
             l = C[d] + m - minPrev;
         }
         if (padMask[d])
-            l = kInf;
+            l = kSgmInf;
         cur[d] = (ushort)l;
         best = std::min(best, l);
         if (ACC == 1)
@@ -173,7 +170,7 @@ inline int pathStep(const uchar* C, const ushort* prev, int minPrev, int P1, int
 #endif
 }
 
-//! argmin over d of acc[0..Sp) (lanes >= S hold kInf), ties to the smaller d.
+//! argmin over d of acc[0..Sp) (lanes >= S hold kSgmInf), ties to the smaller d.
 inline int winner(const ushort* acc, int Sp)
 {
 #if CV_SIMD
@@ -191,11 +188,11 @@ inline int winner(const ushort* acc, int Sp)
         m = std::min(m, (int)v_reduce_min(tbest));
     }
 #endif
-    int best = (int)v_reduce_min(v_select(vbest == vx_setall_u16((ushort)m), vbd, vx_setall_u16(kInf)));
+    int best = (int)v_reduce_min(v_select(vbest == vx_setall_u16((ushort)m), vbd, vx_setall_u16(kSgmInf)));
 #if CV_SIMD_WIDTH == 64
     if (Sv < Sp)
         best = std::min(best, (int)v_reduce_min(v_select(tbest == v256_setall_u16((ushort)m), tbd,
-                                                         v256_setall_u16(kInf))));
+                                                         v256_setall_u16(kSgmInf))));
 #endif
     return best;
 #else
@@ -229,16 +226,16 @@ public:
         nv_ = p.numPaths == 8 ? 3 : 1;
         padMask_.assign(Sp_, 0);
         for (int d = p.S; d < Sp_; d++)
-            padMask_[d] = kInf;
+            padMask_[d] = kSgmInf;
         std::copy(lut, lut + 256, lut_);
         for (int v = 0; v < 3; v++)
             for (int b = 0; b < 2; b++)
             {
-                rowL_[v][b].assign((size_t)W_ * Ls_, kInf);
+                rowL_[v][b].assign((size_t)W_ * Ls_, kSgmInf);
                 rowMin_[v][b].assign(W_, 0);
             }
         for (int b = 0; b < 2; b++)
-            h_[b].assign(Ls_, kInf);
+            h_[b].assign(Ls_, kSgmInf);
         B_ = std::max(1, source.blockRows());
         nb_ = (H_ + B_ - 1) / B_;
         for (int b = 0; b < 2; b++)
