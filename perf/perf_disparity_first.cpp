@@ -86,7 +86,8 @@ static void viewsBody(PerfRun& run, const PerfCase& c)
     const int mode = c.mode == "forward" ? DISPARITY_FIRST_WARPING : FORWARD_WARPING;
     Ptr<ViewSynthesizer> vs = ViewSynthesizer::create(createCostAggregator(c.aggregator), mode, sc->numDisparities);
     std::vector<Mat> views;
-    run.loop([&] { vs->synthesizeViews(sc->left, sc->right, pos, views); }, 0);
+    int64_t frame = 0; // a new frame per call (ScenePair::frameLeft)
+    run.loop([&] { ++frame; vs->synthesizeViews(sc->frameLeft(frame), sc->frameRight(frame), pos, views); }, 0);
     stageCounters(run, vs->getLastStageTimes());
 }
 STEREOVIEW_PERF(DisparityFirst_views, teddy, "DisparityFirst/views", viewsCases(), viewsBody)

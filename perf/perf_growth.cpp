@@ -46,7 +46,8 @@ static void whsBody(PerfRun& run, const PerfCase& c)
     Mat d;
     est->compute(sc->left, sc->right, d, 0.0);
     const double evals = (double)sc->left.total() * sc->numDisparities;
-    const double ms = run.loop([&] { est->compute(sc->left, sc->right, d, 0.0); }, evals);
+    int64_t frame = 0; // a new frame per call (ScenePair::frameLeft)
+    const double ms = run.loop([&] { ++frame; est->compute(sc->frameLeft(frame), sc->frameRight(frame), d, 0.0); }, evals);
     run.counter("evals", evals);
     run.counter("ns_per_eval", ms * 1e6 / evals);
 }
@@ -70,7 +71,8 @@ static void windowBody(PerfRun& run, const PerfCase& c)
     Ptr<DisparityEstimator> est = DisparityEstimator::create(agg, sc->numDisparities);
     Mat d;
     est->compute(sc->left, sc->right, d, 0.0);
-    run.loop([&] { est->compute(sc->left, sc->right, d, 0.0); }, (double)sc->left.total() * sc->numDisparities);
+    int64_t frame = 0; // a new frame per call (ScenePair::frameLeft)
+    run.loop([&] { ++frame; est->compute(sc->frameLeft(frame), sc->frameRight(frame), d, 0.0); }, (double)sc->left.total() * sc->numDisparities);
     run.counter("window", c.value);
 }
 STEREOVIEW_PERF(Growth_Window, teddy, "Growth/Window", windowCases(), windowBody)
@@ -93,7 +95,8 @@ static void memoryBody(PerfRun& run, const PerfCase& c)
     if (run.peak([&] { DisparityEstimator::create(createCostAggregator(c.aggregator), S)->compute(sc->left, sc->right, d, 0.0); }))
         return;
     Ptr<DisparityEstimator> est = DisparityEstimator::create(createCostAggregator(c.aggregator), S);
-    run.loop([&] { est->compute(sc->left, sc->right, d, 0.0); }, (double)sc->left.total() * S);
+    int64_t frame = 0; // a new frame per call (ScenePair::frameLeft)
+    run.loop([&] { ++frame; est->compute(sc->frameLeft(frame), sc->frameRight(frame), d, 0.0); }, (double)sc->left.total() * S);
     run.counter("S", S);
 }
 STEREOVIEW_PERF(Growth_Memory, synth1080, "Growth/Memory", memoryCases(), memoryBody)
@@ -123,7 +126,8 @@ static void viewsBody(PerfRun& run, const PerfCase& c)
     Ptr<ViewSynthesizer> vs = ViewSynthesizer::create(createCostAggregator(c.aggregator), modeOf(c.mode), sc->numDisparities);
     std::vector<Mat> views;
     vs->synthesizeViews(sc->left, sc->right, pos, views);
-    const double ms = run.loop([&] { vs->synthesizeViews(sc->left, sc->right, pos, views); }, 0);
+    int64_t frame = 0; // a new frame per call (ScenePair::frameLeft)
+    const double ms = run.loop([&] { ++frame; vs->synthesizeViews(sc->frameLeft(frame), sc->frameRight(frame), pos, views); }, 0);
     run.counter("views", n);
     run.counter("ms_per_view", ms / n);
 }
@@ -173,7 +177,8 @@ static void threadsBody(PerfRun& run, const PerfCase& c)
     Ptr<ViewSynthesizer> vs = ViewSynthesizer::create(createCostAggregator(c.aggregator), modeOf(c.mode), sc->numDisparities);
     Mat view;
     vs->synthesize(sc->left, sc->right, sc->s, view);
-    run.loop([&] { vs->synthesize(sc->left, sc->right, sc->s, view); }, (double)sc->left.total() * sc->numDisparities);
+    int64_t frame = 0; // a new frame per call (ScenePair::frameLeft)
+    run.loop([&] { ++frame; vs->synthesize(sc->frameLeft(frame), sc->frameRight(frame), sc->s, view); }, (double)sc->left.total() * sc->numDisparities);
     run.counter("threads", c.value);
 }
 STEREOVIEW_PERF(Growth_Threads, teddy, "Growth/Threads", aggregatorModeCases({ "sq", "tr", "aw" }, { 1, 2 }), threadsBody)

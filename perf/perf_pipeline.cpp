@@ -50,7 +50,8 @@ static void synthesizeBody(PerfRun& run, const PerfCase& c)
     Ptr<ViewSynthesizer> vs = ViewSynthesizer::create(createCostAggregator(c.aggregator), mode, sc->numDisparities);
     if (c.scene != "synth1080") // warm-up: guide data, buffers (1080p: the probe warmed the caches)
         vs->synthesize(sc->left, sc->right, sc->s, view);
-    run.loop([&] { vs->synthesize(sc->left, sc->right, sc->s, view); }, (double)sc->left.total() * sc->numDisparities);
+    int64_t frame = 0; // a new frame per call (ScenePair::frameLeft)
+    run.loop([&] { ++frame; vs->synthesize(sc->frameLeft(frame), sc->frameRight(frame), sc->s, view); }, (double)sc->left.total() * sc->numDisparities);
     stageCounters(run, vs->getLastStageTimes());
 }
 STEREOVIEW_PERF(Synthesize, teddy, "Synthesize", aggregatorCases("teddy", true), synthesizeBody)
@@ -68,7 +69,8 @@ static void disparityBody(PerfRun& run, const PerfCase& c)
     Ptr<DisparityEstimator> est = DisparityEstimator::create(createCostAggregator(c.aggregator), sc->numDisparities);
     if (c.scene != "synth1080")
         est->compute(sc->left, sc->right, d, 0.0);
-    run.loop([&] { est->compute(sc->left, sc->right, d, 0.0); }, (double)sc->left.total() * sc->numDisparities);
+    int64_t frame = 0; // a new frame per call (ScenePair::frameLeft)
+    run.loop([&] { ++frame; est->compute(sc->frameLeft(frame), sc->frameRight(frame), d, 0.0); }, (double)sc->left.total() * sc->numDisparities);
 }
 STEREOVIEW_PERF(Disparity, teddy, "Disparity", aggregatorCases("teddy", false), disparityBody)
 STEREOVIEW_PERF(Disparity, conesH, "Disparity", aggregatorCases("conesH", false), disparityBody)

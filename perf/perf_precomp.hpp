@@ -27,6 +27,13 @@ struct ScenePair
 {
     std::string name;
     cv::Mat left, right; // CV_8UC3, BGR
+    cv::Mat nextLeft, nextRight; // the "next frame": left, right with pixel (0, 0) changed
+    /** Frame i of the pair as a live stream: the scene for even i, the next frame for odd i. A
+    guided aggregator keeps its per-frame data (AW weights, BO's map) when setGuideImage() gets
+    the same pixels again, so a loop over one frame would time a still picture; alternating
+    frames makes that data on every call, as real video does. */
+    const cv::Mat& frameLeft(int64_t i) const { return (i & 1) ? nextLeft : left; }
+    const cv::Mat& frameRight(int64_t i) const { return (i & 1) ? nextRight : right; }
     int numDisparities = 0;
     double s = 0.5;      // the view synthesized (centre)
     bool ok = false;

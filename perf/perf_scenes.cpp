@@ -101,6 +101,13 @@ const ScenePair& scene(const std::string& name)
             sc.left = l;
             sc.right = r;
         }
+        if (sc.ok)
+        {
+            sc.nextLeft = sc.left.clone();
+            sc.nextRight = sc.right.clone();
+            sc.nextLeft.ptr<uchar>(0)[0] ^= 1;
+            sc.nextRight.ptr<uchar>(0)[0] ^= 1;
+        }
     }
     catch (const std::exception& e)
     {

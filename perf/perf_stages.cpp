@@ -1,6 +1,6 @@
 // Stage/* benchmarks: one module at a time, on Teddy and the 1080p synthetic pair, for both
 // frameworks (STEREOVIEW_PERF, perf_precomp.hpp). Names (Google Benchmark):
-//   Stage/cost/<scene>, Stage/aggregate/<scene>/<aggregator>, Stage/guide/<scene>/bo|aw,
+//   Stage/cost/<scene>, Stage/aggregate/<scene>/<aggregator>, Stage/guide/<scene>/bo|aw, Stage/guide_same/<scene>/bo|aw,
 //   Stage/wta/<scene>, Stage/median/<scene>, Stage/forward_warp/<scene>,
 //   Stage/inverse_warp/<scene>, Stage/hole_handling/<scene>/forward|inverse.
 #include "perf_common.hpp"
@@ -93,9 +93,22 @@ static void guideBody(PerfRun& run, const PerfCase& c)
     const ScenePair* sc = sceneOrSkip(run, c);
     if (!sc) return;
     Ptr<CostAggregator> agg = createCostAggregator(c.aggregator);
-    run.loop([&] { agg->setGuideImage(sc->left); }, 0);
+    int64_t frame = 0; // a new frame per call (ScenePair::frameLeft)
+    run.loop([&] { agg->setGuideImage(sc->frameLeft(++frame)); }, 0);
 }
 STEREOVIEW_PERF_STAGE(Stage_guide, "Stage/guide", guideCases, guideBody)
+
+//! setGuideImage() with the same pixels again (another view, another call on one frame): the
+//! guide data is kept, and what remains is recognising the pixels.
+static void guideSameBody(PerfRun& run, const PerfCase& c)
+{
+    const ScenePair* sc = sceneOrSkip(run, c);
+    if (!sc) return;
+    Ptr<CostAggregator> agg = createCostAggregator(c.aggregator);
+    agg->setGuideImage(sc->left);
+    run.loop([&] { agg->setGuideImage(sc->left); }, 0);
+}
+STEREOVIEW_PERF_STAGE(Stage_guide_same, "Stage/guide_same", guideCases, guideSameBody)
 
 //! Winner-takes-all update with one plane.
 static void wtaBody(PerfRun& run, const PerfCase& c)

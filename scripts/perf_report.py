@@ -180,7 +180,8 @@ def main():
     # --- stages ---
     stage_rows = []
     for scn in ["teddy", "synth1080"]:
-        for st in ["cost"] + [f"aggregate/{a}" for a in AGGS] + ["guide/bo", "guide/aw", "wta", "median",
+        for st in ["cost"] + [f"aggregate/{a}" for a in AGGS] + ["guide/bo", "guide/aw", "guide_same/bo",
+                                                                   "guide_same/aw", "wta", "median",
                                                                    "forward_warp", "inverse_warp",
                                                                    "hole_handling/forward", "hole_handling/inverse"]:
             parts = st.split("/")
@@ -193,7 +194,9 @@ def main():
         L.append("## Stages, one module at a time\n")
         L.append("cost = one TAD plane at s = 0.5, odd d (interpolated samples), including the colour→float "
                  "conversion of the public call; aggregate = one plane through the public `aggregate()`; "
-                 "guide = per-image preparation (`setGuideImage`, once per frame); wta = one plane.\n")
+                 "guide = per-image preparation (`setGuideImage` of a new frame, once per frame); guide_same = "
+                 "`setGuideImage` of the same pixels again (another view or call on one frame: the data is kept, "
+                 "the cost is the check); wta = one plane.\n")
         L.append(table(["scene", "stage", "ms", "calls/s", "holes"], stage_rows) + "\n")
 
     # --- goals ---

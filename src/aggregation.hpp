@@ -62,6 +62,22 @@ public:
     virtual int boxRadius() const { return -1; }
 };
 
+/** The pixels of the guide image a guided aggregator made its per-frame data from (a private
+copy), so that setGuideImage() with the same pixels again (another view or another call on the
+same frame) keeps that data instead of making it again. Compared byte by byte: a buffer that
+was overwritten in place (a video capture's frame) is a new frame. */
+class GuideKey
+{
+public:
+    /** True when `image` has the stored guide's size, type and bytes; otherwise stores a copy of
+    it and returns false. */
+    bool matchOrStore(const Mat& image);
+    void clear() { last_.release(); }
+
+private:
+    Mat last_;
+};
+
 //! Runs a BandAggregation over a whole plane (the public CostAggregator::aggregate()).
 void aggregatePlane(const BandAggregation& agg, InputArray cost, OutputArray aggregated);
 //! Number of output rows per band for a given support radius and image.
@@ -235,6 +251,33 @@ struct TrCoeffs
     int restart;                // vertical chains are recomputed directly every `restart` rows
 };
 
+
+/** AW's CPU weights of one guide image (aggregation_adaptive.cpp, made by adaptiveSupportWeights()
+in aggregation_adaptive.simd.hpp): the unnormalised weight of a pixel pair is symmetric,
+w(p, q) = w(q, p), so only the taps towards +x and +y are kept, as 16-bit fixed point
+q = round(65535 w) (the centre tap, w = 1, is 65535 and not stored), with one float factor
+per pixel and direction, 1 / (sum of its in-image taps' q). 2r + 8 bytes per pixel and
+direction instead of 4 (2r + 1) floats. */
+struct AwWeights
+{
+    int r = -1;     //!< the radius they were made for (-1: none yet)
+    Size size;      //!< the guide's size
+    int Wp = 0;     //!< the width padded to a multiple of 16 pixels
+    /** Row y: r segments of Wp + r ushorts; element r + x of segment u - 1 is q of the pair
+    (x, y), (x + u, y), for x in [-r, Wp); 0 where either pixel lies outside the image. */
+    Mat qH;
+    //! Row y: r segments of Wp ushorts; element x of segment v - 1 is q of (x, y), (x, y + v), 0 if y + v >= H.
+    Mat qV;
+    //! H x Wp floats: 1 / (65535 + the q of every in-image tap), horizontal and vertical; 0 for x >= W.
+    Mat nH, nV;
+    size_t bytes() const
+    {
+        return qH.total() * qH.elemSize() + qV.total() * qV.elemSize() + nH.total() * nH.elemSize() +
+               nV.total() * nV.elemSize();
+    }
+};
+//! The fixed-point scale of AwWeights: the centre tap's q.
+const int kAwOne = 65535;
 
 } // namespace detail
 }} // namespace cv::stereoview

@@ -6,11 +6,13 @@
 // Weights (eq. 17, read as Yoon and Kweon's product rather than the printed sum):
 //   wH(x,y,u) = exp(-dc/gs) * exp(-|u|/gp),  dc = || I0(x,y) - I0(x+u,y) ||_2 (B,G,R; grey: |.|)
 //   wV(x,y,v) likewise with I0(x,y+v).
-// They depend only on the guide image: setGuideImage() computes them once, already divided
-// by their in-image sum, 2r+1 per pixel and direction (O(r W H) floats, independent of the
-// disparity range), blocked [y][16-px block][tap][16 px] so that each pass streams them
-// sequentially. Out-of-image taps have weight 0. Per plane the cost is then 2 (2r+1)
-// multiply-adds per pixel (O(r)).
+// They depend only on the guide image: setGuideImage() computes them once (O(r W H), independent
+// of the disparity range). An unnormalised weight is symmetric in its two pixels, so the CPU keeps
+// only the taps towards +x and +y, in 16-bit fixed point, with one float normalisation factor
+// per pixel and direction (AwWeights): 2r + 8 bytes per pixel and direction, against
+// 4 (2r + 1) for float weights of every tap (1920x1080, window 33: 150 MiB against 547 MiB).
+// Out-of-image taps have weight 0. Per plane the cost is then 2 (2r+1) multiply-adds per pixel
+// (O(r)), run in column strips whose horizontally aggregated rows stay in a ring of 2r+1 rows.
 //
 // OpenCL (aggregate() with a UMat output, CV_32FC1 cost, ocl::useOpenCL()): the weights are
 // also kept on the device, in this instance's own UMats ([y*K + k][x], aw_weights kernel),
@@ -43,15 +45,15 @@ inline float proximityTerm(int u, double gammaProximity)
 
 // ---- the CPU weights and passes: src/aggregation_adaptive.simd.hpp --------------------------
 
-void adaptiveSupportWeights(const ImagePlanes& guide, int r, float invGs, const float* proximity, Mat& wH, Mat& wV)
+void adaptiveSupportWeights(const ImagePlanes& guide, int r, float invGs, const float* proximity, AwWeights& wt)
 {
-    CV_CPU_DISPATCH(adaptiveSupportWeights, (guide, r, invGs, proximity, wH, wV), CV_CPU_DISPATCH_MODES_ALL);
+    CV_CPU_DISPATCH(adaptiveSupportWeights, (guide, r, invGs, proximity, wt), CV_CPU_DISPATCH_MODES_ALL);
 }
 
-void adaptiveWeightsPasses(const Mat& wH, const Mat& wV, Size guideSize, int r, const Mat* cost, int count,
-                           int costRow0, int y0, int y1, Mat* out, BandScratch& scratch)
+void adaptiveWeightsPasses(const AwWeights& wt, const Mat* cost, int count, int costRow0, int y0, int y1, Mat* out,
+                           BandScratch& scratch)
 {
-    CV_CPU_DISPATCH(adaptiveWeightsPasses, (wH, wV, guideSize, r, cost, count, costRow0, y0, y1, out, scratch),
+    CV_CPU_DISPATCH(adaptiveWeightsPasses, (wt, cost, count, costRow0, y0, y1, out, scratch),
                     CV_CPU_DISPATCH_MODES_ALL);
 }
 
@@ -173,11 +175,12 @@ public:
         CV_INSTRUMENT_REGION();
         checkImage(image, "guide image");
         std::lock_guard<std::mutex> lock(mutex_);
-        cpuWeightsValid_ = devWeightsValid_ = false;
         if (image.isUMat() && ocl::useOpenCL())
         {
             // Kept on the device (a device-to-device copy: the guide as of this call); the
             // CPU planes and weights follow at the first CPU use.
+            cpuWeightsValid_ = devWeightsValid_ = false;
+            guideKey_.clear();
             try
             {
                 image.copyTo(devGuide_);
@@ -191,6 +194,15 @@ public:
             {
             }
         }
+        {
+            // The pixels of the last Mat guide again (another view, another call on this frame):
+            // its weights, CPU and device, are kept.
+            const Mat m = image.getMat();
+            const bool same = guideKey_.matchOrStore(m);
+            if (same && hasGuide_ && !guideOnDevice_ && cpuWeightsValid_)
+                return;
+        }
+        cpuWeightsValid_ = devWeightsValid_ = false;
         devGuide_.release();
         guideOnDevice_ = false;
         toPlanes(image, guide_);
@@ -253,8 +265,8 @@ private:
     void aggregatePlanes(const Mat* cost, int count, int costRow0, int y0, int y1, Mat* out,
                          BandScratch& scratch) const
     {
-        CV_Assert(weightRadius_ == radius());
-        adaptiveWeightsPasses(wH_, wV_, guide_.size(), radius(), cost, count, costRow0, y0, y1, out, scratch);
+        CV_Assert(weights_.r == radius());
+        adaptiveWeightsPasses(weights_, cost, count, costRow0, y0, y1, out, scratch);
     }
     //! After a parameter change: the weights of the current guide are stale (CPU ones of a
     //! Mat guide are recomputed now, the others at their next use).
@@ -327,7 +339,7 @@ private:
 
     double gs_ = 17.6, gp_ = 40.0;
     /* Guide state. All of it is guarded by mutex_ where it changes lazily inside const
-       methods (checkReady(), aggregate()); the band passes only read guide_/wH_/wV_ after
+       methods (checkReady(), aggregate()); the band passes only read guide_/weights_ after
        checkReady() made them. */
     mutable std::mutex mutex_;
     bool hasGuide_ = false;
@@ -338,13 +350,9 @@ private:
     mutable bool devWeightsValid_ = false;
     mutable UMat devGuide_;               // the guide on the device (UMat guide, or uploaded Mat guide)
     mutable UMat dwH_, dwV_;              // device weights, [y*K + k][x]; this instance's own buffers
-    mutable ImagePlanes guide_;     // the guide as float planes, kept to recompute on parameter changes
-    mutable int weightRadius_ = -1; // r the weights were computed with
-    // Normalised weights (adaptiveSupportWeights()), blocked so that the passes read them as one
-    // sequential stream: row y holds, for each block of kBlock = 16 pixels xb, the K = 2r+1 taps
-    // k (u = k - r), each as kBlock consecutive floats: wH_(y, (xb*K + k)*kBlock + j) is tap k of
-    // pixel x = xb*kBlock + j. Padding pixels (x >= W) and out-of-image taps have weight 0.
-    mutable Mat wH_, wV_;
+    GuideKey guideKey_;                   // the pixels of the last Mat guide
+    mutable ImagePlanes guide_; // the guide as float planes, kept to recompute on parameter changes
+    mutable AwWeights weights_; // the CPU weights (16-bit, symmetric halves: see AwWeights)
 };
 
 void AdaptiveWeightsAggregatorImpl::updateWeights()
@@ -363,8 +371,7 @@ void AdaptiveWeightsAggregatorImpl::computeCpuWeights() const
     std::vector<float> proximity(K);
     for (int k = 0; k < K; k++)
         proximity[k] = proximityTerm(k - r, gp_);
-    adaptiveSupportWeights(guide_, r, (float)(1.0 / gs_), proximity.data(), wH_, wV_);
-    weightRadius_ = r;
+    adaptiveSupportWeights(guide_, r, (float)(1.0 / gs_), proximity.data(), weights_);
     cpuWeightsValid_ = true;
 }
 

@@ -9,181 +9,216 @@ namespace stereoview {
 namespace detail {
 CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN
 
-/** The normalised CPU weights of `guide` for radius r, blocked as
-AdaptiveWeightsAggregatorImpl::wH_ describes: `wH`, `wV` are created here (H x Wp*K floats, Wp =
-W rounded up to kBlock, K = 2r+1). `invGs` = 1 / gammaColor, `proximity[k]` the proximity term
-|u|/gp of tap k (u = k - r). Rows in parallel. */
-void adaptiveSupportWeights(const ImagePlanes& guide, int r, float invGs, const float* proximity, Mat& wH, Mat& wV);
+/** The CPU weights of `guide` for radius r (AwWeights, created here). `invGs` = 1 / gammaColor,
+`proximity[k]` the proximity term |u|/gp of tap k (u = k - r). Rows in parallel. */
+void adaptiveSupportWeights(const ImagePlanes& guide, int r, float invGs, const float* proximity, AwWeights& wt);
 
 /** The horizontal then the vertical pass of `count` cost planes with the same band geometry
-(BandAggregation::aggregateBand()), with the weights `wH`, `wV` of radius r of a guide of
-`guideSize`; the planes run in groups of 8, 4, 2 and 1, so that the weights are read once per
-group. */
-void adaptiveWeightsPasses(const Mat& wH, const Mat& wV, Size guideSize, int r, const Mat* cost, int count,
-                           int costRow0, int y0, int y1, Mat* out, BandScratch& scratch);
+(BandAggregation::aggregateBand()) with the weights `wt`; the planes run in groups of 8, 4, 2
+and 1, so that the weights are read once per group. */
+void adaptiveWeightsPasses(const AwWeights& wt, const Mat* cost, int count, int costRow0, int y0, int y1, Mat* out,
+                           BandScratch& scratch);
 
 #ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
 namespace {
 
-//! Pixels per weight block: a multiple of every SIMD width (4, 8, 16 floats).
+//! Pixels per block of the padded width: a multiple of every SIMD width (4, 8, 16 floats).
 const int kBlock = 16;
 
 inline int paddedWidth(int W) { return (W + kBlock - 1) / kBlock * kBlock; }
 
-/** One block of kBlock outputs of P planes at once (the weights are loaded once for all):
-o[p][j] = sum_{k<nk} w[k*kBlock + j] * src_p[k][j] with src_p[k] = base[p] + k*stride[p].
-`w` is the block's first used tap, sequential in memory. Each plane gets the same sequence
-of operations whatever P is. */
+/** One row of P planes at once, the weights converted once for all of them:
+o[p][j] = norm[j] * (kAwOne * centre[p][j] + sum_{t<nt} w[t][j] * src[t*P + p][j]), j < len
+(a multiple of kBlock). Each plane gets the same sequence of operations whatever P is. */
 template <int P>
-inline void weightedBlocks(float* const* o, const float* w, const float* const* base, const size_t* stride, int nk)
+inline void weightedRow(float* const* o, const float* norm, const float* const* centre, int nt,
+                        const ushort* const* w, const float* const* src, int len)
 {
 #if CV_SIMD
-    // One vector of the block at a time, so that P accumulators (P <= 8) and the weight stay
-    // in registers; the block's weights (2 KB at r = 16) are re-read from L1 for each vector.
-    const int VL = v_float32::nlanes, NV = kBlock / v_float32::nlanes;
-    for (int j = 0; j < NV; j++)
+    // One vector at a time, so that the P accumulators (P <= 8) and the weight stay in registers.
+    const int VL = v_float32::nlanes;
+    const v_float32 one = vx_setall_f32((float)kAwOne);
+    for (int j = 0; j < len; j += VL)
     {
         v_float32 acc[P];
         for (int p = 0; p < P; p++)
-            acc[p] = vx_setzero_f32();
-        const float* wj = w + j * VL;
-        for (int k = 0; k < nk; k++, wj += kBlock)
+            acc[p] = vx_load(centre[p] + j) * one;
+        for (int t = 0; t < nt; t++)
         {
-            const v_float32 wk = vx_load(wj);
+            const v_float32 wj = v_cvt_f32(v_reinterpret_as_s32(vx_load_expand(w[t] + j)));
+            const float* const* st = src + t * P;
             for (int p = 0; p < P; p++)
-                acc[p] = v_fma(wk, vx_load(base[p] + k * stride[p] + j * VL), acc[p]);
+                acc[p] = v_fma(wj, vx_load(st[p] + j), acc[p]);
         }
+        const v_float32 nj = vx_load(norm + j);
         for (int p = 0; p < P; p++)
-            v_store(o[p] + j * VL, acc[p]);
+            v_store(o[p] + j, acc[p] * nj);
     }
 #else
-    for (int p = 0; p < P; p++)
+    for (int j = 0; j < len; j++)
     {
-        float acc[kBlock] = {};
-        const float* wp = w;
-        for (int k = 0; k < nk; k++, wp += kBlock)
-            for (int j = 0; j < kBlock; j++)
-                acc[j] += wp[j] * base[p][k * stride[p] + j];
-        for (int j = 0; j < kBlock; j++)
-            o[p][j] = acc[j];
+        float acc[P];
+        for (int p = 0; p < P; p++)
+            acc[p] = centre[p][j] * (float)kAwOne;
+        for (int t = 0; t < nt; t++)
+        {
+            const float wj = (float)w[t][j];
+            for (int p = 0; p < P; p++)
+                acc[p] += wj * src[t * P + p][j];
+        }
+        for (int p = 0; p < P; p++)
+            o[p][j] = acc[p] * norm[j];
     }
 #endif
 }
 
-//! Both passes of P planes (see adaptiveWeightsPasses()).
+/** Both passes of P planes (see adaptiveWeightsPasses()), in column strips: each strip's
+horizontally aggregated rows go into a ring of K = 2r+1 rows per plane, made just before the
+vertical pass needs them, so that the rows the vertical taps read stay in the L2 cache. */
 template <int P>
-void aggregateImpl(const Mat& wH, const Mat& wV, Size guideSize, int r, const Mat* cost, int costRow0, int y0,
-                   int y1, Mat* out, BandScratch& scratch)
+void aggregateImpl(const AwWeights& wt, const Mat* cost, int costRow0, int y0, int y1, Mat* out,
+                   BandScratch& scratch)
 {
-    const int W = cost[0].cols, n = cost[0].rows, K = 2 * r + 1;
-    const int H = guideSize.height, Wp = paddedWidth(W), nb = Wp / kBlock;
-    CV_Assert(W == guideSize.width && costRow0 >= 0 && costRow0 + n <= H);
-    // Per plane p: horizontally aggregated rows (padded width) in buffer 2p, one cost row
-    // with r zeros on each side in buffer 2p+1. Headers are copied after all get() calls.
+    const int W = cost[0].cols, n = cost[0].rows, r = wt.r, K = 2 * r + 1;
+    const int H = wt.size.height, Wp = wt.Wp;
+    CV_Assert(W == wt.size.width && costRow0 >= 0 && costRow0 <= std::max(0, y0 - r) &&
+              costRow0 + n >= std::min(H, y1 + r) && costRow0 + n <= H);
+    // Strip width: the P rings within ~256 KiB (at least 64 px, at most the padded width).
+    const int T = std::min(Wp, std::max(64, (int)((256 << 10) / ((size_t)K * P * sizeof(float))) / kBlock * kBlock));
+    // Per plane p: its ring in buffer 2p (K x T), one padded cost row in buffer 2p+1
+    // (T + 2r, zeros outside the image); buffer 2P: the last strip's outputs (P x T).
+    // Headers are taken after all get() calls.
     for (int p = 0; p < P; p++)
     {
-        scratch.get(2 * p, n, Wp);
-        scratch.get(2 * p + 1, 1, Wp + 2 * r);
+        scratch.get(2 * p, K, T);
+        scratch.get(2 * p + 1, 1, T + 2 * r);
     }
-    Mat hagg[P];
-    float* cpad[P];
-    const float* base[P];
-    float* o[P];
+    scratch.get(2 * P, P, T);
+    float* ring[P];
+    float* cp[P];
+    size_t rstep[P]; // each buffer keeps its own (largest) width
     for (int p = 0; p < P; p++)
     {
-        hagg[p] = scratch.buffers[2 * p];
-        cpad[p] = scratch.buffers[2 * p + 1].ptr<float>();
+        ring[p] = scratch.buffers[2 * p].ptr<float>();
+        rstep[p] = scratch.buffers[2 * p].step1();
+        cp[p] = scratch.buffers[2 * p + 1].ptr<float>();
     }
-    size_t hstep[P], one[P];
-    for (int p = 0; p < P; p++)
-    {
-        hstep[p] = hagg[p].step1();
-        one[p] = 1;
-    }
+    Mat& tailBuf = scratch.buffers[2 * P];
+    std::vector<const ushort*> w(std::max(1, 2 * r));
+    std::vector<const float*> src((size_t)std::max(1, 2 * r) * P);
+    const size_t segH = (size_t)Wp + r;
+    float* dst[P];
+    const float* ctr[P];
 
-    // 1. Horizontal pass over every cost row of the band. The zero padding stands for the
-    // out-of-image taps (their weights are 0), so every block runs the same SIMD loop.
-    for (int p = 0; p < P; p++)
-        std::fill(cpad[p], cpad[p] + Wp + 2 * r, 0.f);
-    for (int i = 0; i < n; i++)
+    for (int x0 = 0; x0 < Wp; x0 += T)
     {
-        const int y = costRow0 + i;
-        for (int p = 0; p < P; p++)
-            std::copy(cost[p].ptr<float>(i), cost[p].ptr<float>(i) + W, cpad[p] + r);
-        const float* w = wH.ptr<float>(y);
-        for (int xb = 0; xb < nb; xb++)
-        {
-            const int x = xb * kBlock;
+        const int len = std::min(T, Wp - x0);
+        // Horizontal pass of image row yy into its ring row: out-of-image taps read the padded
+        // row's zeros (and have weight 0), so every tap runs the same vector loop.
+        auto horizontal = [&](int yy) {
+            const int a = std::max(0, x0 - r), b = std::min(W, x0 + len + r);
             for (int p = 0; p < P; p++)
             {
-                base[p] = cpad[p] + x; // tap k reads cost(x + k - r)
-                o[p] = hagg[p].template ptr<float>(i) + x;
+                float* c = cp[p];
+                const float* row = cost[p].ptr<float>(yy - costRow0);
+                std::fill(c, c + (a - (x0 - r)), 0.f);
+                std::copy(row + a, row + b, c + (a - (x0 - r)));
+                std::fill(c + (b - (x0 - r)), c + len + 2 * r, 0.f);
+                dst[p] = ring[p] + (size_t)(yy % K) * rstep[p];
+                ctr[p] = c + r;
             }
-            weightedBlocks<P>(o, w + (size_t)xb * K * kBlock, base, one, K);
-        }
-    }
-
-    // 2. Vertical pass on the horizontally aggregated rows, taps clipped to the image (the
-    // band holds every in-image row of the window).
-    float tail[P][kBlock];
-    for (int y = y0; y < y1; y++)
-    {
-        const int ka = std::max(0, r - y), kb = std::min(K, H - y + r);
-        const float* w = wV.ptr<float>(y);
-        for (int xb = 0; xb < nb; xb++)
+            const ushort* qh = wt.qH.ptr<ushort>(yy);
+            int t = 0;
+            for (int u = 1; u <= r; u++, t += 2)
+            {
+                const ushort* seg = qh + (size_t)(u - 1) * segH + r + x0;
+                w[t] = seg;         // the pair (x, x + u)
+                w[t + 1] = seg - u; // the pair (x - u, x)
+                for (int p = 0; p < P; p++)
+                {
+                    src[(size_t)t * P + p] = cp[p] + r + u;
+                    src[(size_t)(t + 1) * P + p] = cp[p] + r - u;
+                }
+            }
+            weightedRow<P>(dst, wt.nH.ptr<float>(yy) + x0, ctr, t, w.data(), src.data(), len);
+        };
+        int next = std::max(costRow0, y0 - r); // the next image row to aggregate horizontally
+        const bool full = x0 + len <= W;
+        for (int y = y0; y < y1; y++)
         {
-            const int x = xb * kBlock;
-            const bool full = x + kBlock <= W;
+            for (const int last = std::min(H - 1, y + r); next <= last; next++)
+                horizontal(next);
+            // Vertical taps clipped to the image; the ring holds rows y - r .. y + r.
+            const int vmax = std::min(r, H - 1 - y), vmin = std::min(r, y);
             for (int p = 0; p < P; p++)
             {
-                base[p] = hagg[p].template ptr<float>(y + ka - r - costRow0) + x;
-                o[p] = full ? out[p].ptr<float>(y - y0) + x : tail[p];
+                ctr[p] = ring[p] + (size_t)(y % K) * rstep[p];
+                dst[p] = full ? out[p].ptr<float>(y - y0) + x0 : tailBuf.ptr<float>(p);
             }
-            weightedBlocks<P>(o, w + ((size_t)xb * K + ka) * kBlock, base, hstep, kb - ka);
+            int t = 0;
+            for (int v = 1; v <= r; v++)
+            {
+                if (v <= vmax)
+                {
+                    w[t] = wt.qV.ptr<ushort>(y) + (size_t)(v - 1) * Wp + x0; // (y, y + v)
+                    for (int p = 0; p < P; p++)
+                        src[(size_t)t * P + p] = ring[p] + (size_t)((y + v) % K) * rstep[p];
+                    t++;
+                }
+                if (v <= vmin)
+                {
+                    w[t] = wt.qV.ptr<ushort>(y - v) + (size_t)(v - 1) * Wp + x0; // (y - v, y)
+                    for (int p = 0; p < P; p++)
+                        src[(size_t)t * P + p] = ring[p] + (size_t)((y - v) % K) * rstep[p];
+                    t++;
+                }
+            }
+            weightedRow<P>(dst, wt.nV.ptr<float>(y) + x0, ctr, t, w.data(), src.data(), len);
             if (!full)
                 for (int p = 0; p < P; p++)
-                    std::copy(tail[p], tail[p] + (W - x), out[p].ptr<float>(y - y0) + x);
+                    std::copy(dst[p], dst[p] + (W - x0), out[p].ptr<float>(y - y0) + x0);
         }
     }
 }
 
 } // namespace
 
-void adaptiveSupportWeights(const ImagePlanes& guide, int r, float invGs, const float* proximity, Mat& wH, Mat& wV)
+void adaptiveSupportWeights(const ImagePlanes& guide, int r, float invGs, const float* proximity, AwWeights& wt)
 {
-    const int H = guide.rows(), W = guide.cols(), cn = guide.channels(), K = 2 * r + 1;
-    const int Wp = paddedWidth(W), nb = Wp / kBlock;
-    wH.create(H, Wp * K, CV_32F);
-    wV.create(H, Wp * K, CV_32F);
+    const int H = guide.rows(), W = guide.cols(), cn = guide.channels();
+    const int Wp = paddedWidth(W);
+    const size_t segH = (size_t)Wp + r;
+    wt.r = r;
+    wt.size = Size(W, H);
+    wt.Wp = Wp;
+    wt.qH.create(H, std::max(1, (int)(r * segH)), CV_16U);
+    wt.qV.create(H, std::max(1, r * Wp), CV_16U);
+    wt.nH.create(H, Wp, CV_32F);
+    wt.nV.create(H, Wp, CV_32F);
 
-    // Rows are independent: once per frame, in parallel (never inside aggregateBand()).
+    // 1. The taps towards +x and +y of each row, and the horizontal factors (they need only
+    // the row's own taps). Rows are independent: once per frame, in parallel.
     parallel_for_(Range(0, H), [&](const Range& range) {
-        // Per-thread buffers: the K tap rows of one image row, unblocked.
-        // Tap rows padded to Wp columns; the padding is zero from here on (weightRow writes [0, W)).
-        const int Wpad = paddedWidth(W);
-        Mat taps(K, Wpad, CV_32F, Scalar(0));
-        std::vector<float> d2(W), sum(Wpad), arg(W);
-        // Colour distance of guide(x, y) to guide(x + dx, yb) for x in [xa, xb), into d2.
-        auto distance = [&](int y, int yb, int dx, int xa, int xb) {
-            std::fill(d2.begin() + xa, d2.begin() + xb, 0.f);
+        std::vector<float> d2(W), arg(W), wf(W);
+        std::vector<int> sum(W);
+        // Colour distance of guide(x, y) to guide(x + dx, yb) for x in [0, xb), into d2.
+        auto distance = [&](int y, int yb, int dx, int xb) {
+            std::fill(d2.begin(), d2.begin() + xb, 0.f);
             for (int c = 0; c < cn; c++)
             {
                 const float* p = guide.planes[c].ptr<float>(y);
                 const float* pb = guide.planes[c].ptr<float>(yb);
-                for (int x = xa; x < xb; x++)
+                for (int x = 0; x < xb; x++)
                 {
                     const float e = pb[x + dx] - p[x];
                     d2[x] += e * e;
                 }
             }
         };
-        // Unnormalised weight row: exp(-sqrt(d2)/gs - |t|/gp) on [xa, xb), 0 elsewhere.
-        auto weightRow = [&](float* w, int t, int xa, int xb) {
+        // q = round(65535 exp(-sqrt(d2)/gs - t/gp)) on [0, xb) into dst.
+        auto quantisedWeights = [&](ushort* dst, int t, int xb) {
             const float prox = proximity[t + r];
-            std::fill(w, w + W, 0.f);
-            if (xa >= xb)
-                return;
-            int x = xa;
+            int x = 0;
 #if CV_SIMD
             {
                 const int VL = v_float32::nlanes;
@@ -196,76 +231,91 @@ void adaptiveSupportWeights(const ImagePlanes& guide, int r, float invGs, const 
 #endif
             for (; x < xb; x++)
                 arg[x] = -std::sqrt(d2[x]) * invGs - prox;
-            Mat in(1, xb - xa, CV_32F, arg.data() + xa), o(1, xb - xa, CV_32F, w + xa);
-            exp(in, o);
-        };
-        // Divides the tap rows by their sum and stores them blocked into row y of `dst`.
-        auto normaliseAndStore = [&](Mat& dst, int y) {
-            std::fill(sum.begin(), sum.end(), 0.f);
-            for (int k = 0; k < K; k++)
-            {
-                const float* p = taps.ptr<float>(k);
-                for (int x = 0; x < W; x++)
-                    sum[x] += p[x];
-            }
-            // The centre tap has weight exp(0) = 1, so the sum is >= 1, never zero.
-            for (int x = 0; x < W; x++)
-                sum[x] = 1.f / sum[x];
-            // Padding pixels x >= W: factor 0 (the tap rows are zero there too).
-            std::fill(sum.begin() + W, sum.end(), 0.f);
-            float* o = dst.ptr<float>(y);
-            for (int xb = 0; xb < nb; xb++)
-                for (int k = 0; k < K; k++)
-                {
-                    const float* p = taps.ptr<float>(k) + xb * kBlock;
-                    const float* f = sum.data() + xb * kBlock;
-                    float* q = o + ((size_t)xb * K + k) * kBlock;
-                    int j = 0;
-#if CV_SIMD
-                    for (; j < kBlock; j += v_float32::nlanes)
-                        v_store(q + j, vx_load(p + j) * vx_load(f + j));
-#endif
-                    for (; j < kBlock; j++)
-                        q[j] = p[j] * f[j];
-                }
+            Mat in(1, xb, CV_32F, arg.data()), e(1, xb, CV_32F, wf.data()), q(1, xb, CV_16U, dst);
+            exp(in, e);
+            e.convertTo(q, CV_16U, (double)kAwOne); // rounded to nearest, <= 65535 (w <= 1)
         };
         for (int y = range.start; y < range.end; y++)
         {
-            for (int k = 0; k < K; k++)
+            ushort* qh = wt.qH.ptr<ushort>(y);
+            for (int u = 1; u <= r; u++)
             {
-                // Horizontal tap u = t: valid where 0 <= x + t < W.
-                const int t = k - r, xa = std::max(0, -t), xb = std::min(W, W - t);
-                if (xa < xb)
-                    distance(y, y, t, xa, xb);
-                weightRow(taps.ptr<float>(k), t, xa, xb);
+                // Segment u - 1: element r + x is the pair (x, x + u), valid for 0 <= x < W - u.
+                ushort* seg = qh + (size_t)(u - 1) * segH;
+                std::fill(seg, seg + segH, (ushort)0);
+                if (W - u > 0)
+                {
+                    distance(y, y, u, W - u);
+                    quantisedWeights(seg + r, u, W - u);
+                }
             }
-            normaliseAndStore(wH, y);
-            for (int k = 0; k < K; k++)
+            // The horizontal factor: the centre, the taps (x, x + u) and (x - u, x), exactly in integers.
+            std::fill(sum.begin(), sum.end(), kAwOne);
+            for (int u = 1; u <= r; u++)
             {
-                // Vertical tap v = t: the whole row is valid when 0 <= y + t < H.
-                const int t = k - r;
-                const bool inside = y + t >= 0 && y + t < H;
-                if (inside)
-                    distance(y, y + t, 0, 0, W);
-                weightRow(taps.ptr<float>(k), t, 0, inside ? W : 0);
+                const ushort* seg = qh + (size_t)(u - 1) * segH + r;
+                for (int x = 0; x < W; x++)
+                    sum[x] += seg[x] + seg[x - u];
             }
-            normaliseAndStore(wV, y);
+            float* nh = wt.nH.ptr<float>(y);
+            for (int x = 0; x < W; x++)
+                nh[x] = 1.f / (float)sum[x];
+            std::fill(nh + W, nh + Wp, 0.f); // padding pixels: no output
+            ushort* qv = wt.qV.ptr<ushort>(y);
+            for (int v = 1; v <= r; v++)
+            {
+                ushort* seg = qv + (size_t)(v - 1) * Wp;
+                std::fill(seg, seg + Wp, (ushort)0);
+                if (y + v < H)
+                {
+                    distance(y, y + v, 0, W);
+                    quantisedWeights(seg, v, W);
+                }
+            }
+        }
+    });
+
+    // 2. The vertical factors: row y's taps (y, y + v) and row y - v's (y - v, y).
+    parallel_for_(Range(0, H), [&](const Range& range) {
+        std::vector<int> sum(W);
+        for (int y = range.start; y < range.end; y++)
+        {
+            std::fill(sum.begin(), sum.end(), kAwOne);
+            for (int v = 1; v <= r; v++)
+            {
+                if (y + v < H)
+                {
+                    const ushort* seg = wt.qV.ptr<ushort>(y) + (size_t)(v - 1) * Wp;
+                    for (int x = 0; x < W; x++)
+                        sum[x] += seg[x];
+                }
+                if (y - v >= 0)
+                {
+                    const ushort* seg = wt.qV.ptr<ushort>(y - v) + (size_t)(v - 1) * Wp;
+                    for (int x = 0; x < W; x++)
+                        sum[x] += seg[x];
+                }
+            }
+            float* nv = wt.nV.ptr<float>(y);
+            for (int x = 0; x < W; x++)
+                nv[x] = 1.f / (float)sum[x];
+            std::fill(nv + W, nv + Wp, 0.f);
         }
     });
 }
 
-void adaptiveWeightsPasses(const Mat& wH, const Mat& wV, Size guideSize, int r, const Mat* cost, int count,
-                           int costRow0, int y0, int y1, Mat* out, BandScratch& scratch)
+void adaptiveWeightsPasses(const AwWeights& wt, const Mat* cost, int count, int costRow0, int y0, int y1, Mat* out,
+                           BandScratch& scratch)
 {
     int p = 0;
     for (; p + 8 <= count; p += 8)
-        aggregateImpl<8>(wH, wV, guideSize, r, cost + p, costRow0, y0, y1, out + p, scratch);
+        aggregateImpl<8>(wt, cost + p, costRow0, y0, y1, out + p, scratch);
     for (; p + 4 <= count; p += 4)
-        aggregateImpl<4>(wH, wV, guideSize, r, cost + p, costRow0, y0, y1, out + p, scratch);
+        aggregateImpl<4>(wt, cost + p, costRow0, y0, y1, out + p, scratch);
     for (; p + 2 <= count; p += 2)
-        aggregateImpl<2>(wH, wV, guideSize, r, cost + p, costRow0, y0, y1, out + p, scratch);
+        aggregateImpl<2>(wt, cost + p, costRow0, y0, y1, out + p, scratch);
     for (; p < count; p++)
-        aggregateImpl<1>(wH, wV, guideSize, r, cost + p, costRow0, y0, y1, out + p, scratch);
+        aggregateImpl<1>(wt, cost + p, costRow0, y0, y1, out + p, scratch);
 }
 
 #endif // CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY

@@ -147,6 +147,13 @@ public:
     {
         CV_INSTRUMENT_REGION();
         checkImage(image, "guide image");
+        {
+            // The pixels of the last guide again (another view, another call on this frame):
+            // the boundary map is kept.
+            const Mat m = image.getMat();
+            if (guideKey_.matchOrStore(m) && !boundary_.empty())
+                return;
+        }
         toLuma(image, guideLuma_);
         updateBoundaryMap();
     }
@@ -274,6 +281,7 @@ private:
     double edgeThreshold_ = 16.0;
     int smoothingIterations_ = 4;
     Mat guideLuma_;            // CV_32F luma of the last guide image
+    GuideKey guideKey_;        // the pixels of the last guide image
     Mat boundary_;             // CV_8U, 255 on boundaries
     Mat codeH_, codeV_;        // CV_8U KernelCode per pixel, horizontal / vertical pass
     Mat coefH_, coefV_;        // CV_32F a/5 per pixel (the SIMD form of the kernel)

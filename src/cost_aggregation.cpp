@@ -5,6 +5,8 @@
 // _adaptive / _semiglobal .cpp.
 #include "aggregation.hpp"
 
+#include <cstring>
+
 namespace cv {
 namespace stereoview {
 namespace detail {
@@ -63,6 +65,21 @@ int bandHeight(int rows, int radius)
     int h = (rows + n - 1) / n;
     h = std::max(h, 2 * radius + 16);
     return std::max(1, std::min(h, rows));
+}
+
+bool GuideKey::matchOrStore(const Mat& image)
+{
+    if (!last_.empty() && last_.size() == image.size() && last_.type() == image.type())
+    {
+        const size_t rowBytes = (size_t)image.cols * image.elemSize();
+        bool same = true;
+        for (int y = 0; y < image.rows && same; y++)
+            same = std::memcmp(last_.ptr(y), image.ptr(y), rowBytes) == 0;
+        if (same)
+            return true;
+    }
+    image.copyTo(last_);
+    return false;
 }
 
 void aggregatePlane(const BandAggregation& agg, InputArray _cost, OutputArray _aggregated)

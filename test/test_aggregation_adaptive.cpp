@@ -21,8 +21,9 @@ double guideAt(const Mat& g, int y, int x, int c)
     return g.depth() == CV_8U ? (double)g.ptr<uchar>(y)[x * cn + c] : (double)g.ptr<float>(y)[x * cn + c];
 }
 
-//! Explicit weight exp(-dc/gs) * exp(-|t|/gp), dc the Euclidean distance of the two pixels.
-double awWeight(const Mat& g, int y, int x, int yb, int xb, int t, double gs, double gp)
+/** Explicit weight exp(-dc/gs) * exp(-|t|/gp), dc the Euclidean distance of the two pixels;
+with `q16` in the CPU path's documented number format, round(65535 w) / 65535. */
+double awWeight(const Mat& g, int y, int x, int yb, int xb, int t, double gs, double gp, bool q16 = true)
 {
     double d2 = 0;
     for (int c = 0; c < g.channels(); c++)
@@ -30,12 +31,14 @@ double awWeight(const Mat& g, int y, int x, int yb, int xb, int t, double gs, do
         const double e = guideAt(g, y, x, c) - guideAt(g, yb, xb, c);
         d2 += e * e;
     }
-    return std::exp(-std::sqrt(d2) / gs) * std::exp(-std::abs(t) / gp);
+    const double w = std::exp(-std::sqrt(d2) / gs) * std::exp(-std::abs(t) / gp);
+    return q16 ? std::floor(w * 65535.0 + 0.5) / 65535.0 : w;
 }
 
 /** Plain reference: horizontal pass sum_u wH c(x+u) / sum_u wH over in-image u, then the
-vertical pass on its result, likewise. */
-Mat referenceAW(const Mat& cost, const Mat& guide, int windowSize, double gs, double gp)
+vertical pass on its result, likewise; with `q16` the weights are 16-bit fixed point, as the
+CPU path keeps them (`false`: the exact maths). */
+Mat referenceAW(const Mat& cost, const Mat& guide, int windowSize, double gs, double gp, bool q16 = true)
 {
     const int r = windowSize / 2, H = cost.rows, W = cost.cols;
     std::vector<double> h((size_t)H * W);
@@ -47,7 +50,7 @@ Mat referenceAW(const Mat& cost, const Mat& guide, int windowSize, double gs, do
             {
                 if (x + u < 0 || x + u >= W)
                     continue;
-                const double w = awWeight(guide, y, x, y, x + u, u, gs, gp);
+                const double w = awWeight(guide, y, x, y, x + u, u, gs, gp, q16);
                 num += w * cost.at<float>(y, x + u);
                 den += w;
             }
@@ -62,7 +65,7 @@ Mat referenceAW(const Mat& cost, const Mat& guide, int windowSize, double gs, do
             {
                 if (y + v < 0 || y + v >= H)
                     continue;
-                const double w = awWeight(guide, y, x, y + v, x, v, gs, gp);
+                const double w = awWeight(guide, y, x, y + v, x, v, gs, gp, q16);
                 num += w * h[(size_t)(y + v) * W + x];
                 den += w;
             }
@@ -89,8 +92,17 @@ Mat randomGuide(cv::Size size, int type, uint64 seed)
     return out;
 }
 
-// Tolerance: 1e-3 absolute on the 0..255 cost (float weights and sums vs double loops).
-const double kTol = 1e-3;
+/* Tolerance against the reference with the same 16-bit weights: float sums vs double loops
+(1e-4), and the weights whose 65535 w lies within float rounding of cv::exp of a half, which
+round to the other neighbour: each such weight moves a pass by at most 255 / 65535 = 3.9e-3
+over its weight sum (>= 1). Measured worst: 1.9e-3 (MatchesBruteForceReference), 1.2e-3
+(ParameterChangesRecomputeWeights); 4e-3. A wrong tap or factor is off by whole cost units. */
+const double kTol = 4e-3;
+/* Against the exact weights: each 16-bit weight is within 0.5 / 65535 of exp(...), so one pass is
+off by at most 0.5 * 2r * 255 / 65535 (0.06 at r = 16, 0.12 for both). Measured worst on the
+cases below: 0.0087 (gs 5, gp 10); 0.02 keeps a margin of 2.3 and still catches a wrong tap or
+normalisation (errors of whole cost units). */
+const double kQuantTol = 0.02;
 
 TEST(AdaptiveWeights, MatchesBruteForceReference)
 {
@@ -124,6 +136,7 @@ TEST(AdaptiveWeights, MatchesBruteForceReference)
         ASSERT_EQ(out.type(), CV_32FC1);
         ASSERT_EQ(out.size(), cost.size());
         EXPECT_LE(maxAbsDiff(out, referenceAW(cost, guide, c.windowSize, c.gs, c.gp)), kTol);
+        EXPECT_LE(maxAbsDiff(out, referenceAW(cost, guide, c.windowSize, c.gs, c.gp, false)), kQuantTol);
     }
 }
 
@@ -220,6 +233,46 @@ TEST(AdaptiveWeights, ParameterChangesRecomputeWeights)
     Mat out;
     agg->aggregate(cost, out);
     EXPECT_LE(maxAbsDiff(out, referenceAW(cost, guide, 11, 8.0, 5.0)), kTol);
+}
+
+TEST(AdaptiveWeights, SameGuideKeepsWeightsNewPixelsMakeNewOnes)
+{
+    // setGuideImage() keeps the weights for the same pixels (another view or call on one frame)
+    // and makes new ones when the pixels change, also in the same buffer (a capture writing its
+    // frames in place) and for one changed byte: each result equals a fresh aggregator's.
+    const cv::Size sz(64, 48);
+    Mat guide = randomGuide(sz, CV_8UC3, 31);
+    const Mat cost = uniformCost(sz, 32);
+    auto fresh = [&](const Mat& g) {
+        Ptr<AdaptiveWeightsAggregator> a = AdaptiveWeightsAggregator::create(9);
+        a->setGuideImage(g);
+        Mat o;
+        a->aggregate(cost, o);
+        return o;
+    };
+    Ptr<AdaptiveWeightsAggregator> agg = AdaptiveWeightsAggregator::create(9);
+    agg->setGuideImage(guide);
+    Mat first, again, next, changed;
+    agg->aggregate(cost, first);
+    agg->setGuideImage(guide.clone()); // the same pixels in another buffer
+    agg->aggregate(cost, again);
+    EXPECT_EQ(maxAbsDiff(again, first), 0.0);
+    randomGuide(sz, CV_8UC3, 33).copyTo(guide); // the next frame, in the same buffer
+    agg->setGuideImage(guide);
+    agg->aggregate(cost, next);
+    EXPECT_EQ(maxAbsDiff(next, fresh(guide)), 0.0);
+    EXPECT_GT(maxAbsDiff(next, first), 1.0);
+    guide.at<cv::Vec3b>(20, 30)[1] ^= 0x80; // one byte
+    agg->setGuideImage(guide);
+    agg->aggregate(cost, changed);
+    EXPECT_EQ(maxAbsDiff(changed, fresh(guide)), 0.0);
+    EXPECT_GT(maxAbsDiff(changed, next), 0.1);
+    // Same pixels as another type: a new guide (CV_32F), as a fresh aggregator makes it.
+    Mat asFloat;
+    guide.convertTo(asFloat, CV_32F);
+    agg->setGuideImage(asFloat);
+    agg->aggregate(cost, again);
+    EXPECT_EQ(maxAbsDiff(again, fresh(asFloat)), 0.0);
 }
 
 TEST(AdaptiveWeights, GuideRequiredAndSizeChecked)

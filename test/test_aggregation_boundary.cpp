@@ -229,6 +229,31 @@ TEST(BoundaryGuided, ThresholdAndSmoothingChangeTheMap)
     EXPECT_GT(norm(b2, b0, NORM_L1), 0.0); // noise survives without the SNN passes
 }
 
+TEST(BoundaryGuided, SameGuideKeepsMapNewPixelsMakeNewOne)
+{
+    // setGuideImage() keeps the boundary map for the same pixels and makes a new one when the
+    // pixels change, also in the same buffer.
+    Mat guide(40, 60, CV_8UC3, Scalar(50, 50, 50));
+    guide(Rect(0, 0, 30, 40)).setTo(Scalar(200, 200, 200));
+    Ptr<BoundaryGuidedAggregator> agg = BoundaryGuidedAggregator::create();
+    agg->setGuideImage(guide);
+    Mat first, again, next;
+    agg->getBoundaryMap(first);
+    agg->setGuideImage(guide.clone());
+    agg->getBoundaryMap(again);
+    EXPECT_EQ(cv::norm(first, again, NORM_INF), 0.0);
+    guide.setTo(Scalar(50, 50, 50)); // the next frame, in the same buffer: no edge
+    guide(Rect(0, 0, 60, 10)).setTo(Scalar(200, 200, 200));
+    agg->setGuideImage(guide);
+    agg->getBoundaryMap(next);
+    Ptr<BoundaryGuidedAggregator> ref = BoundaryGuidedAggregator::create();
+    ref->setGuideImage(guide);
+    Mat expected;
+    ref->getBoundaryMap(expected);
+    EXPECT_EQ(cv::norm(next, expected, NORM_INF), 0.0);
+    EXPECT_GT(cv::norm(next, first, NORM_L1), 0.0);
+}
+
 TEST(BoundaryGuided, PersistsAndNames)
 {
     auto bo = BoundaryGuidedAggregator::create();

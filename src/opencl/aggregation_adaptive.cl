@@ -93,6 +93,9 @@ __kernel void aw_weights(__global const uchar* guide, int guide_step, int guide_
         w[k] = select(weight8(c, load8(GROW(y), cols, x + t), invGs, prox[k]), (float8)(0.f),
                       (pos < 0.f) | (pos > (float)(cols - 1)));
         v[k] = y + t >= 0 && y + t < rows ? weight8(c, load8(GROW(y + t), cols, x), invGs, prox[k]) : (float8)(0.f);
+        // The CPU path's 16-bit fixed point (AwWeights): round(65535 w) / 65535.
+        w[k] = rint(w[k] * 65535.f) * (1.f / 65535.f);
+        v[k] = rint(v[k] * 65535.f) * (1.f / 65535.f);
         sumH += w[k];
         sumV += v[k];
     }

@@ -11,7 +11,9 @@ class OCL_Aggregation : public ::testing::TestWithParam<const char*> {};
 
 // Tolerance: summation order differs (direct window sums / recursions on the device, running
 // sums on the CPU); relative 1e-4 of the cost range 0..255. Measured on PoCL 3.1: sq 1.4e-4,
-// sh 9.2e-5, bo 0, tr 6.1e-5, aw 1.1e-4 (Mat guide, uploaded once for the device weights).
+// sh 9.2e-5, bo 0, tr 6.1e-5, aw 2.2e-3 (Mat guide, uploaded once for the device weights; both
+// paths round the weights to 16 bits, and a weight where PoCL's exp and cv::exp differ by an ulp
+// across a half rounds to the other neighbour).
 TEST_P(OCL_Aggregation, UMatMatchesMat)
 {
     OCL_REQUIRE_DEVICE();
@@ -64,9 +66,10 @@ TEST(OCL_Aggregation, SmallWindowsAndGrey)
 // aggregates Mat costs (its CPU weights are made from the device copy of the guide at the
 // first CPU use: bit-exact); parameter changes and a new guide recompute the device weights;
 // two instances with different guides and parameters do not share weights. Measured max abs
-// difference on PoCL 3.1: 1.1e-4 / 1.2e-4 (window 33, two planes), 6.1e-5 (window 11), 7.6e-5
-// (grey, window 9), cost 0..255: summation order and PoCL's exp() against cv::exp; bound 0.0255
-// as the other aggregators (about 200x margin).
+// difference on PoCL 3.1: 2.2e-3 / 1.6e-3 (window 33, two planes), 1.5e-4 (window 11), 9.2e-5
+// (grey, window 9), cost 0..255: summation order, and PoCL's exp() against cv::exp, which moves
+// a 16-bit weight to its other neighbour where they straddle a half; bound 0.0255 as the other
+// aggregators (about 12x margin).
 TEST(OCL_Aggregation, AdaptiveWeightsUMatGuide)
 {
     OCL_REQUIRE_DEVICE();
@@ -99,6 +102,22 @@ TEST(OCL_Aggregation, AdaptiveWeightsUMatGuide)
     UMat inplace = cost2.getUMat(ACCESS_READ).clone();
     agg->aggregate(inplace, inplace);
     EXPECT_LE(maxAbsDiff(inplace.getMat(ACCESS_READ), ref2), 0.0255);
+
+    // A Mat guide with the same pixels again keeps the device weights (only the two passes
+    // run); new pixels make new ones.
+    Ptr<AdaptiveWeightsAggregator> matGuided = AdaptiveWeightsAggregator::create();
+    matGuided->setGuideImage(pair.left);
+    matGuided->aggregate(ucost, uout);
+    matGuided->setGuideImage(pair.left.clone());
+    before = launches();
+    matGuided->aggregate(ucost, uout);
+    EXPECT_EQ(launches() - before, 2) << "aw_horizontal, aw_vertical";
+    Mat shifted = pair.left.clone();
+    shifted.ptr<uchar>(0)[0] ^= 1;
+    matGuided->setGuideImage(shifted);
+    before = launches();
+    matGuided->aggregate(ucost, uout);
+    EXPECT_GE(launches() - before, 3) << "the new guide's aw_weights, then the passes";
 
     // The CPU path of the same instance, from the device copy of the guide: bit-exact.
     Mat mout;
