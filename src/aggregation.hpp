@@ -256,8 +256,8 @@ struct TrCoeffs
 in aggregation_adaptive.simd.hpp): the unnormalised weight of a pixel pair is symmetric,
 w(p, q) = w(q, p), so only the taps towards +x and +y are kept, as 16-bit fixed point
 q = round(65535 w) (the centre tap, w = 1, is 65535 and not stored), with one float factor
-per pixel and direction, 1 / (sum of its in-image taps' q). 2r + 8 bytes per pixel and
-direction instead of 4 (2r + 1) floats. */
+per pixel and direction, 1 / (sum of its in-image taps' q): 4r + 8 bytes per pixel for both
+directions instead of 2 (2r + 1) floats (r = 16: 72 against 264 bytes). */
 struct AwWeights
 {
     int r = -1;     //!< the radius they were made for (-1: none yet)

@@ -9,8 +9,8 @@
 // They depend only on the guide image: setGuideImage() computes them once (O(r W H), independent
 // of the disparity range). An unnormalised weight is symmetric in its two pixels, so the CPU keeps
 // only the taps towards +x and +y, in 16-bit fixed point, with one float normalisation factor
-// per pixel and direction (AwWeights): 2r + 8 bytes per pixel and direction, against
-// 4 (2r + 1) for float weights of every tap (1920x1080, window 33: 150 MiB against 547 MiB).
+// per pixel and direction (AwWeights): 4r + 8 bytes per pixel, against 8 (2r + 1) for float
+// weights of every tap (1920x1080, window 33: 143 MiB against 522 MiB).
 // Out-of-image taps have weight 0. Per plane the cost is then 2 (2r+1) multiply-adds per pixel
 // (O(r)), run in column strips whose horizontally aggregated rows stay in a ring of 2r+1 rows.
 //

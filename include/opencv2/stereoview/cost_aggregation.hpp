@@ -24,7 +24,10 @@ class CV_EXPORTS_W CostAggregator : public Algorithm
 public:
     /** @brief Per-image preparation (edge map, weights) from the guide image.
     Cheap no-op for aggregators that do not use the image. Accepts the image types of the
-    module conventions. */
+    module conventions. The boundary-guided and adaptive-weights aggregators keep a copy of the
+    last `Mat` guide and keep their data when the next call brings the same pixels (the same
+    size, type and bytes: another view or another call on one frame); a buffer overwritten in
+    place with a new frame is a new guide. */
     CV_WRAP virtual void setGuideImage(InputArray image) = 0;
 
     /** @brief Aggregates one cost plane.
@@ -141,8 +144,11 @@ a sum of the two terms; we read it as Yoon and Kweon's product); vertical weight
 applied to the horizontally aggregated cost. Each pass is normalised by its weight sum
 over the taps inside the image. A grey guide uses \f$\Delta c = |I_0(x,y) - I_0(x+u,y)|\f$.
 The weights depend only on the guide image and are computed once in setGuideImage()
-(2 x windowSize floats per pixel, independent of the disparity range; changing a parameter
-recomputes them for the current guide). aggregate() throws when no guide image was set or
+(independent of the disparity range; changing a parameter recomputes them for the current
+guide). The CPU path keeps them in 16-bit fixed point, round(65535 w), and keeps one of the two
+equal weights of a pixel pair, with one float normalisation factor per pixel and direction:
+2 (windowSize - 1) + 8 bytes per pixel, 143 MiB at 1920x1080 with the default window
+(522 MiB as floats of every tap). The device path rounds its float weights the same way. aggregate() throws when no guide image was set or
 when its size differs from the cost's. `gammaColor`, `gammaProximity`: finite, > 0.
 
 OpenCL: aggregate() with a `UMat` output and a `CV_32FC1` cost runs on the device when
