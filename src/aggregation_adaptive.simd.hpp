@@ -27,28 +27,40 @@ const int kBlock = 16;
 
 inline int paddedWidth(int W) { return (W + kBlock - 1) / kBlock * kBlock; }
 
-/** One row of P planes at once, the weights converted once for all of them:
-o[p][j] = norm[j] * (kAwOne * centre[p][j] + sum_{t<nt} w[t][j] * src[t*P + p][j]), j < len
-(a multiple of kBlock). Each plane gets the same sequence of operations whatever P is. */
-template <int P>
-inline void weightedRow(float* const* o, const float* norm, const float* const* centre, int nt,
-                        const ushort* const* w, const float* const* src, int len)
-{
 #if CV_SIMD
-    // One vector at a time, so that the P accumulators (P <= 8) and the weight stay in registers.
+//! Eight (or VL) 16-bit weights as floats.
+inline v_float32 loadWeights(const ushort* w) { return v_cvt_f32(v_reinterpret_as_s32(vx_load_expand(w))); }
+#endif
+
+/** Horizontal pass of one row of P planes, the weights converted once for all of them:
+o[p][j] = norm[j] * (kAwOne c_p(j) + sum_{u=1..r} q_u(j) c_p(j+u) + q_u(j-u) c_p(j-u)), j < len
+(a multiple of kBlock), with c_p(j) = c[p][r + j] (r zeros or out-of-image samples on each side)
+and q_u(j) = q[(u-1) segH + j]. The tap addresses are arithmetic in u, so that the loop reads
+nothing but weights and costs. Each plane gets the same sequence of operations whatever P is. */
+template <int P>
+inline void horizontalRow(float* const* o, const float* norm, const float* const* c, const ushort* q, size_t segH,
+                          int r, int len)
+{
+    const float* cc[P];
+    for (int p = 0; p < P; p++)
+        cc[p] = c[p] + r;
+#if CV_SIMD
     const int VL = v_float32::nlanes;
     const v_float32 one = vx_setall_f32((float)kAwOne);
     for (int j = 0; j < len; j += VL)
     {
         v_float32 acc[P];
         for (int p = 0; p < P; p++)
-            acc[p] = vx_load(centre[p] + j) * one;
-        for (int t = 0; t < nt; t++)
+            acc[p] = vx_load(cc[p] + j) * one;
+        const ushort* qu = q + j;
+        for (int u = 1; u <= r; u++, qu += segH)
         {
-            const v_float32 wj = v_cvt_f32(v_reinterpret_as_s32(vx_load_expand(w[t] + j)));
-            const float* const* st = src + t * P;
+            const v_float32 wa = loadWeights(qu), wb = loadWeights(qu - u);
             for (int p = 0; p < P; p++)
-                acc[p] = v_fma(wj, vx_load(st[p] + j), acc[p]);
+            {
+                acc[p] = v_fma(wa, vx_load(cc[p] + j + u), acc[p]);
+                acc[p] = v_fma(wb, vx_load(cc[p] + j - u), acc[p]);
+            }
         }
         const v_float32 nj = vx_load(norm + j);
         for (int p = 0; p < P; p++)
@@ -59,16 +71,81 @@ inline void weightedRow(float* const* o, const float* norm, const float* const* 
     {
         float acc[P];
         for (int p = 0; p < P; p++)
-            acc[p] = centre[p][j] * (float)kAwOne;
-        for (int t = 0; t < nt; t++)
+            acc[p] = cc[p][j] * (float)kAwOne;
+        const ushort* qu = q + j;
+        for (int u = 1; u <= r; u++, qu += segH)
         {
-            const float wj = (float)w[t][j];
+            const float wa = (float)qu[0], wb = (float)qu[-u];
             for (int p = 0; p < P; p++)
-                acc[p] += wj * src[t * P + p][j];
+            {
+                acc[p] += wa * cc[p][j + u];
+                acc[p] += wb * cc[p][j - u];
+            }
         }
         for (int p = 0; p < P; p++)
             o[p][j] = acc[p] * norm[j];
     }
+#endif
+}
+
+/** Vertical pass of one row of P planes: o[p][j] = norm[j] * (kAwOne ring_p(centre)[j] +
+sum_{t<nt} w[t][j] ring_p(off[t])[j]), where ring_p(off) = ring[p] + off: every plane's ring has
+the same layout, so one offset per tap serves all planes. */
+template <int P>
+inline void verticalRow(float* const* o, const float* norm, const float* const* ring, size_t centre, int nt,
+                        const ushort* const* w, const size_t* off, int len)
+{
+    const float* rp[P];
+    for (int p = 0; p < P; p++)
+        rp[p] = ring[p];
+#if CV_SIMD
+    const int VL = v_float32::nlanes;
+    const v_float32 one = vx_setall_f32((float)kAwOne);
+    for (int j = 0; j < len; j += VL)
+    {
+        v_float32 acc[P];
+        for (int p = 0; p < P; p++)
+            acc[p] = vx_load(rp[p] + centre + j) * one;
+        for (int t = 0; t < nt; t++)
+        {
+            const v_float32 wt = loadWeights(w[t] + j);
+            const size_t ot = off[t] + j;
+            for (int p = 0; p < P; p++)
+                acc[p] = v_fma(wt, vx_load(rp[p] + ot), acc[p]);
+        }
+        const v_float32 nj = vx_load(norm + j);
+        for (int p = 0; p < P; p++)
+            v_store(o[p] + j, acc[p] * nj);
+    }
+#else
+    for (int j = 0; j < len; j++)
+    {
+        float acc[P];
+        for (int p = 0; p < P; p++)
+            acc[p] = rp[p][centre + j] * (float)kAwOne;
+        for (int t = 0; t < nt; t++)
+        {
+            const float wt = (float)w[t][j];
+            for (int p = 0; p < P; p++)
+                acc[p] += wt * rp[p][off[t] + j];
+        }
+        for (int p = 0; p < P; p++)
+            o[p][j] = acc[p] * norm[j];
+    }
+#endif
+}
+
+/** Asks for `bytes` bytes from `p` on in the cache ahead of use: the weights of a row are 2r
+segments of one strip each, more streams than the hardware prefetchers follow. */
+inline void prefetchBytes(const void* p, size_t bytes)
+{
+#if defined(__GNUC__)
+    const char* c = (const char*)p;
+    for (size_t i = 0; i < bytes; i += 64)
+        __builtin_prefetch(c + i);
+#else
+    (void)p;
+    (void)bytes;
 #endif
 }
 
@@ -85,30 +162,27 @@ void aggregateImpl(const AwWeights& wt, const Mat* cost, int costRow0, int y0, i
               costRow0 + n >= std::min(H, y1 + r) && costRow0 + n <= H);
     // Strip width: the P rings within ~256 KiB (at least 64 px, at most the padded width).
     const int T = std::min(Wp, std::max(64, (int)((256 << 10) / ((size_t)K * P * sizeof(float))) / kBlock * kBlock));
-    // Per plane p: its ring in buffer 2p (K x T), one padded cost row in buffer 2p+1
-    // (T + 2r, zeros outside the image); buffer 2P: the last strip's outputs (P x T).
-    // Headers are taken after all get() calls.
-    for (int p = 0; p < P; p++)
-    {
-        scratch.get(2 * p, K, T);
-        scratch.get(2 * p + 1, 1, T + 2 * r);
-    }
-    scratch.get(2 * P, P, T);
+    // Buffer 0: the P rings, plane p's K rows from row p K (one row step for all); buffer 1: one
+    // padded cost row per plane (T + 2r, zeros outside the image); buffer 2: the last strip's
+    // outputs (P x T). Headers are taken after all get() calls.
+    scratch.get(0, P * K, T);
+    scratch.get(1, P, T + 2 * r);
+    scratch.get(2, P, T);
+    Mat& ringBuf = scratch.buffers[0];
+    Mat& cpBuf = scratch.buffers[1];
+    Mat& tailBuf = scratch.buffers[2];
+    const size_t rstep = ringBuf.step1();
     float* ring[P];
     float* cp[P];
-    size_t rstep[P]; // each buffer keeps its own (largest) width
     for (int p = 0; p < P; p++)
     {
-        ring[p] = scratch.buffers[2 * p].ptr<float>();
-        rstep[p] = scratch.buffers[2 * p].step1();
-        cp[p] = scratch.buffers[2 * p + 1].ptr<float>();
+        ring[p] = ringBuf.ptr<float>(p * K);
+        cp[p] = cpBuf.ptr<float>(p);
     }
-    Mat& tailBuf = scratch.buffers[2 * P];
     std::vector<const ushort*> w(std::max(1, 2 * r));
-    std::vector<const float*> src((size_t)std::max(1, 2 * r) * P);
+    std::vector<size_t> off(std::max(1, 2 * r));
     const size_t segH = (size_t)Wp + r;
     float* dst[P];
-    const float* ctr[P];
 
     for (int x0 = 0; x0 < Wp; x0 += T)
     {
@@ -124,23 +198,9 @@ void aggregateImpl(const AwWeights& wt, const Mat* cost, int costRow0, int y0, i
                 std::fill(c, c + (a - (x0 - r)), 0.f);
                 std::copy(row + a, row + b, c + (a - (x0 - r)));
                 std::fill(c + (b - (x0 - r)), c + len + 2 * r, 0.f);
-                dst[p] = ring[p] + (size_t)(yy % K) * rstep[p];
-                ctr[p] = c + r;
+                dst[p] = ring[p] + (size_t)(yy % K) * rstep;
             }
-            const ushort* qh = wt.qH.ptr<ushort>(yy);
-            int t = 0;
-            for (int u = 1; u <= r; u++, t += 2)
-            {
-                const ushort* seg = qh + (size_t)(u - 1) * segH + r + x0;
-                w[t] = seg;         // the pair (x, x + u)
-                w[t + 1] = seg - u; // the pair (x - u, x)
-                for (int p = 0; p < P; p++)
-                {
-                    src[(size_t)t * P + p] = cp[p] + r + u;
-                    src[(size_t)(t + 1) * P + p] = cp[p] + r - u;
-                }
-            }
-            weightedRow<P>(dst, wt.nH.ptr<float>(yy) + x0, ctr, t, w.data(), src.data(), len);
+            horizontalRow<P>(dst, wt.nH.ptr<float>(yy) + x0, cp, wt.qH.ptr<ushort>(yy) + r + x0, segH, r, len);
         };
         int next = std::max(costRow0, y0 - r); // the next image row to aggregate horizontally
         const bool full = x0 + len <= W;
@@ -150,30 +210,33 @@ void aggregateImpl(const AwWeights& wt, const Mat* cost, int costRow0, int y0, i
                 horizontal(next);
             // Vertical taps clipped to the image; the ring holds rows y - r .. y + r.
             const int vmax = std::min(r, H - 1 - y), vmin = std::min(r, y);
-            for (int p = 0; p < P; p++)
+            if (y + 1 < y1)
             {
-                ctr[p] = ring[p] + (size_t)(y % K) * rstep[p];
-                dst[p] = full ? out[p].ptr<float>(y - y0) + x0 : tailBuf.ptr<float>(p);
+                // The next row's weights: its own vertical taps and the next horizontal row.
+                for (int v = 1; v <= std::min(r, H - 2 - y); v++)
+                    prefetchBytes(wt.qV.ptr<ushort>(y + 1) + (size_t)(v - 1) * Wp + x0, (size_t)len * 2);
+                if (next < H)
+                    for (int u = 1; u <= r; u++)
+                        prefetchBytes(wt.qH.ptr<ushort>(next) + (size_t)(u - 1) * segH + x0, (size_t)(len + r) * 2);
             }
+            for (int p = 0; p < P; p++)
+                dst[p] = full ? out[p].ptr<float>(y - y0) + x0 : tailBuf.ptr<float>(p);
             int t = 0;
             for (int v = 1; v <= r; v++)
             {
                 if (v <= vmax)
                 {
                     w[t] = wt.qV.ptr<ushort>(y) + (size_t)(v - 1) * Wp + x0; // (y, y + v)
-                    for (int p = 0; p < P; p++)
-                        src[(size_t)t * P + p] = ring[p] + (size_t)((y + v) % K) * rstep[p];
-                    t++;
+                    off[t++] = (size_t)((y + v) % K) * rstep;
                 }
                 if (v <= vmin)
                 {
                     w[t] = wt.qV.ptr<ushort>(y - v) + (size_t)(v - 1) * Wp + x0; // (y - v, y)
-                    for (int p = 0; p < P; p++)
-                        src[(size_t)t * P + p] = ring[p] + (size_t)((y - v) % K) * rstep[p];
-                    t++;
+                    off[t++] = (size_t)((y - v) % K) * rstep;
                 }
             }
-            weightedRow<P>(dst, wt.nV.ptr<float>(y) + x0, ctr, t, w.data(), src.data(), len);
+            verticalRow<P>(dst, wt.nV.ptr<float>(y) + x0, ring, (size_t)(y % K) * rstep, t, w.data(), off.data(),
+                           len);
             if (!full)
                 for (int p = 0; p < P; p++)
                     std::copy(dst[p], dst[p] + (W - x0), out[p].ptr<float>(y - y0) + x0);
