@@ -73,6 +73,8 @@ public:
     it and returns false. */
     bool matchOrStore(const Mat& image);
     void clear() { last_.release(); }
+    //! The stored copy (empty before the first matchOrStore() or after clear()).
+    const Mat& image() const { return last_; }
 
 private:
     Mat last_;

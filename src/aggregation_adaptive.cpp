@@ -22,7 +22,8 @@
 //    and weights are made from it at the first CPU use (checkReady(), i.e. a Mat aggregate()
 //    or the CPU plane sweep), so a UMat-only user never pays for the CPU weights;
 //  - a Mat guide: the CPU weights are made in setGuideImage() as always; a UMat aggregate()
-//    uploads the guide once (as float planes merged) and makes the device weights from it.
+//    uploads the guide once (the copy setGuideImage() keeps, as given) and makes the device
+//    weights from it. The float planes of the guide exist only while CPU weights are made.
 #include "aggregation.hpp"
 #include "matching_cost.hpp" // toPixels(): the guide on the device
 
@@ -184,7 +185,6 @@ public:
             try
             {
                 image.copyTo(devGuide_);
-                planesValid_ = false;
                 guideOnDevice_ = true;
                 guideSize_ = devGuide_.size();
                 hasGuide_ = true;
@@ -196,18 +196,16 @@ public:
         }
         {
             // The pixels of the last Mat guide again (another view, another call on this frame):
-            // its weights, CPU and device, are kept.
+            // its weights, CPU and device, are kept. Otherwise guideKey_ now holds its copy.
             const Mat m = image.getMat();
             const bool same = guideKey_.matchOrStore(m);
             if (same && hasGuide_ && !guideOnDevice_ && cpuWeightsValid_)
                 return;
+            guideSize_ = m.size();
         }
         cpuWeightsValid_ = devWeightsValid_ = false;
         devGuide_.release();
         guideOnDevice_ = false;
-        toPlanes(image, guide_);
-        planesValid_ = true;
-        guideSize_ = guide_.size();
         hasGuide_ = true;
         computeCpuWeights();
     }
@@ -271,7 +269,7 @@ private:
     //! After a parameter change: the weights of the current guide are stale (CPU ones of a
     //! Mat guide are recomputed now, the others at their next use).
     void updateWeights();
-    //! CPU weights of guide_ (no-op without planes); under mutex_.
+    //! CPU weights of the current guide (no-op without one); under mutex_.
     void computeCpuWeights() const;
     //! The errors of the CPU path: window size, no guide, guide size != cost size.
     void checkGuide(Size costSize) const
@@ -285,18 +283,12 @@ private:
                       ("stereoview: AdaptiveWeightsAggregator guide image is %dx%d but the cost plane is %dx%d",
                        guideSize_.width, guideSize_.height, costSize.width, costSize.height));
     }
-    //! Makes guide_ (from the device copy) and the CPU weights when they are stale.
+    //! The CPU weights (from the device copy of a UMat guide) when they are stale.
     void ensureCpuWeights() const
     {
         std::lock_guard<std::mutex> lock(mutex_);
-        if (cpuWeightsValid_)
-            return;
-        if (!planesValid_)
-        {
-            toPlanes(devGuide_, guide_);
-            planesValid_ = true;
-        }
-        computeCpuWeights();
+        if (!cpuWeightsValid_)
+            computeCpuWeights();
     }
     //! Device weights of the current guide (made when stale); false: take the CPU path.
     bool ensureDeviceWeights(UMat& wH, UMat& wV) const
@@ -306,12 +298,10 @@ private:
         {
             if (devGuide_.empty())
             {
-                if (!planesValid_)
+                if (guideKey_.image().empty())
                     return false;
-                // Mat guide: uploaded once (its float planes, merged), kept until the next guide.
-                Mat merged;
-                merge(guide_.planes, merged);
-                merged.copyTo(devGuide_);
+                // Mat guide: uploaded once (its copy, as given), kept until the next guide.
+                guideKey_.image().copyTo(devGuide_);
             }
             if (!deviceWeightsOfGuide(devGuide_, radius(), gs_, gp_, dwH_, dwV_))
                 return false;
@@ -339,19 +329,17 @@ private:
 
     double gs_ = 17.6, gp_ = 40.0;
     /* Guide state. All of it is guarded by mutex_ where it changes lazily inside const
-       methods (checkReady(), aggregate()); the band passes only read guide_/weights_ after
+       methods (checkReady(), aggregate()); the band passes only read weights_ after
        checkReady() made them. */
     mutable std::mutex mutex_;
     bool hasGuide_ = false;
     Size guideSize_;
     bool guideOnDevice_ = false;          // given as a UMat: CPU planes and weights lazily
-    mutable bool planesValid_ = false;    // guide_ holds the current guide
     mutable bool cpuWeightsValid_ = false;
     mutable bool devWeightsValid_ = false;
     mutable UMat devGuide_;               // the guide on the device (UMat guide, or uploaded Mat guide)
     mutable UMat dwH_, dwV_;              // device weights, [y*K + k][x]; this instance's own buffers
     GuideKey guideKey_;                   // the pixels of the last Mat guide
-    mutable ImagePlanes guide_; // the guide as float planes, kept to recompute on parameter changes
     mutable AwWeights weights_; // the CPU weights (16-bit, symmetric halves: see AwWeights)
 };
 
@@ -365,13 +353,21 @@ void AdaptiveWeightsAggregatorImpl::updateWeights()
 
 void AdaptiveWeightsAggregatorImpl::computeCpuWeights() const
 {
-    if (!planesValid_ || guide_.planes.empty())
+    // The guide's float planes only while the weights are made (a 1920x1080 colour guide's are
+    // 24 MiB): from the copy of a Mat guide or the device copy of a UMat one.
+    const bool fromDevice = guideOnDevice_;
+    if (!hasGuide_ || (fromDevice ? devGuide_.empty() : guideKey_.image().empty()))
         return;
+    ImagePlanes guide;
+    if (fromDevice)
+        toPlanes(devGuide_, guide);
+    else
+        toPlanes(guideKey_.image(), guide);
     const int r = radius(), K = 2 * r + 1;
     std::vector<float> proximity(K);
     for (int k = 0; k < K; k++)
         proximity[k] = proximityTerm(k - r, gp_);
-    adaptiveSupportWeights(guide_, r, (float)(1.0 / gs_), proximity.data(), weights_);
+    adaptiveSupportWeights(guide, r, (float)(1.0 / gs_), proximity.data(), weights_);
     cpuWeightsValid_ = true;
 }
 
