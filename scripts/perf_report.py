@@ -87,6 +87,15 @@ def lscpu():
     return info
 
 
+def getconf_cache(name):
+    """A cache size from `getconf` (glibc reads CPUID), for VMs whose lscpu lists no caches."""
+    try:
+        v = int(subprocess.run(["getconf", name], capture_output=True, text=True, check=True).stdout.strip())
+        return f"{v // 1024} KiB per core (getconf)" if v > 0 else "?"
+    except Exception:
+        return "?"
+
+
 def table(header, rows):
     out = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
     out += ["| " + " | ".join(r) + " |" for r in rows]
@@ -128,7 +137,7 @@ def main():
     L.append("## Machine and command\n")
     L.append(f"- CPU: {cpu.get('Model name', '?')}; {cpu.get('CPU(s)', os.cpu_count())} logical CPUs, "
              f"{cpu.get('Core(s) per socket', '?')} cores per socket, {cpu.get('Thread(s) per core', '?')} thread(s) per core; "
-             f"L2 {cpu.get('L2 cache', '?')}")
+             f"L2 {cpu.get('L2 cache') or getconf_cache('LEVEL2_CACHE_SIZE')}")
     L.append(f"- Benchmark run: {ctx.get('date', '?')}, host `{ctx.get('host_name', '?')}`, "
              f"OpenCV {ctx.get('opencv', '?')}, cv::getNumThreads() = {ctx.get('threads', '?')}, "
              f"load average at start {ctx.get('load_avg', '?')}, benchmark library built as {ctx.get('library_build_type', '?')}")

@@ -57,8 +57,8 @@ public:
             aggregateBand(cost[p], costRow0, y0, y1, out[p], scratch);
     }
     /** R when aggregateBand() gives exactly boxAggregateBand() of radius R (SQ; SH without
-    shift), -1 otherwise: the plane sweep then runs its fused box sweep where that applies
-    (s = 0, 0.5, 1), bit-identical to the band chain. */
+    shift), -1 otherwise: the plane sweep then runs its fused box sweep (at any s),
+    bit-identical to the band chain. */
     virtual int boxRadius() const { return -1; }
 };
 

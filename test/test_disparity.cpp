@@ -75,6 +75,55 @@ TEST(DisparityEstimator, BandSweepEqualsPlainChain)
         }
 }
 
+// SH through the band sweep (box sums, the min over [x-t, x+t] x [y-t, y+t] clipped to the
+// image, WTA): bit-identical to the plain chain of the public stages for shifts 0..9 (0: SQ's
+// fused sweep), small and default windows, partial disparity passes (S = 17, 30), lattice and
+// non-lattice s, sub-pixel on and off, and an image of several bands, so that the rows near band
+// and image borders, whose windows and shifts are clipped, are covered.
+TEST(DisparityEstimator, ShiftableSweepEqualsPlainChain)
+{
+    Scene sc = stereoview_test::layeredScene(3, Size(83, 230));
+    Mat L, R, dl, dr;
+    sc.renderEnds(L, dl, R, dr);
+    struct Case
+    {
+        int window, shift, S;
+        double s;
+        bool subpixel;
+    };
+    const Case cases[] = { { 11, 5, 30, 0.5, false }, { 11, 0, 17, 0.0, false }, { 3, 1, 17, 0.3, false },
+                           { 5, 2, 30, 1.0, true },   { 11, 9, 30, 0.5, true },  { 7, 5, 17, 4.0 / 9, false } };
+    for (const Case& c : cases)
+    {
+        Ptr<ShiftableWindowAggregator> agg = ShiftableWindowAggregator::create(c.window, c.shift);
+        auto tad = TruncatedAbsoluteDifference::create(32);
+        Mat best(L.size(), CV_32F, Scalar(FLT_MAX)), plain(L.size(), CV_32F, Scalar(0)), cost, a;
+        for (int d = 0; d < c.S; d++)
+        {
+            tad->compute(L, R, d, c.s, cost);
+            agg->aggregate(cost, a);
+            selectWinnerTakesAll(a, d, best, plain);
+        }
+        Ptr<DisparityEstimator> est = DisparityEstimator::create(agg, c.S, 32, false);
+        est->setSubpixelRefinement(c.subpixel);
+        Mat fast;
+        est->compute(L, R, fast, c.s);
+        const String what = format("window %d shift %d S %d s %g subpixel %d", c.window, c.shift, c.S, c.s, (int)c.subpixel);
+        if (!c.subpixel)
+        {
+            EXPECT_EQ(norm(fast, plain, NORM_INF), 0.0) << what;
+            continue;
+        }
+        // Sub-pixel: within half a pixel of the plain chain's integer winners everywhere (the fit
+        // itself is checked bit for bit by SubpixelSweepEqualsPlainChainAndFit).
+        int differ = 0;
+        for (int y = 0; y < L.rows; y++)
+            for (int x = 0; x < L.cols; x++)
+                differ += std::abs(fast.at<float>(y, x) - plain.at<float>(y, x)) > 0.5f;
+        EXPECT_EQ(differ, 0) << what;
+    }
+}
+
 // SQ's fused sweep (cost, box sums and WTA in one pass, whose stage times show no separate
 // cost or selection) runs at every s, not only at 0, 0.5 and 1 (its half-pixel lattice): the
 // eight views at s = k/9 of a multi-view display take it too.
