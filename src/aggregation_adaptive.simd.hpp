@@ -3,6 +3,7 @@
 // (see cpu_path.simd.hpp), called through adaptiveSupportWeights() and adaptiveWeightsPasses()
 // in aggregation_adaptive.cpp. No include guard (cpu_include_simd_declarations.hpp).
 #include "aggregation.hpp"
+#include "matching_cost.hpp" // fmaAsSimd()
 
 namespace cv {
 namespace stereoview {
@@ -26,6 +27,46 @@ namespace {
 const int kBlock = 16;
 
 inline int paddedWidth(int W) { return (W + kBlock - 1) / kBlock * kBlock; }
+
+/* exp(x) for x <= 0, as Cephes' expf: x = n ln2 + g, |g| <= ln2/2, exp(g) by a degree-7
+polynomial, times 2^n (relative error below 2e-7, against which a 16-bit weight is off by at
+most 0.013 of its last unit); x is clamped at -87 (exp(-87) = 1.6e-38, a weight of 0). The vector
+and the scalar form run the same operations (fmaAsSimd: this variant's v_fma rounding). */
+const float kExpC1 = 0.693359375f, kExpC2 = -2.12194440e-4f, kLog2e = 1.44269504088896341f;
+const float kExpP[6] = { 1.9875691500e-4f, 1.3981999507e-3f, 8.3334519073e-3f,
+                         4.1665795894e-2f, 1.6666665459e-1f, 5.0000001201e-1f };
+
+inline float expNonPositive(float x)
+{
+    x = std::max(x, -87.f);
+    const int n = cvRound(x * kLog2e);
+    const float fn = (float)n;
+    float g = fmaAsSimd(fn, -kExpC1, x);
+    g = fmaAsSimd(fn, -kExpC2, g);
+    float p = kExpP[0];
+    for (int i = 1; i < 6; i++)
+        p = fmaAsSimd(p, g, kExpP[i]);
+    p = fmaAsSimd(p, g * g, g + 1.f);
+    Cv32suf scale;
+    scale.i = (n + 127) << 23;
+    return p * scale.f;
+}
+
+#if CV_SIMD
+inline v_float32 expNonPositive(const v_float32& x0)
+{
+    const v_float32 x = v_max(x0, vx_setall_f32(-87.f));
+    const v_int32 n = v_round(x * vx_setall_f32(kLog2e));
+    const v_float32 fn = v_cvt_f32(n);
+    v_float32 g = v_fma(fn, vx_setall_f32(-kExpC1), x);
+    g = v_fma(fn, vx_setall_f32(-kExpC2), g);
+    v_float32 p = vx_setall_f32(kExpP[0]);
+    for (int i = 1; i < 6; i++)
+        p = v_fma(p, g, vx_setall_f32(kExpP[i]));
+    p = v_fma(p, g * g, g + vx_setall_f32(1.f));
+    return p * v_reinterpret_as_f32(v_shl<23>(n + vx_setall_s32(127)));
+}
+#endif
 
 #if CV_SIMD
 //! Eight (or VL) 16-bit weights as floats.
@@ -262,41 +303,46 @@ void adaptiveSupportWeights(const ImagePlanes& guide, int r, float invGs, const 
     // 1. The taps towards +x and +y of each row, and the horizontal factors (they need only
     // the row's own taps). Rows are independent: once per frame, in parallel.
     parallel_for_(Range(0, H), [&](const Range& range) {
-        std::vector<float> d2(W), arg(W), wf(W);
         std::vector<int> sum(W);
-        // Colour distance of guide(x, y) to guide(x + dx, yb) for x in [0, xb), into d2.
-        auto distance = [&](int y, int yb, int dx, int xb) {
-            std::fill(d2.begin(), d2.begin() + xb, 0.f);
+        // q = round(65535 exp(-sqrt(d2)/gs - t/gp)) on [0, xb) into dst, d2 the squared colour
+        // distance of guide(x, y) and guide(x + dx, yb): one pass per tap.
+        auto quantisedWeights = [&](ushort* dst, int y, int yb, int dx, int t, int xb) {
+            const float prox = proximity[t + r];
+            const float* p[3];
+            const float* pb[3];
             for (int c = 0; c < cn; c++)
             {
-                const float* p = guide.planes[c].ptr<float>(y);
-                const float* pb = guide.planes[c].ptr<float>(yb);
-                for (int x = 0; x < xb; x++)
-                {
-                    const float e = pb[x + dx] - p[x];
-                    d2[x] += e * e;
-                }
+                p[c] = guide.planes[c].ptr<float>(y);
+                pb[c] = guide.planes[c].ptr<float>(yb) + dx;
             }
-        };
-        // q = round(65535 exp(-sqrt(d2)/gs - t/gp)) on [0, xb) into dst.
-        auto quantisedWeights = [&](ushort* dst, int t, int xb) {
-            const float prox = proximity[t + r];
             int x = 0;
 #if CV_SIMD
+            const int VL = v_float32::nlanes;
+            const v_float32 vg = vx_setall_f32(invGs), vp = vx_setall_f32(-prox), vq = vx_setall_f32((float)kAwOne);
+            for (; x <= xb - VL; x += VL)
             {
-                const int VL = v_float32::nlanes;
-                const v_float32 vg = vx_setall_f32(invGs), vp = vx_setall_f32(-prox);
-                // -(sqrt * invGs) - prox: v_fma rounds once where the variant has fused
-                // multiply-add (AVX2, AVX-512), as the compiler's contraction of the scalar line.
-                for (; x <= xb - VL; x += VL)
-                    v_store(arg.data() + x, v_fma(vx_setzero_f32() - v_sqrt(vx_load(d2.data() + x)), vg, vp));
+                v_float32 d2 = vx_setzero_f32();
+                for (int c = 0; c < cn; c++)
+                {
+                    const v_float32 e = vx_load(pb[c] + x) - vx_load(p[c] + x);
+                    d2 = v_fma(e, e, d2);
+                }
+                // -(sqrt * invGs) - prox, then the weight rounded to 16 bits
+                const v_float32 arg = v_fma(vx_setzero_f32() - v_sqrt(d2), vg, vp);
+                v_pack_u_store(dst + x, v_round(expNonPositive(arg) * vq));
             }
 #endif
-            for (; x < xb; x++)
-                arg[x] = -std::sqrt(d2[x]) * invGs - prox;
-            Mat in(1, xb, CV_32F, arg.data()), e(1, xb, CV_32F, wf.data()), q(1, xb, CV_16U, dst);
-            exp(in, e);
-            e.convertTo(q, CV_16U, (double)kAwOne); // rounded to nearest, <= 65535 (w <= 1)
+            for (; x < xb; x++) // the same operations, one pixel
+            {
+                float d2 = 0.f;
+                for (int c = 0; c < cn; c++)
+                {
+                    const float e = pb[c][x] - p[c][x];
+                    d2 = fmaAsSimd(e, e, d2);
+                }
+                const float arg = fmaAsSimd(-std::sqrt(d2), invGs, -prox);
+                dst[x] = saturate_cast<ushort>(cvRound(expNonPositive(arg) * (float)kAwOne));
+            }
         };
         for (int y = range.start; y < range.end; y++)
         {
@@ -307,10 +353,7 @@ void adaptiveSupportWeights(const ImagePlanes& guide, int r, float invGs, const 
                 ushort* seg = qh + (size_t)(u - 1) * segH;
                 std::fill(seg, seg + segH, (ushort)0);
                 if (W - u > 0)
-                {
-                    distance(y, y, u, W - u);
-                    quantisedWeights(seg + r, u, W - u);
-                }
+                    quantisedWeights(seg + r, y, y, u, u, W - u);
             }
             // The horizontal factor: the centre, the taps (x, x + u) and (x - u, x), exactly in integers.
             std::fill(sum.begin(), sum.end(), kAwOne);
@@ -330,10 +373,7 @@ void adaptiveSupportWeights(const ImagePlanes& guide, int r, float invGs, const 
                 ushort* seg = qv + (size_t)(v - 1) * Wp;
                 std::fill(seg, seg + Wp, (ushort)0);
                 if (y + v < H)
-                {
-                    distance(y, y + v, 0, W);
-                    quantisedWeights(seg, v, W);
-                }
+                    quantisedWeights(seg, y, y + v, 0, v, W);
             }
         }
     });
