@@ -272,11 +272,6 @@ struct AwWeights
     Mat qV;
     //! H x Wp floats: 1 / (65535 + the q of every in-image tap), horizontal and vertical; 0 for x >= W.
     Mat nH, nV;
-    size_t bytes() const
-    {
-        return qH.total() * qH.elemSize() + qV.total() * qV.elemSize() + nH.total() * nH.elemSize() +
-               nV.total() * nV.elemSize();
-    }
 };
 //! The fixed-point scale of AwWeights: the centre tap's q.
 const int kAwOne = 65535;

@@ -77,7 +77,9 @@ inline v_float32 loadWeights(const ushort* w) { return v_cvt_f32(v_reinterpret_a
 o[p][j] = norm[j] * (kAwOne c_p(j) + sum_{u=1..r} q_u(j) c_p(j+u) + q_u(j-u) c_p(j-u)), j < len
 (a multiple of kBlock), with c_p(j) = c[p][r + j] (r zeros or out-of-image samples on each side)
 and q_u(j) = q[(u-1) segH + j]. The tap addresses are arithmetic in u, so that the loop reads
-nothing but weights and costs. Each plane gets the same sequence of operations whatever P is. */
+nothing but weights and costs: verticalRow()'s tap lists (whose clipped, ring-wrapped taps have
+no such form) cost one plane 0.60 -> 0.67 ms at Teddy here, which is why the two stay apart.
+Each plane gets the same sequence of operations whatever P is. */
 template <int P>
 inline void horizontalRow(float* const* o, const float* norm, const float* const* c, const ushort* q, size_t segH,
                           int r, int len)
