@@ -237,86 +237,34 @@ void boundaryFromGradients(const Mat& smooth, double threshold, Mat& boundary)
     }
 }
 
-namespace {
-
-/** The k iterations of one band as a row pipeline: horizontal row r of iteration i is made
-from row r of iteration i - 1's vertical output (the cost for i = 1) as soon as that exists,
-and vertical row r of iteration i from its five horizontal rows r - 2 .. r + 2, so that every
-intermediate row lives in a ring of five rows (or one) per iteration and stays in the L1/L2
-cache, instead of k passes over whole-band planes. The same passes on the same rows as
-iterating over the whole band: bit-identical to it. */
-class BandPipeline
-{
-public:
-    BandPipeline(const Mat& cost, int costRow0, int y0, int k, const Mat& codeH, const Mat& coefH,
-                 const Mat& codeV, const Mat& coefV, Mat& out, BandScratch& scratch)
-        : cost_(cost), out_(out), codeH_(codeH), coefH_(coefH), codeV_(codeV), coefV_(coefV), costRow0_(costRow0),
-          y0_(y0), k_(k), W_(cost.cols), H_(codeH.rows), nextH_(k + 1)
-    {
-        // Per iteration i (1..k): a ring of 5 horizontal rows and one vertical row, in one buffer.
-        Mat& buf = scratch.get(0, 6 * k, W_);
-        for (int i = 1; i <= k; i++)
-        {
-            ringH_.push_back(buf.ptr<float>(6 * (i - 1)));
-            rowV_.push_back(buf.ptr<float>(6 * (i - 1) + 5));
-            // Iteration i makes horizontal rows from y0 - 2(k-i+1) (clipped) on, as the last
-            // iteration's outputs need them (up to y1 + 2(k-i+1)).
-            nextH_[i] = std::max(0, y0 - 2 * (k - i + 1));
-        }
-        step_ = buf.step1();
-    }
-    //! Vertical output row y of the last iteration into out row y - y0.
-    void run(int y) { vertical(k_, y, out_.ptr<float>(y - y0_)); }
-
-private:
-    float* ringRow(int i, int r) const { return ringH_[i - 1] + (size_t)(r % 5) * step_; }
-    //! Horizontal rows of iteration i up to `last` (clipped to the image).
-    void ensureHorizontal(int i, int last)
-    {
-        for (last = std::min(last, H_ - 1); nextH_[i] <= last; nextH_[i]++)
-        {
-            const int r = nextH_[i];
-            const float* src;
-            if (i == 1)
-                src = cost_.ptr<float>(r - costRow0_);
-            else
-            {
-                vertical(i - 1, r, rowV_[i - 2]);
-                src = rowV_[i - 2];
-            }
-            horizontalPass(src, ringRow(i, r), coefH_.ptr<float>(r), codeH_.ptr<uchar>(r), W_);
-        }
-    }
-    //! Vertical row y of iteration i into o.
-    void vertical(int i, int y, float* o)
-    {
-        ensureHorizontal(i, y + 2);
-        const float* r[5];
-        for (int t = 0; t < 5; t++)
-        {
-            const int yy = y + t - 2;
-            r[t] = yy >= 0 && yy < H_ ? ringRow(i, yy) : nullptr;
-        }
-        verticalPass(r, o, coefV_.ptr<float>(y), codeV_.ptr<uchar>(y), W_);
-    }
-
-    const Mat &cost_;
-    Mat& out_;
-    const Mat &codeH_, &coefH_, &codeV_, &coefV_;
-    const int costRow0_, y0_, k_, W_, H_;
-    std::vector<int> nextH_; // [i]: the next horizontal row iteration i makes
-    std::vector<float*> ringH_, rowV_;
-    size_t step_ = 0;
-};
-
-} // namespace
-
 void boundaryGuidedBand(const Mat& cost, int costRow0, int y0, int y1, int k, const Mat& codeH, const Mat& coefH,
                         const Mat& codeV, const Mat& coefV, Mat& out, BandScratch& scratch)
 {
-    BandPipeline pipeline(cost, costRow0, y0, k, codeH, coefH, codeV, coefV, out, scratch);
-    for (int y = y0; y < y1; y++)
-        pipeline.run(y);
+    const int W = cost.cols, H = codeH.rows;
+    // Headers copied: a later get() may grow the buffer vector.
+    Mat horizontal = scratch.get(0, cost.rows, W), iterate = scratch.get(1, cost.rows, W);
+    for (int i = 1; i <= k; i++)
+    {
+        // Rows still needed after this iteration shrink by 2 per pass: iteration i outputs
+        // [y0 - 2(k-i), y1 + 2(k-i)) and reads 2 rows more on each side (clipped to the image).
+        const int h0 = std::max(0, y0 - 2 * (k - i + 1)), h1 = std::min(H, y1 + 2 * (k - i + 1));
+        const int v0 = std::max(0, y0 - 2 * (k - i)), v1 = std::min(H, y1 + 2 * (k - i));
+        const Mat& src = i == 1 ? cost : iterate;
+        for (int y = h0; y < h1; y++)
+            horizontalPass(src.ptr<float>(y - costRow0), horizontal.ptr<float>(y - costRow0),
+                           coefH.ptr<float>(y), codeH.ptr<uchar>(y), W);
+        for (int y = v0; y < v1; y++)
+        {
+            const float* r[5];
+            for (int t = 0; t < 5; t++)
+            {
+                const int yy = y + t - 2;
+                r[t] = yy >= 0 && yy < H ? horizontal.ptr<float>(yy - costRow0) : nullptr;
+            }
+            float* o = i == k ? out.ptr<float>(y - y0) : iterate.ptr<float>(y - costRow0);
+            verticalPass(r, o, coefV.ptr<float>(y), codeV.ptr<uchar>(y), W);
+        }
+    }
 }
 
 #endif // CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
