@@ -19,6 +19,11 @@ void crossCheckDisparities(Mat& D0, Mat& D1, float gap)
     CV_CPU_DISPATCH(crossCheckDisparities, (D0, D1, gap), CV_CPU_DISPATCH_MODES_ALL);
 }
 
+void fillInvalidDisparities(Mat& D)
+{
+    CV_CPU_DISPATCH(fillInvalidDisparities, (D), CV_CPU_DISPATCH_MODES_ALL);
+}
+
 //! DisparityFirstWarper::warp() on the host, the widest compiled variant this CPU runs (see
 //! disparity_first_warping.simd.hpp).
 static void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Mat& D1, double s,
@@ -34,7 +39,7 @@ namespace {
 //! The device buffers of the renderer, per thread.
 struct DisparityFirstDeviceBuffers
 {
-    UMat c0, c1, d1;
+    UMat c0, c1, d1, f0, f1;
 };
 
 String disparityFirstOpts(int cn, int depth, int interpolation)
@@ -43,6 +48,13 @@ String disparityFirstOpts(int cn, int depth, int interpolation)
                   interpolation == INTER_CUBIC ? " -D CUBIC" : "");
 }
 } // namespace
+
+bool fillInvalidDisparitiesDevice(const UMat& D, UMat& f)
+{
+    f.create(D.size(), CV_32FC1);
+    Launch l("dfw_fill_invalid", ocl::stereoview::disparity_first_warping_oclsrc, disparityFirstOpts(1, CV_32F, INTER_LINEAR));
+    return l.args(KA::ReadOnlyNoSize(D), KA::WriteOnlyNoSize(f), D.rows, D.cols).run(D.rows, 0); // a row per work-item
+}
 
 bool crossCheckDisparitiesDevice(const UMat& D0, const UMat& D1, float gap, UMat& c0, UMat& c1)
 {
@@ -108,7 +120,8 @@ bool disparityFirstWarpDevice(const DeviceImages& im, const UMat& D0, const UMat
 //! The public warp() on the device: validated float maps, outputs that alias no input.
 static bool ocl_disparityFirstWarp(InputArray left, InputArray right, InputArray leftDisparity,
                                    InputArray rightDisparity, double s, double l, double gap, int interpolation,
-                                   bool crossCheck, OutputArray _view, OutputArray _holeMask, OutputArray _viewDisparity)
+                                   bool fillInvalid, bool crossCheck, OutputArray _view, OutputArray _holeMask,
+                                   OutputArray _viewDisparity)
 {
     const UMat D0 = leftDisparity.getUMat(), D1 = rightDisparity.empty() ? UMat() : rightDisparity.getUMat();
     if (!deviceDisparityLooksValid(D0, left.cols()) || (!D1.empty() && !deviceDisparityLooksValid(D1, left.cols())))
@@ -118,9 +131,16 @@ static bool ocl_disparityFirstWarp(InputArray left, InputArray right, InputArray
         return false;
     DisparityFirstDeviceBuffers& b = deviceScratch<DisparityFirstDeviceBuffers>();
     const UMat *a0 = &D0, *a1 = &D1;
+    if (fillInvalid)
+    {
+        if (!fillInvalidDisparitiesDevice(D0, b.f0) || (!D1.empty() && !fillInvalidDisparitiesDevice(D1, b.f1)))
+            return false;
+        a0 = &b.f0;
+        a1 = D1.empty() ? &D1 : &b.f1;
+    }
     if (!D1.empty() && crossCheck)
     {
-        if (!crossCheckDisparitiesDevice(D0, D1, (float)gap, b.c0, b.c1))
+        if (!crossCheckDisparitiesDevice(*a0, *a1, (float)gap, b.c0, b.c1))
             return false;
         a0 = &b.c0;
         a1 = &b.c1;
@@ -196,8 +216,8 @@ public:
         CV_OCL_RUN(_view.isUMat() && leftDisparity.isUMat() && (!haveD1 || rightDisparity.isUMat()) &&
                        leftDisparity.size() == size && (!haveD1 || rightDisparity.size() == size),
                    detail::ocl_disparityFirstWarp(left, right, leftDisparity, rightDisparity, s, colorThreshold_,
-                                                  gapThreshold_, interpolation_, crossCheck_, _view, _holeMask,
-                                                  _viewDisparity))
+                                                  gapThreshold_, interpolation_, fillInvalid_, crossCheck_, _view,
+                                                  _holeMask, _viewDisparity))
         // float copies kept per thread between calls: a fresh 0.7 MiB map per call and view cost
         // ~1.5 ms of page faults at Teddy size on the 2-core VM
         // (disparityFirstWarpCpu reads them on other threads: it gets the headers D0, D1, not these)
@@ -206,6 +226,12 @@ public:
         if (haveD1)
             detail::toDisparity32F(rightDisparity, bufD1, "rightDisparity (D1)", size, (float)W);
         Mat D0 = bufD0, D1 = haveD1 ? bufD1 : Mat();
+        if (fillInvalid_)
+        {
+            detail::fillInvalidDisparities(D0);
+            if (haveD1)
+                detail::fillInvalidDisparities(D1);
+        }
         if (haveD1 && crossCheck_)
             detail::crossCheckDisparities(D0, D1, (float)gapThreshold_);
 
@@ -229,13 +255,14 @@ public:
     STEREOVIEW_IMPL_PROPERTY_CHECKED(double, ColorThreshold, colorThreshold_, checkColorThreshold(value))
     STEREOVIEW_IMPL_PROPERTY_CHECKED(double, GapThreshold, gapThreshold_, checkGapThreshold(value))
     STEREOVIEW_IMPL_PROPERTY(bool, CrossCheck, crossCheck_)
+    STEREOVIEW_IMPL_PROPERTY(bool, FillInvalid, fillInvalid_)
     STEREOVIEW_IMPL_PROPERTY_CHECKED(int, Interpolation, interpolation_, checkInterpolation(value))
 
     void write(FileStorage& fs) const CV_OVERRIDE
     {
         writeFormat(fs);
         fs << "name" << getDefaultName() << "colorThreshold" << colorThreshold_ << "gapThreshold" << gapThreshold_
-           << "interpolation" << interpolation_ << "crossCheck" << (int)crossCheck_;
+           << "interpolation" << interpolation_ << "crossCheck" << (int)crossCheck_ << "fillInvalid" << (int)fillInvalid_;
     }
     void read(const FileNode& fn) CV_OVERRIDE
     {
@@ -244,13 +271,14 @@ public:
         detail::readParam(fn, "gapThreshold", *this, &DisparityFirstWarperImpl::setGapThreshold);
         detail::readParam(fn, "interpolation", *this, &DisparityFirstWarperImpl::setInterpolation);
         detail::readParam(fn, "crossCheck", *this, &DisparityFirstWarperImpl::setCrossCheck);
+        detail::readParam(fn, "fillInvalid", *this, &DisparityFirstWarperImpl::setFillInvalid);
     }
     String getDefaultName() const CV_OVERRIDE { return "StereoView.DisparityFirstWarper"; }
 
 private:
     double colorThreshold_, gapThreshold_;
     int interpolation_;
-    bool crossCheck_ = false;
+    bool crossCheck_ = false, fillInvalid_ = true;
 };
 
 } // namespace

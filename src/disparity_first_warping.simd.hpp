@@ -15,6 +15,9 @@ CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN
 //! crossCheckDisparities() (warping.hpp): the left-right check in place on CV_32FC1 D0 and D1.
 void crossCheckDisparities(Mat& D0, Mat& D1, float gap);
 
+//! fillInvalidDisparities() (warping.hpp): runs of invalid pixels of a CV_32FC1 map take the background neighbour.
+void fillInvalidDisparities(Mat& D);
+
 /** DisparityFirstWarper::warp() on the host, after the left-right check: view (of I0's type),
 hole mask (CV_8UC1) and, unless Ds is empty, the view's disparity Ds (CV_32FC1) of the pair
 I0, I1 through the CV_32FC1 maps D0 and D1 (D1 empty: D0 projected to the right view), all of
@@ -487,6 +490,25 @@ void crossCheckDisparities(Mat& D0, Mat& D1, float gap)
             // the rejected runs take the background neighbour (half-occlusions are background)
             fillBackground(d0, bad0.data(), W);
             fillBackground(d1, bad1.data(), W);
+        }
+    });
+}
+
+/* Unknown disparities (DisparityFirstWarper::setFillInvalid): a run of invalid pixels on a row
+   takes the smaller of the valid disparities on its two ends (the one end there is, at the
+   image border; a row without any stays invalid), as DIBR renderers fill the invalid pixels
+   of StereoSGBM and of ground truth before projecting. */
+void fillInvalidDisparities(Mat& D)
+{
+    const int W = D.cols;
+    parallel_for_(Range(0, D.rows), [&](const Range& r) {
+        std::vector<uchar> bad(W);
+        for (int y = r.start; y < r.end; y++)
+        {
+            float* d = D.ptr<float>(y);
+            for (int x = 0; x < W; x++)
+                bad[x] = d[x] < 0.f;
+            fillBackground(d, bad.data(), W);
         }
     });
 }

@@ -69,7 +69,7 @@ struct HoleDeviceBuffers
 } // namespace
 
 bool handleHolesDevice(const UMat& left, const UMat& right, double s, UMat& view, const UMat& hole, UMat& vdisp,
-                       int borderWidth, double gap, bool validate, int* lastBorderWidth)
+                       int borderWidth, double gap, bool validate, int* lastBorderWidth, int fillMethod)
 {
     const Size size = left.size();
     const int rows = size.height, cols = size.width;
@@ -109,6 +109,14 @@ bool handleHolesDevice(const UMat& left, const UMat& right, double s, UMat& view
 #undef HOLE_FILL_ARGS
     if (!fill.run(rows, 0))
         return false;
+    if (fillMethod == HoleHandler::FILL_FROM_VIEW_BACKGROUND && s > 0.0 && s < 1.0)
+    {
+        Launch fv("hole_fill_view", ocl::stereoview::hole_handling_oclsrc, opts);
+        if (!fv.args(KA::ReadWriteNoSize(view), KA::ReadOnlyNoSize(hole), KA::ReadOnlyNoSize(disp0),
+                     KA::ReadWriteNoSize(vdisp), KA::PtrReadOnly(rowMax), rows, cols, (float)gap)
+                 .run(rows, 0))
+            return false;
+    }
     if (lastBorderWidth)
         *lastBorderWidth = bwOut.getMat(ACCESS_READ).at<int>(0);
     return true;
@@ -116,7 +124,8 @@ bool handleHolesDevice(const UMat& left, const UMat& right, double s, UMat& view
 
 //! HoleHandler::handle() in place on UMat view / viewDisparity.
 bool ocl_handleHoles(InputArray left, InputArray right, double s, InputOutputArray _view, InputArray _holeMask,
-                     InputOutputArray _viewDisparity, int borderWidth, double gapThreshold, int* lastBorderWidth)
+                     InputOutputArray _viewDisparity, int borderWidth, double gapThreshold, int* lastBorderWidth,
+                     int fillMethod)
 {
     if (!_view.isUMat() || !_viewDisparity.isUMat())
         return false;
@@ -125,7 +134,7 @@ bool ocl_handleHoles(InputArray left, InputArray right, double s, InputOutputArr
     UMat& D = _viewDisparity.getUMatRef();
     if (V.u == I0.u || V.u == I1.u)
         return false; // aliasing: the CPU path clones
-    return handleHolesDevice(I0, I1, s, V, H, D, borderWidth, gapThreshold, true, lastBorderWidth);
+    return handleHolesDevice(I0, I1, s, V, H, D, borderWidth, gapThreshold, true, lastBorderWidth, fillMethod);
 }
 
 } // namespace detail
@@ -240,6 +249,80 @@ void fillRow(const FillParams& p, const std::vector<detail::HoleRun>& runs, cons
     }
 }
 
+/* FILL_FROM_VIEW_BACKGROUND on row y (after fillRow, which it overrides where it finds
+   something): each non-confident pixel looks along the 8 directions for the nearest confident
+   pixel within R; the hits within `gap` of the smallest hit disparity (the background) give
+   the colour and disparity, weighted 1 / distance. `conf` is the confidence before the fill;
+   only confident pixels are read and only non-confident ones written, so rows run in
+   parallel. The device form is hole_fill_view in src/opencl/hole_handling.cl (same order of
+   operations). */
+template <typename T>
+void fillFromViewRow(const Mat& conf, Mat& V, Mat& D, int y, int R, float gap)
+{
+    static const int dx[8] = { 1, -1, 0, 0, 1, 1, -1, -1 }, dy[8] = { 0, 0, 1, -1, 1, -1, 1, -1 };
+    const int W = V.cols, rows = V.rows, cn = V.channels();
+    const uchar* c = conf.ptr<uchar>(y);
+    T* Vy = V.ptr<T>(y);
+    float* Dy = D.ptr<float>(y);
+    for (int x = 0; x < W; x++)
+    {
+        if (c[x])
+            continue;
+        float hd[8], hw[8];
+        const T* hc[8];
+        int n = 0;
+        float dmin = FLT_MAX;
+        for (int k = 0; k < 8; k++)
+        {
+            int X = x, Y = y;
+            for (int t = 1; t <= R; t++)
+            {
+                X += dx[k];
+                Y += dy[k];
+                if ((unsigned)X >= (unsigned)W || (unsigned)Y >= (unsigned)rows)
+                    break;
+                if (conf.ptr<uchar>(Y)[X])
+                {
+                    hd[n] = D.ptr<float>(Y)[X];
+                    hw[n] = 1.f / (k < 4 ? (float)t : (float)t * 1.41421356f);
+                    hc[n] = V.ptr<T>(Y) + X * cn;
+                    dmin = std::min(dmin, hd[n]);
+                    n++;
+                    break;
+                }
+            }
+        }
+        if (n == 0)
+            continue; // fillRow's value stays
+        float acc[3] = { 0.f, 0.f, 0.f }, wsum = 0.f, dsum = 0.f;
+        for (int i = 0; i < n; i++)
+            if (hd[i] <= dmin + gap)
+            {
+                for (int ch = 0; ch < cn; ch++)
+                    acc[ch] += hw[i] * (float)hc[i][ch];
+                wsum += hw[i];
+                dsum += hw[i] * hd[i];
+            }
+        for (int ch = 0; ch < cn; ch++)
+            Vy[x * cn + ch] = saturate_cast<T>(acc[ch] / wsum);
+        Dy[x] = dsum / wsum;
+    }
+}
+
+//! The search limit R of FILL_FROM_VIEW_BACKGROUND: max(16, ceil(dmax)), at most the image's larger side.
+inline int viewFillRadius(float maxConfident, int W, int rows)
+{
+    const int r = maxConfident > 16.f ? (int)std::ceil(maxConfident) : 16;
+    return std::min(r, std::max(W, rows));
+}
+
+void checkFillMethod(int m)
+{
+    if (m != HoleHandler::FILL_FROM_CAMERAS && m != HoleHandler::FILL_FROM_VIEW_BACKGROUND)
+        CV_Error_(Error::StsOutOfRange, ("stereoview: fillMethod = %d; accepted: HoleHandler::FILL_FROM_CAMERAS (0) or "
+                                         "HoleHandler::FILL_FROM_VIEW_BACKGROUND (1)", m));
+}
+
 class HoleHandlerImpl CV_FINAL : public HoleHandler
 {
 public:
@@ -272,7 +355,7 @@ public:
                                          _viewDisparity.rows(), typeToString(_viewDisparity.type()).c_str()));
         CV_OCL_RUN(_view.isUMat() && _viewDisparity.isUMat(),
                    detail::ocl_handleHoles(left, right, s, _view, _holeMask, _viewDisparity, borderWidth_, gapThreshold_,
-                                           &lastBorderWidth_))
+                                           &lastBorderWidth_, fillMethod_))
         if (_view.isUMat() || _viewDisparity.isUMat())
         {
             // CPU path: work on Mat copies and write them back.
@@ -294,18 +377,21 @@ public:
 
     STEREOVIEW_IMPL_PROPERTY(int, BorderWidth, borderWidth_)
     STEREOVIEW_IMPL_PROPERTY_CHECKED(double, GapThreshold, gapThreshold_, checkGapThreshold(value))
+    STEREOVIEW_IMPL_PROPERTY_CHECKED(int, FillMethod, fillMethod_, checkFillMethod(value))
     int getLastBorderWidth() const CV_OVERRIDE { return lastBorderWidth_; }
 
     void write(FileStorage& fs) const CV_OVERRIDE
     {
         writeFormat(fs);
-        fs << "name" << getDefaultName() << "borderWidth" << borderWidth_ << "gapThreshold" << gapThreshold_;
+        fs << "name" << getDefaultName() << "borderWidth" << borderWidth_ << "gapThreshold" << gapThreshold_
+           << "fillMethod" << fillMethod_;
     }
     void read(const FileNode& fn) CV_OVERRIDE
     {
         detail::checkStoredName(fn, *this);
         detail::readParam(fn, "borderWidth", *this, &HoleHandlerImpl::setBorderWidth);
         detail::readParam(fn, "gapThreshold", *this, &HoleHandlerImpl::setGapThreshold);
+        detail::readParam(fn, "fillMethod", *this, &HoleHandlerImpl::setFillMethod);
     }
     String getDefaultName() const CV_OVERRIDE { return "StereoView.HoleHandler"; }
 
@@ -349,15 +435,40 @@ private:
         p.srcEnd = s == 0.0 ? 1 : 2;
 
         // Pass 2: fill only the runs (cost proportional to the number of holes).
+        // FILL_FROM_VIEW_BACKGROUND (not at s = 0, 1) keeps the confidence of the rows first.
+        const bool fromView = fillMethod_ == FILL_FROM_VIEW_BACKGROUND && s > 0.0 && s < 1.0;
+        Mat conf;
+        if (fromView)
+            conf.create(V.size(), CV_8UC1);
+        parallel_for_(Range(0, rows), [&](const Range& r) {
+            for (int y = r.start; y < r.end; y++)
+            {
+                if (fromView)
+                {
+                    const uchar* h = H.ptr<uchar>(y);
+                    const float* d = D.ptr<float>(y);
+                    uchar* c = conf.ptr<uchar>(y);
+                    for (int x = 0; x < W; x++)
+                        c[x] = h[x] == 0 && d[x] >= 0.f;
+                }
+                if (!info[y].runs.empty())
+                    fillRow<T>(p, info[y].runs, I0.ptr<T>(y), I1.ptr<T>(y), V.ptr<T>(y), D.ptr<float>(y));
+            }
+        });
+        if (!fromView)
+            return;
+        // Pass 3: the rows with runs, from the view's background (reads confident pixels only).
+        const int R = viewFillRadius(maxD, W, rows);
         parallel_for_(Range(0, rows), [&](const Range& r) {
             for (int y = r.start; y < r.end; y++)
                 if (!info[y].runs.empty())
-                    fillRow<T>(p, info[y].runs, I0.ptr<T>(y), I1.ptr<T>(y), V.ptr<T>(y), D.ptr<float>(y));
+                    fillFromViewRow<T>(conf, V, D, y, R, p.gap);
         });
     }
 
     int borderWidth_;
     double gapThreshold_;
+    int fillMethod_ = FILL_FROM_CAMERAS;
     mutable int lastBorderWidth_;
 };
 

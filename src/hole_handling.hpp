@@ -12,14 +12,17 @@ namespace detail {
 
 /** Hole handling in place on the device: `view` and `viewDisparity` are filled where `hole`
 is set. `validate`: check the disparities first (false, and the CPU path raises the error, on
-a bad one); `lastBorderWidth` (optional) receives the Bw used. */
+a bad one); `lastBorderWidth` (optional) receives the Bw used; `fillMethod`: a
+HoleHandler::FillMethod. */
 bool handleHolesDevice(const UMat& left, const UMat& right, double s, UMat& view, const UMat& hole,
-                       UMat& viewDisparity, int borderWidth, double gapThreshold, bool validate, int* lastBorderWidth);
+                       UMat& viewDisparity, int borderWidth, double gapThreshold, bool validate, int* lastBorderWidth,
+                       int fillMethod);
 
 /** HoleHandler::handle() in place on UMat view / viewDisparity; `lastBorderWidth` (optional)
 receives the Bw used. False: the CPU path runs. */
 CV_EXPORTS bool ocl_handleHoles(InputArray left, InputArray right, double s, InputOutputArray view, InputArray holeMask,
-                     InputOutputArray viewDisparity, int borderWidth, double gapThreshold, int* lastBorderWidth);
+                     InputOutputArray viewDisparity, int borderWidth, double gapThreshold, int* lastBorderWidth,
+                     int fillMethod = HoleHandler::FILL_FROM_CAMERAS);
 
 // ---- the CPU scan of the rows (hole_handling.simd.hpp) and its callers share these ----
 

@@ -54,6 +54,9 @@ public:
           inverse_(InverseWarper::create()), holes_(HoleHandler::create()), twoSided_(DisparityFirstWarper::create())
     {
         setMode(mode);
+        // the front end's D0, D1 have no unknown pixels (the check below fills its rejected
+        // runs): no per-view pass for them
+        twoSided_->setFillInvalid(false);
         // The estimated D0, D1 get the renderer's left-right check (rejected runs take the
         // background disparity; measured: doc/evaluation.md, issue 13) once per frame in
         // CpuPath::frontEnd(), not once per view inside the warper.
@@ -138,6 +141,10 @@ public:
             CV_Error_(Error::StsOutOfRange, ("stereoview: mode = %d; accepted: FORWARD_WARPING (0), INVERSE_WARPING (1), "
                                              "DISPARITY_FIRST_WARPING (2)", mode));
         mode_ = mode;
+        // the disparity-first renderer has taken every pixel a camera sees from that camera:
+        // what is left no camera sees (measured: doc/evaluation.md, issue 13)
+        holes_->setFillMethod(mode == DISPARITY_FIRST_WARPING ? HoleHandler::FILL_FROM_VIEW_BACKGROUND
+                                                              : HoleHandler::FILL_FROM_CAMERAS);
     }
     double getColorThreshold() const CV_OVERRIDE { return inverse_->getColorThreshold(); }
     void setColorThreshold(double l) CV_OVERRIDE { inverse_->setColorThreshold(l); }
@@ -356,7 +363,7 @@ private:
             if (i == 0 && holesBefore.needed())
                 buf.hole.copyTo(holesBefore);
             if (!handleHolesDevice(im.left, im.right, s, view, buf.hole, buf.viewDisparity, vs.getBorderWidth(),
-                                   vs.getGapThreshold(), false, nullptr))
+                                   vs.getGapThreshold(), false, nullptr, vs.holes_->getFillMethod()))
                 return false;
             ocl::finish();
             st.holeHandling += elapsedMs(t);

@@ -31,6 +31,13 @@ and D1: disagreeing pixels take the background neighbour's disparity. For caller
 several views from one pair of maps and check them once. */
 CV_EXPORTS void crossCheckDisparities(Mat& D0, Mat& D1, float gap);
 
+/** DisparityFirstWarper::setFillInvalid(true) in place on a CV_32FC1 map: each run of invalid
+pixels on a row takes the smaller (background) of the valid disparities at its two ends. */
+CV_EXPORTS void fillInvalidDisparities(Mat& D);
+
+//! fillInvalidDisparities() on the device: f = D with its invalid runs filled (CV_32FC1, validated).
+CV_EXPORTS bool fillInvalidDisparitiesDevice(const UMat& D, UMat& f);
+
 //! crossCheckDisparities() on the device: c0, c1 = the checked D0, D1 (CV_32FC1, validated).
 CV_EXPORTS bool crossCheckDisparitiesDevice(const UMat& D0, const UMat& D1, float gap, UMat& c0, UMat& c1);
 

@@ -218,6 +218,11 @@ TEST(DisparityFirstWarping, CracksCloseDepthGapsStay)
     D0.colRange(30, 33).setTo(INVALID_DISPARITY);
     Ptr<DisparityFirstWarper> w = DisparityFirstWarper::create();
     Mat view, holes, Ds;
+    // by default the invalid runs take the background neighbour (d 4 on both ends): no holes
+    w->warp(I0, I1, D0, Mat(), 0.5, view, holes, Ds);
+    EXPECT_EQ(countNonZero(holes.row(1).colRange(2, 60)), 0);
+    // without that, the invalid pixels project nothing: cracks of 1-2 px close, 3 px stay
+    w->setFillInvalid(false);
     w->warp(I0, I1, D0, Mat(), 0.5, view, holes, Ds);
     // s = 0.5: x0 lands at x0 - 2 (d 4) and x0 - 6 (d 12)
     const uchar* h = holes.ptr<uchar>(1);
@@ -246,6 +251,65 @@ TEST(DisparityFirstWarping, CracksCloseDepthGapsStay)
     w->setGapThreshold(4.0);
     w->warp(I0, I1, D0c, Mat(), 0.5, view, holes, Ds);
     EXPECT_EQ(countNonZero(holes.row(1).colRange(2, 60)), 0);
+}
+
+/* setFillInvalid (default on): a run of invalid pixels takes the smaller of the valid
+   disparities at its two ends, the one end at the image border; a row without any valid pixel
+   stays invalid. At s = 0 the view's disparity is D0 as projected, so it shows the fill. The
+   same holds for D1, and the UMat path (test/ocl) agrees. */
+TEST(DisparityFirstWarping, InvalidRunsTakeTheBackgroundNeighbour)
+{
+    const Size size(48, 3);
+    Mat I(size, CV_8UC1, Scalar(50));
+    Mat D0(size, CV_32F, Scalar(4.f));
+    D0.row(0).colRange(20, 30).setTo(12.f);          // foreground
+    D0.row(0).colRange(30, 36).setTo(INVALID_DISPARITY); // right of it: background 4
+    D0.row(0).colRange(14, 20).setTo(INVALID_DISPARITY); // left of it: background 4
+    D0.row(0).colRange(0, 3).setTo(INVALID_DISPARITY);   // at the border: its one end, 4
+    D0.row(1).colRange(40, 48).setTo(INVALID_DISPARITY); // border, after a 9
+    D0.row(1).colRange(30, 40).setTo(9.f);
+    D0.row(2).setTo(INVALID_DISPARITY);                  // nothing valid
+    Ptr<DisparityFirstWarper> w = DisparityFirstWarper::create();
+    ASSERT_TRUE(w->getFillInvalid());
+    Mat view, holes, Ds;
+    w->warp(I, I, D0, D0, 0.0, view, holes, Ds);
+    Mat expect = D0.clone();
+    expect.row(0).colRange(30, 36).setTo(4.f);
+    expect.row(0).colRange(14, 20).setTo(4.f);
+    expect.row(0).colRange(0, 3).setTo(4.f);
+    expect.row(1).colRange(40, 48).setTo(9.f);
+    EXPECT_EQ(norm(Ds, expect, NORM_INF), 0.0);
+    w->warp(I, I, D0, D0, 1.0, view, holes, Ds); // the view's disparity is D1 at s = 1
+    EXPECT_EQ(norm(Ds, expect, NORM_INF), 0.0);
+    w->setFillInvalid(false);
+    w->warp(I, I, D0, D0, 0.0, view, holes, Ds);
+    EXPECT_EQ(norm(Ds, D0, NORM_INF), 0.0);
+}
+
+/* What the fill is for: a block of unknown disparities inside a textured background (as
+   ground truth and StereoSGBM leave them) is rendered from the cameras, right to the
+   interpolation error, instead of becoming a hole for HoleHandler. */
+TEST(DisparityFirstWarping, UnknownDisparitiesAreRenderedFromTheCameras)
+{
+    const Scene sc = stereoview_test::frontoParallelScene(3, Size(192, 144), 6, 21);
+    Rendered in = renderInputs(sc);
+    const Rect unknown(60, 115, 16, 20); // in the background, below the box (rows 36..108)
+    in.D0(unknown).setTo(INVALID_DISPARITY);
+    in.D1(unknown).setTo(INVALID_DISPARITY);
+    Ptr<DisparityFirstWarper> w = DisparityFirstWarper::create();
+    w->setInterpolation(INTER_LINEAR);
+    Mat C, Dc, view, holes, Ds;
+    sc.render(0.5, C, Dc);
+    w->warp(in.I0, in.I1, in.D0, in.D1, 0.5, view, holes, Ds);
+    // D0's block lands at x0 - 3 (d = 6), D1's at x1 + 3: the view's [63, 73) is unknown to both
+    const Rect inView(unknown.x - 3, unknown.y, unknown.width + 6, unknown.height), both(63, 115, 10, 20);
+    EXPECT_EQ(countNonZero(holes(inView)), 0);
+    double maxErr = 0;
+    minMaxLoc(stereoview_test::maxAbsDiffPerPixel(view, C)(inView), nullptr, &maxErr);
+    EXPECT_LE(maxErr, 1.0);
+    w->setFillInvalid(false);
+    w->warp(in.I0, in.I1, in.D0, in.D1, 0.5, view, holes, Ds);
+    EXPECT_EQ(countNonZero(holes(both)), both.area());
 }
 
 TEST(DisparityFirstWarping, StereoSGBMInput)
@@ -354,6 +418,9 @@ TEST(DisparityFirstWarping, ReadWriteRoundTrip)
     EXPECT_EQ(b->getColorThreshold(), 35.0);
     EXPECT_EQ(b->getInterpolation(), (int)INTER_LINEAR);
     EXPECT_EQ(b->getGapThreshold(), 1.5);
+    EXPECT_TRUE(b->getFillInvalid());
+    a->setFillInvalid(false);
+    EXPECT_FALSE(stereoview_test::roundTrip(*a)->getFillInvalid());
     EXPECT_EQ(b->getDefaultName(), "StereoView.DisparityFirstWarper");
     // a node of another algorithm is refused
     Ptr<HoleHandler> hh = HoleHandler::create();

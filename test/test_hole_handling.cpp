@@ -374,11 +374,106 @@ TEST(HoleHandling, RejectsBadInputs)
 TEST(HoleHandling, WriteReadRoundTrip)
 {
     Ptr<HoleHandler> hh = HoleHandler::create(37, 3.5);
+    hh->setFillMethod(HoleHandler::FILL_FROM_VIEW_BACKGROUND);
     EXPECT_EQ(hh->getDefaultName(), "StereoView.HoleHandler");
     Ptr<HoleHandler> back = HoleHandler::create();
+    EXPECT_EQ(back->getFillMethod(), HoleHandler::FILL_FROM_CAMERAS);
     stereoview_test::readBack(*hh, *back);
     EXPECT_EQ(back->getBorderWidth(), 37);
     EXPECT_EQ(back->getGapThreshold(), 3.5);
+    EXPECT_EQ(back->getFillMethod(), HoleHandler::FILL_FROM_VIEW_BACKGROUND);
+}
+
+/* FILL_FROM_VIEW_BACKGROUND on a hole that neither camera sees: background (d = 5, colour A)
+   above, below and left of it, a foreground column (d = 20, colour B) right of it; both
+   cameras hold only colour C, so any camera lookup is wrong. The view's fill takes A and
+   d = 5 (the foreground hits are more than gapThreshold above the smallest); the cameras' fill
+   takes C. */
+TEST(HoleHandling, ViewBackgroundFillTakesTheBackgroundAroundAHoleNoCameraSees)
+{
+    const int W = 60, H = 30;
+    const Vec3b A(40, 60, 80), B(200, 190, 180), C(0, 0, 255);
+    Mat I0(H, W, CV_8UC3, Scalar(C[0], C[1], C[2])), I1 = I0.clone();
+    Mat view(H, W, CV_8UC3, Scalar(A[0], A[1], A[2])), D(H, W, CV_32F, Scalar(5.f)), holes(H, W, CV_8U, Scalar(0));
+    view.colRange(30, 40).setTo(Scalar(B[0], B[1], B[2]));
+    D.colRange(30, 40).setTo(20.f);
+    const Rect hole(24, 10, 6, 10); // touches the foreground column on its right
+    holes(hole).setTo(255);
+    view(hole).setTo(Scalar::all(0));
+    D(hole).setTo(INVALID_DISPARITY);
+
+    Ptr<HoleHandler> cams = HoleHandler::create(0), fromView = HoleHandler::create(0);
+    fromView->setFillMethod(HoleHandler::FILL_FROM_VIEW_BACKGROUND);
+    Mat vc = view.clone(), dc = D.clone(), vv = view.clone(), dv = D.clone();
+    cams->handle(I0, I1, 0.5, vc, holes, dc);
+    fromView->handle(I0, I1, 0.5, vv, holes, dv);
+    for (int y = hole.y; y < hole.br().y; y++)
+        for (int x = hole.x; x < hole.br().x; x++)
+        {
+            ASSERT_EQ(vc.at<Vec3b>(y, x), C) << x << "," << y;
+            ASSERT_EQ(vv.at<Vec3b>(y, x), A) << x << "," << y;
+            ASSERT_NEAR(dv.at<float>(y, x), 5.f, 1e-5) << x << "," << y;
+        }
+    // only hole pixels are written
+    EXPECT_EQ(norm(vv, view, NORM_INF, holes == 0), 0.0);
+    EXPECT_EQ(norm(dv, D, NORM_INF, holes == 0), 0.0);
+
+    // the end views are cameras: the cameras' fill, bit-exactly
+    for (double s : { 0.0, 1.0 })
+    {
+        Mat a = view.clone(), da = D.clone(), b = view.clone(), db = D.clone();
+        cams->handle(I0, I1, s, a, holes, da);
+        fromView->handle(I0, I1, s, b, holes, db);
+        EXPECT_EQ(norm(a, b, NORM_INF), 0.0) << "s = " << s;
+        EXPECT_EQ(norm(da, db, NORM_INF), 0.0) << "s = " << s;
+    }
+}
+
+/* The search stops at R = max(16, ceil(dmax)) = 16 here: in a hole 60 px wide and as tall as
+   the image, the pixels further than 16 px from every confident one keep the cameras' fill;
+   those nearer take the view's colour, weighted towards the nearer hits. */
+TEST(HoleHandling, ViewBackgroundFillSearchesAtMostTheRadius)
+{
+    const int W = 100, H = 8;
+    Mat I0(H, W, CV_8UC1, Scalar(10)), I1(H, W, CV_8UC1, Scalar(10));
+    Mat view(H, W, CV_8UC1, Scalar(0)), D(H, W, CV_32F, Scalar(4.f)), holes(H, W, CV_8U, Scalar(0));
+    view.colRange(0, 40).setTo(100);
+    holes.colRange(40, W).setTo(255);
+    D.colRange(40, W).setTo(INVALID_DISPARITY);
+    Ptr<HoleHandler> cams = HoleHandler::create(0), fromView = HoleHandler::create(0);
+    fromView->setFillMethod(HoleHandler::FILL_FROM_VIEW_BACKGROUND);
+    Mat vc = view.clone(), dc = D.clone(), vv = view.clone(), dv = D.clone();
+    cams->handle(I0, I1, 0.5, vc, holes, dc);
+    fromView->handle(I0, I1, 0.5, vv, holes, dv);
+    for (int y = 0; y < H; y++)
+    {
+        for (int x = 40; x < 40 + 16; x++)
+            ASSERT_EQ(vv.at<uchar>(y, x), 100) << x << "," << y; // every hit is the colour 100
+        for (int x = 40 + 16; x < W; x++)
+        {
+            ASSERT_EQ(vv.at<uchar>(y, x), vc.at<uchar>(y, x)) << x << "," << y;
+            ASSERT_EQ(dv.at<float>(y, x), dc.at<float>(y, x)) << x << "," << y;
+        }
+    }
+    EXPECT_EQ(vc.at<uchar>(0, 60), 10); // the cameras' fill: a camera's colour
+}
+
+TEST(HoleHandling, RejectsBadFillMethod)
+{
+    Ptr<HoleHandler> hh = HoleHandler::create();
+    for (int m : { -1, 2 })
+    {
+        try
+        {
+            hh->setFillMethod(m);
+            FAIL() << "no exception for " << m;
+        }
+        catch (const cv::Exception& e)
+        {
+            EXPECT_NE(std::string(e.what()).find("fillMethod"), std::string::npos) << e.what();
+        }
+    }
+    EXPECT_EQ(hh->getFillMethod(), HoleHandler::FILL_FROM_CAMERAS);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -28,7 +28,8 @@ bool ocl_forwardWarp(InputArray left, InputArray right, InputArray disparity, do
 bool ocl_inverseWarp(InputArray left, InputArray right, InputArray disparity, double s, double colorThreshold,
                      OutputArray view, OutputArray holeMask, OutputArray viewDisparity);
 bool ocl_handleHoles(InputArray left, InputArray right, double s, InputOutputArray view, InputArray holeMask,
-                     InputOutputArray viewDisparity, int borderWidth, double gapThreshold, int* lastBorderWidth);
+                     InputOutputArray viewDisparity, int borderWidth, double gapThreshold, int* lastBorderWidth,
+                     int fillMethod);
 }}} // namespace cv::stereoview::detail
 
 namespace stereoview_perf {
@@ -278,7 +279,8 @@ static void holeHandlingBody(PerfRun& run, const PerfCase& c)
     oclLoop(run, [&] {
         view0.copyTo(view);
         vd0.copyTo(vd);
-        svd::ocl_handleHoles(ds->left, ds->right, ds->sc->s, view, holes, vd, -1, 2.0, nullptr);
+        svd::ocl_handleHoles(ds->left, ds->right, ds->sc->s, view, holes, vd, -1, 2.0, nullptr,
+                             HoleHandler::FILL_FROM_CAMERAS);
     }, 0);
 }
 STEREOVIEW_PERF(OCL_Stage_hole_handling, teddy, "Stage/hole_handling", oclModeCases(), holeHandlingBody)

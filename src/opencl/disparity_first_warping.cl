@@ -35,6 +35,21 @@ inline void fill_background(__global float* d, int W)
     }
 }
 
+// One row per work-item: f = D with each run of invalid pixels filled from the background
+// neighbour (fillInvalidDisparities() of the CPU path).
+__kernel void dfw_fill_invalid(__global const uchar* d, int d_step, int d_offset, __global uchar* f, int f_step,
+                               int f_offset, int rows, int cols)
+{
+    const int y = get_global_id(0), W = cols;
+    if (y >= rows)
+        return;
+    __global const float* a = DROW(d, d_step, d_offset, y);
+    __global float* o = DROW(f, f_step, f_offset, y);
+    for (int x = 0; x < W; x++)
+        o[x] = a[x] < 0.f ? FLAGGED : a[x];
+    fill_background(o, W);
+}
+
 // One row per work-item: c0, c1 = D0, D1 with the inconsistent pixels flagged, then filled.
 __kernel void dfw_cross_check(__global const uchar* d0, int d0_step, int d0_offset,
                               __global const uchar* d1, int d1_step, int d1_offset,

@@ -231,3 +231,76 @@ __kernel void hole_fill(__global const uchar* left, int left_step, int left_offs
         }
     }
 }
+
+// HoleHandler::FILL_FROM_VIEW_BACKGROUND, after hole_fill (hole_handling.cpp, fillFromViewRow:
+// the same order of operations). One work-item per row; each non-confident pixel (decided on
+// disp0, the disparities before the fill) looks along the 8 directions for the nearest
+// confident pixel within R = max(16, ceil(dmax)); the hits within `gap` of the smallest hit
+// disparity give the colour and disparity, weighted 1 / distance. Only confident pixels are
+// read and only non-confident ones written, so the rows run in parallel in place.
+__kernel void hole_fill_view(__global uchar* view, int view_step, int view_offset,
+                             __global const uchar* hole, int hole_step, int hole_offset,
+                             __global const uchar* disp0, int disp0_step, int disp0_offset,
+                             __global uchar* dispOut, int dispOut_step, int dispOut_offset,
+                             __global const float* rowMax, int rows, int cols, float gap)
+{
+    const int y = get_global_id(0);
+    if (y >= rows)
+        return;
+    float maxD = -1.f;
+    for (int i = 0; i < rows; i++)
+        maxD = MAXV(maxD, rowMax[i]);
+    const int R = min(maxD > 16.f ? (int)ceil(maxD) : 16, max(cols, rows));
+    const int dx[8] = { 1, -1, 0, 0, 1, 1, -1, -1 }, dy[8] = { 0, 0, 1, -1, 1, -1, 1, -1 };
+    __global const uchar* Hy = hole + hole_offset + y * hole_step;
+    __global const float* Dy = (__global const float*)(disp0 + disp0_offset + y * disp0_step);
+    __global float* Do = (__global float*)(dispOut + dispOut_offset + y * dispOut_step);
+    __global T* V = (__global T*)(view + view_offset + y * view_step);
+    for (int x = 0; x < cols; x++)
+    {
+        if (CONFIDENT(Hy, Dy, x))
+            continue;
+        float hd[8], hw[8];
+        int hx[8], hy[8];
+        int n = 0;
+        float dmin = FLT_MAX;
+        for (int k = 0; k < 8; k++)
+        {
+            int X = x, Y = y;
+            for (int t = 1; t <= R; t++)
+            {
+                X += dx[k];
+                Y += dy[k];
+                if ((uint)X >= (uint)cols || (uint)Y >= (uint)rows)
+                    break;
+                __global const uchar* HY = hole + hole_offset + Y * hole_step;
+                __global const float* DY = (__global const float*)(disp0 + disp0_offset + Y * disp0_step);
+                if (CONFIDENT(HY, DY, X))
+                {
+                    hd[n] = DY[X];
+                    hw[n] = 1.f / (k < 4 ? (float)t : (float)t * 1.41421356f);
+                    hx[n] = X;
+                    hy[n] = Y;
+                    dmin = MINV(dmin, hd[n]);
+                    n++;
+                    break;
+                }
+            }
+        }
+        if (n == 0)
+            continue; // hole_fill's value stays
+        float acc[3] = { 0.f, 0.f, 0.f }, wsum = 0.f, dsum = 0.f;
+        for (int i = 0; i < n; i++)
+            if (hd[i] <= dmin + gap)
+            {
+                __global const T* c = (__global const T*)(view + view_offset + hy[i] * view_step) + hx[i] * CN;
+                for (int ch = 0; ch < CN; ch++)
+                    acc[ch] += hw[i] * (float)c[ch];
+                wsum += hw[i];
+                dsum += hw[i] * hd[i];
+            }
+        for (int ch = 0; ch < CN; ch++)
+            V[x * CN + ch] = toT(acc[ch] / wsum);
+        Do[x] = dsum / wsum;
+    }
+}

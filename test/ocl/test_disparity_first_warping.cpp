@@ -94,6 +94,44 @@ TEST(OCL_DisparityFirstWarping, CrossCheckExact)
     EXPECT_EQ(maxAbsDiff(u1.getMat(ACCESS_READ), c1), 0.0);
 }
 
+// Unknown disparities on the device (setFillInvalid, default on): the filled map is the CPU's
+// exactly (the same row fill), and the public warp() with invalid blocks in D0 and D1 agrees
+// with the CPU path within UMatMatchesMat's tolerances.
+TEST(OCL_DisparityFirstWarping, FillInvalidMatchesCpu)
+{
+    OCL_REQUIRE_DEVICE();
+    const Scene sc = layeredScene(3, Size(192, 144));
+    Mat I0, D0, I1, D1;
+    sc.renderEnds(I0, D0, I1, D1);
+    RNG rng(11);
+    for (int i = 0; i < 30; i++) // blocks of unknown truth, some at the image borders
+    {
+        const int w = rng.uniform(1, 14), h = rng.uniform(1, 10);
+        const Rect r(rng.uniform(-4, D0.cols - w + 4), rng.uniform(0, D0.rows - h), w, h);
+        const Rect in = r & Rect(0, 0, D0.cols, D0.rows);
+        (i % 2 ? D0 : D1)(in).setTo(INVALID_DISPARITY);
+    }
+    D0.row(7).setTo(INVALID_DISPARITY); // a row with nothing valid stays invalid
+    Mat f0 = D0.clone();
+    cv::stereoview::detail::fillInvalidDisparities(f0);
+    ASSERT_EQ(countNonZero(f0 < 0), D0.cols) << "only row 7 stays invalid";
+    UMat uf0;
+    ASSERT_TRUE(cv::stereoview::detail::fillInvalidDisparitiesDevice(D0.getUMat(ACCESS_READ), uf0));
+    EXPECT_EQ(maxAbsDiff(uf0.getMat(ACCESS_READ), f0), 0.0);
+
+    Ptr<DisparityFirstWarper> w = DisparityFirstWarper::create();
+    Mat v, h, ds;
+    w->warp(I0, I1, D0, D1, 0.5, v, h, ds);
+    UMat uv, uh, uds;
+    const int64_t before = launches();
+    w->warp(I0.getUMat(ACCESS_READ), I1.getUMat(ACCESS_READ), D0.getUMat(ACCESS_READ), D1.getUMat(ACCESS_READ), 0.5, uv,
+            uh, uds);
+    EXPECT_GT(launches() - before, 0) << "the renderer did not run on the device";
+    EXPECT_LT(differingFraction(uv.getMat(ACCESS_READ), v, 1.0), 0.005);
+    EXPECT_LT(differingFraction(uh.getMat(ACCESS_READ), h), 0.005);
+    EXPECT_LT(differingFraction(uds.getMat(ACCESS_READ), ds), 0.005);
+}
+
 // The whole chain in DISPARITY_FIRST_WARPING mode on UMat: D0 and D1 estimated on the device,
 // checked once, every view rendered and hole-filled there. Tolerances as OCL_Synthesis.
 TEST(OCL_DisparityFirstWarping, ChainMatchesCpu)

@@ -16,8 +16,9 @@ struct HoleCase
     double s;
     bool forward;
     int borderWidth;
+    int fillMethod; // HoleHandler::FillMethod
 };
-inline void PrintTo(const HoleCase& c, std::ostream* os) { *os << c.channels << "ch_" << (c.depth == CV_8U ? "8U" : "32F") << "_s" << c.s << (c.forward ? "_forward" : "_inverse") << "_bw" << c.borderWidth; }
+inline void PrintTo(const HoleCase& c, std::ostream* os) { *os << c.channels << "ch_" << (c.depth == CV_8U ? "8U" : "32F") << "_s" << c.s << (c.forward ? "_forward" : "_inverse") << "_bw" << c.borderWidth << (c.fillMethod ? "_view" : "_cameras"); }
 
 
 class OCL_HoleHandling : public ::testing::TestWithParam<HoleCase> {};
@@ -43,6 +44,7 @@ TEST_P(OCL_HoleHandling, UMatMatchesMat)
     }
     ASSERT_GT(countNonZero(h), 0);
     Ptr<HoleHandler> hh = HoleHandler::create(p.borderWidth, 2.0);
+    hh->setFillMethod(p.fillMethod);
     Mat cpuView = v.clone(), cd = vd.clone();
     hh->handle(L, R, p.s, cpuView, h, cd);
     UMat uv, ud;
@@ -51,7 +53,7 @@ TEST_P(OCL_HoleHandling, UMatMatchesMat)
     int bw = -2;
     const int64_t before = launches();
     ASSERT_TRUE(cv::stereoview::detail::ocl_handleHoles(L.getUMat(ACCESS_READ), R.getUMat(ACCESS_READ), p.s, uv, h.getUMat(ACCESS_READ),
-                                        ud, p.borderWidth, 2.0, &bw));
+                                        ud, p.borderWidth, 2.0, &bw, p.fillMethod));
     EXPECT_GT(launches(), before);
     EXPECT_EQ(bw, hh->getLastBorderWidth());
     EXPECT_LT(differingFraction(uv.getMat(ACCESS_READ), cpuView, 1.0), 0.005);
@@ -59,13 +61,16 @@ TEST_P(OCL_HoleHandling, UMatMatchesMat)
 }
 
 INSTANTIATE_TEST_CASE_P(OCL, OCL_HoleHandling,
-                        ::testing::Values(HoleCase{ 3, CV_8U, 0.5, true, -1 }, HoleCase{ 3, CV_8U, 0.3, true, 12 },
-                                          HoleCase{ 1, CV_8U, 0.5, false, -1 }, HoleCase{ 3, CV_32F, 0.5, false, -1 },
-                                          HoleCase{ 3, CV_8U, 0.8, false, 0 },
+                        ::testing::Values(HoleCase{ 3, CV_8U, 0.5, true, -1, 0 }, HoleCase{ 3, CV_8U, 0.3, true, 12, 0 },
+                                          HoleCase{ 1, CV_8U, 0.5, false, -1, 0 }, HoleCase{ 3, CV_32F, 0.5, false, -1, 0 },
+                                          HoleCase{ 3, CV_8U, 0.8, false, 0, 0 },
                                           // s = 0 and 1: the view is a camera, every lookup
                                           // goes to that image (found by synthesizeViews tests)
-                                          HoleCase{ 3, CV_8U, 0.0, false, -1 }, HoleCase{ 3, CV_8U, 1.0, false, -1 },
-                                          HoleCase{ 1, CV_32F, 1.0, false, 8 }));
+                                          HoleCase{ 3, CV_8U, 0.0, false, -1, 0 }, HoleCase{ 3, CV_8U, 1.0, false, -1, 0 },
+                                          HoleCase{ 1, CV_32F, 1.0, false, 8, 0 },
+                                          // FILL_FROM_VIEW_BACKGROUND (hole_fill_view after hole_fill)
+                                          HoleCase{ 3, CV_8U, 0.5, true, -1, 1 }, HoleCase{ 3, CV_8U, 0.3, false, -1, 1 },
+                                          HoleCase{ 1, CV_32F, 0.5, false, -1, 1 }, HoleCase{ 3, CV_8U, 1.0, true, -1, 1 }));
 
 } // namespace
 } // namespace stereoview_test

@@ -45,7 +45,23 @@ camera cannot see span at most (1-s)*dmax, the right-border pixels that the left
 cannot see at most s*dmax.
 Only hole pixels are written: after one read-only scan of the mask and disparity rows (runs,
 validation, Bw) the cost grows with the number of holes, and a view without holes is left
-bit-exactly unchanged. */
+bit-exactly unchanged.
+
+Fill methods (setFillMethod()):
+- #FILL_FROM_CAMERAS (default, the paper's): the above; every hole takes its colour from a
+  camera, at the inferred disparity. Right where a camera sees the hole's background (the
+  holes of the paper's splat and inverse warping).
+- #FILL_FROM_VIEW_BACKGROUND: for the holes that neither camera sees, as
+  DisparityFirstWarper leaves them (it has already taken every pixel a camera sees from that
+  camera; sampling a camera at the background disparity there returns the occluder's colour).
+  Each hole pixel looks along the 8 directions (rows, columns, diagonals) for the nearest
+  confident view pixel, at most R = max(16, ceil(dmax)) pixels away (dmax: the largest
+  confident disparity, as for Bw); of the pixels found, those within gapThreshold of the
+  smallest disparity among them (the background) give the colour and the disparity, averaged
+  with weights 1 / distance. A pixel with nothing found within R, and every hole at s = 0
+  or 1 (the view is a camera, which sees all of it), is filled as #FILL_FROM_CAMERAS does.
+  Measured with the true D0, D1 (doc/evaluation.md, issue 13): mean NRMSE all of the six 2005
+  scenes 1.38 with the cameras' fill, 1.11 with this one (nonocc unchanged: holes lie outside it). */
 class CV_EXPORTS_W HoleHandler : public Algorithm
 {
 public:
@@ -67,6 +83,15 @@ public:
     CV_WRAP virtual void setGapThreshold(double gapThreshold) = 0;
     //! Bw used by the last handle() call.
     CV_WRAP virtual int getLastBorderWidth() const = 0;
+
+    enum FillMethod
+    {
+        FILL_FROM_CAMERAS = 0,        //!< the paper's: colour from a camera at the inferred disparity
+        FILL_FROM_VIEW_BACKGROUND = 1 //!< colour of the nearest background pixels of the view
+    };
+    //! #FILL_FROM_CAMERAS (default) or #FILL_FROM_VIEW_BACKGROUND (see the class description).
+    CV_WRAP virtual int getFillMethod() const = 0;
+    CV_WRAP virtual void setFillMethod(int fillMethod) = 0;
 
     CV_WRAP static Ptr<HoleHandler> create(int borderWidth = -1, double gapThreshold = 2.0);
 };

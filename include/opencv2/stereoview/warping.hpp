@@ -145,6 +145,15 @@ public:
     ViewSynthesizer's #DISPARITY_FIRST_WARPING turns it on. */
     CV_WRAP virtual bool getCrossCheck() const = 0;
     CV_WRAP virtual void setCrossCheck(bool crossCheck) = 0;
+    /** Unknown disparities (default on): before projecting (and before the left-right check),
+    each run of invalid pixels on a row of D0 and of D1 takes the smaller (background) of the
+    valid disparities at its two ends (the one there is at the image border), as DIBR renderers
+    fill the invalid pixels of StereoSGBM; the cameras then render those pixels, which a hole
+    filler can only guess. Off: invalid pixels project nothing. Measured with the true D0, D1
+    of the six 2005 scenes, whose unknown truth is invalid, and
+    HoleHandler::FILL_FROM_VIEW_BACKGROUND: mean NRMSE all 1.16 off, 1.11 on (Teddy 1.13 and 0.75). */
+    CV_WRAP virtual bool getFillInvalid() const = 0;
+    CV_WRAP virtual void setFillInvalid(bool fillInvalid) = 0;
     /** Texture interpolation: cv::INTER_CUBIC (default; Keys a = -0.75, mean NRMSE nonocc 0.555
     vs 0.596 linear on the six 2005 scenes with true D0, D1) or cv::INTER_LINEAR. */
     CV_WRAP virtual int getInterpolation() const = 0;
