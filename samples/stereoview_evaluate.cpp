@@ -294,9 +294,13 @@ TruthRow runTrueDisparities(const SceneData& sd)
     dfw->warp(sc.left, sc.right, d0, 0.5, view, mask, vd);
     holes->handle(sc.left, sc.right, 0.5, view, mask, vd);
     score(view, r.d0All, r.d0Nonocc);
+    // with D1 every pixel a camera sees is rendered: the rest no camera sees (as the
+    // synthesizer's disparity-first mode fills them)
+    cv::Ptr<sv::HoleHandler> unseen = sv::HoleHandler::create();
+    unseen->setFillMethod(sv::HoleHandler::FILL_FROM_VIEW_BACKGROUND);
     const int64 t = cv::getTickCount();
     dfw->warp(sc.left, sc.right, d0, d1, 0.5, view, mask, vd);
-    holes->handle(sc.left, sc.right, 0.5, view, mask, vd);
+    unseen->handle(sc.left, sc.right, 0.5, view, mask, vd);
     r.ms = (cv::getTickCount() - t) * 1000.0 / cv::getTickFrequency();
     score(view, r.d01All, r.d01Nonocc);
     return r;

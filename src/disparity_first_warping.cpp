@@ -27,9 +27,11 @@ void fillInvalidDisparities(Mat& D)
 //! DisparityFirstWarper::warp() on the host, the widest compiled variant this CPU runs (see
 //! disparity_first_warping.simd.hpp).
 static void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Mat& D1, double s,
-                                  float colorThreshold, float gapThreshold, bool cubic, Mat& view, Mat& H, Mat& Ds)
+                                  float colorThreshold, float gapThreshold, bool cubic, bool photometricHoles,
+                                  Mat& view, Mat& H, Mat& Ds)
 {
-    CV_CPU_DISPATCH(disparityFirstWarpCpu, (I0, I1, D0, D1, s, colorThreshold, gapThreshold, cubic, view, H, Ds),
+    CV_CPU_DISPATCH(disparityFirstWarpCpu,
+                    (I0, I1, D0, D1, s, colorThreshold, gapThreshold, cubic, photometricHoles, view, H, Ds),
                     CV_CPU_DISPATCH_MODES_ALL);
 }
 
@@ -67,7 +69,7 @@ bool crossCheckDisparitiesDevice(const UMat& D0, const UMat& D1, float gap, UMat
 }
 
 bool disparityFirstWarpDevice(const DeviceImages& im, const UMat& D0, const UMat& D1, double s, double l, double gap,
-                              int interpolation, UMat& view, UMat& hole, UMat& viewDisparity)
+                              int interpolation, bool photometricHoles, UMat& view, UMat& hole, UMat& viewDisparity)
 {
     const Size size = im.left.size();
     const int W = size.width, H = size.height;
@@ -113,15 +115,15 @@ bool disparityFirstWarpDevice(const DeviceImages& im, const UMat& D0, const UMat
     Launch t("dfw_texture", src, opts);
     return t.args(KA::ReadOnlyNoSize(im.leftPix), KA::ReadOnlyNoSize(im.rightPix), KA::ReadOnlyNoSize(D0),
                   KA::ReadOnlyNoSize(*right), KA::ReadWriteNoSize(viewDisparity), KA::WriteOnlyNoSize(view),
-                  KA::WriteOnlyNoSize(hole), H, W, fs, (float)l, fgap)
+                  KA::WriteOnlyNoSize(hole), H, W, fs, (float)l, fgap, photometricHoles ? 1 : 0)
         .run(W, H);
 }
 
 //! The public warp() on the device: validated float maps, outputs that alias no input.
 static bool ocl_disparityFirstWarp(InputArray left, InputArray right, InputArray leftDisparity,
                                    InputArray rightDisparity, double s, double l, double gap, int interpolation,
-                                   bool fillInvalid, bool crossCheck, OutputArray _view, OutputArray _holeMask,
-                                   OutputArray _viewDisparity)
+                                   bool fillInvalid, bool crossCheck, bool photometricHoles, OutputArray _view,
+                                   OutputArray _holeMask, OutputArray _viewDisparity)
 {
     const UMat D0 = leftDisparity.getUMat(), D1 = rightDisparity.empty() ? UMat() : rightDisparity.getUMat();
     if (!deviceDisparityLooksValid(D0, left.cols()) || (!D1.empty() && !deviceDisparityLooksValid(D1, left.cols())))
@@ -155,7 +157,7 @@ static bool ocl_disparityFirstWarp(InputArray left, InputArray right, InputArray
         _viewDisparity.create(left.size(), CV_32FC1);
         Ds = _viewDisparity.getUMat();
     }
-    return disparityFirstWarpDevice(im, *a0, *a1, s, l, gap, interpolation, view, hole, Ds);
+    return disparityFirstWarpDevice(im, *a0, *a1, s, l, gap, interpolation, photometricHoles, view, hole, Ds);
 }
 
 } // namespace detail
@@ -216,8 +218,8 @@ public:
         CV_OCL_RUN(_view.isUMat() && leftDisparity.isUMat() && (!haveD1 || rightDisparity.isUMat()) &&
                        leftDisparity.size() == size && (!haveD1 || rightDisparity.size() == size),
                    detail::ocl_disparityFirstWarp(left, right, leftDisparity, rightDisparity, s, colorThreshold_,
-                                                  gapThreshold_, interpolation_, fillInvalid_, crossCheck_, _view,
-                                                  _holeMask, _viewDisparity))
+                                                  gapThreshold_, interpolation_, fillInvalid_, crossCheck_,
+                                                  photometricHoles_, _view, _holeMask, _viewDisparity))
         // float copies kept per thread between calls: a fresh 0.7 MiB map per call and view cost
         // ~1.5 ms of page faults at Teddy size on the 2-core VM
         // (disparityFirstWarpCpu reads them on other threads: it gets the headers D0, D1, not these)
@@ -249,20 +251,22 @@ public:
         }
 
         detail::disparityFirstWarpCpu(I0, I1, D0, D1, s, (float)colorThreshold_, (float)gapThreshold_,
-                                      interpolation_ == INTER_CUBIC, view, H, Ds);
+                                      interpolation_ == INTER_CUBIC, photometricHoles_, view, H, Ds);
     }
 
     STEREOVIEW_IMPL_PROPERTY_CHECKED(double, ColorThreshold, colorThreshold_, checkColorThreshold(value))
     STEREOVIEW_IMPL_PROPERTY_CHECKED(double, GapThreshold, gapThreshold_, checkGapThreshold(value))
     STEREOVIEW_IMPL_PROPERTY(bool, CrossCheck, crossCheck_)
     STEREOVIEW_IMPL_PROPERTY(bool, FillInvalid, fillInvalid_)
+    STEREOVIEW_IMPL_PROPERTY(bool, PhotometricHoles, photometricHoles_)
     STEREOVIEW_IMPL_PROPERTY_CHECKED(int, Interpolation, interpolation_, checkInterpolation(value))
 
     void write(FileStorage& fs) const CV_OVERRIDE
     {
         writeFormat(fs);
         fs << "name" << getDefaultName() << "colorThreshold" << colorThreshold_ << "gapThreshold" << gapThreshold_
-           << "interpolation" << interpolation_ << "crossCheck" << (int)crossCheck_ << "fillInvalid" << (int)fillInvalid_;
+           << "interpolation" << interpolation_ << "crossCheck" << (int)crossCheck_ << "fillInvalid" << (int)fillInvalid_
+           << "photometricHoles" << (int)photometricHoles_;
     }
     void read(const FileNode& fn) CV_OVERRIDE
     {
@@ -272,13 +276,14 @@ public:
         detail::readParam(fn, "interpolation", *this, &DisparityFirstWarperImpl::setInterpolation);
         detail::readParam(fn, "crossCheck", *this, &DisparityFirstWarperImpl::setCrossCheck);
         detail::readParam(fn, "fillInvalid", *this, &DisparityFirstWarperImpl::setFillInvalid);
+        detail::readParam(fn, "photometricHoles", *this, &DisparityFirstWarperImpl::setPhotometricHoles);
     }
     String getDefaultName() const CV_OVERRIDE { return "StereoView.DisparityFirstWarper"; }
 
 private:
     double colorThreshold_, gapThreshold_;
     int interpolation_;
-    bool crossCheck_ = false, fillInvalid_ = true;
+    bool crossCheck_ = false, fillInvalid_ = true, photometricHoles_ = false;
 };
 
 } // namespace

@@ -23,7 +23,8 @@ hole mask (CV_8UC1) and, unless Ds is empty, the view's disparity Ds (CV_32FC1) 
 I0, I1 through the CV_32FC1 maps D0 and D1 (D1 empty: D0 projected to the right view), all of
 one size and allocated by the caller. */
 void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Mat& D1, double s,
-                           float colorThreshold, float gapThreshold, bool cubic, Mat& view, Mat& H, Mat& Ds);
+                           float colorThreshold, float gapThreshold, bool cubic, bool photometricHoles, Mat& view,
+                           Mat& H, Mat& Ds);
 
 #ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
 namespace {
@@ -180,6 +181,7 @@ struct Params
     int W, cn;
     float s, l, gap;
     bool cubic;
+    bool photometricHoles; // seen by both, samples further apart than l: a hole (z keeps d)
     const float* g; // luma weights (B, G, R) or 1 for grey
 };
 
@@ -221,17 +223,28 @@ void textureRow(const Params& p, const T* I0, const T* I1, const float* D0, cons
             continue;
         }
         H[x] = 0;
-        if (inL)
+        // photometric holes: both samples inside the images (whatever the visibility, which
+        // estimated maps get wrong too) and further apart than l
+        const bool test = p.photometricHoles && p0 <= Wm1 && p1 >= 0.f;
+        if (inL || test)
             p.cubic ? sampleCubic(I0, W, cn, p0, v0) : sampleLinear(I0, W, cn, p0, v0);
-        if (inR)
+        if (inR || test)
             p.cubic ? sampleCubic(I1, W, cn, p1, v1) : sampleLinear(I1, W, cn, p1, v1);
         bool blend = inL && inR;
-        if (blend)
+        if (blend || test)
         {
             float diff = 0.f;
             for (int c = 0; c < cn; c++)
                 diff += p.g[c] * std::abs(v0[c] - v1[c]);
-            blend = diff <= p.l;
+            if (test && diff > p.l)
+            {
+                // InverseWarper's hole detection: the disparity (kept in z) is doubtful
+                for (int c = 0; c < cn; c++)
+                    out[c] = T(0);
+                H[x] = 255;
+                continue;
+            }
+            blend = blend && diff <= p.l;
         }
         if (blend)
             for (int c = 0; c < cn; c++)
@@ -439,14 +452,17 @@ int textureRowSimd(const Params& p, const float* const* L, const float* const* R
         const v_float32 blend = inL & inR & (diff <= vl);
         const v_float32 useLeft = preferLeft ? inL : (inL & ~inR);
         const v_float32 any = inL | inR;
+        // photometric holes: both samples inside, further apart than l; not rendered, z keeps d
+        const v_float32 shown =
+            p.photometricHoles ? any & ~((p0 <= vWm1f) & (p1 >= vzero) & ~(diff <= vl)) : any;
         for (int c = 0; c < cn; c++)
         {
             const v_float32 one = v_select(useLeft, v0[c], v1[c]);
             const v_float32 v = v_select(blend, vs1 * v0[c] + vs * v1[c], one);
-            v_store(out[c] + x, v_select(any, v, vzero));
+            v_store(out[c] + x, v_select(shown, v, vzero));
         }
         v_store(z + x, v_select(any, d, vinv));
-        v_store(maskBuf, v_reinterpret_as_s32(any));
+        v_store(maskBuf, v_reinterpret_as_s32(shown));
         for (int i = 0; i < VL; i++)
             H[x + i] = (uchar)~maskBuf[i]; // seen lanes are all ones -> 0, the others -> 255
     }
@@ -514,7 +530,8 @@ void fillInvalidDisparities(Mat& D)
 }
 
 void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Mat& D1, double s,
-                           float colorThreshold, float gapThreshold, bool cubic, Mat& view, Mat& H, Mat& Ds)
+                           float colorThreshold, float gapThreshold, bool cubic, bool photometricHoles, Mat& view,
+                           Mat& H, Mat& Ds)
 {
     static const float gray[1] = { 1.f };
     static const float luma[3] = { kLumaB, kLumaG, kLumaR };
@@ -528,6 +545,7 @@ void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Ma
     p.gap = gapThreshold;
     p.g = p.cn == 1 ? gray : luma;
     p.cubic = cubic;
+    p.photometricHoles = photometricHoles;
     const bool is8u = CV_MAT_DEPTH(type) == CV_8U;
 
     const int cn = p.cn;

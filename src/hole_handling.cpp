@@ -250,7 +250,7 @@ void fillRow(const FillParams& p, const std::vector<detail::HoleRun>& runs, cons
 }
 
 /* FILL_FROM_VIEW_BACKGROUND on row y (after fillRow, which it overrides where it finds
-   something): each non-confident pixel looks along the 8 directions for the nearest confident
+   something): each non-confident pixel without a disparity looks along the 8 directions for the nearest confident
    pixel within R; the hits within `gap` of the smallest hit disparity (the background) give
    the colour and disparity, weighted 1 / distance. `conf` is the confidence before the fill;
    only confident pixels are read and only non-confident ones written, so rows run in
@@ -259,6 +259,8 @@ void fillRow(const FillParams& p, const std::vector<detail::HoleRun>& runs, cons
 template <typename T>
 void fillFromViewRow(const Mat& conf, Mat& V, Mat& D, int y, int R, float gap)
 {
+    // conf: 1 confident, 2 not confident without a disparity (no camera sees it: this fill),
+    // 0 not confident with a disparity (a rejected one: the cameras' fill stays)
     static const int dx[8] = { 1, -1, 0, 0, 1, 1, -1, -1 }, dy[8] = { 0, 0, 1, -1, 1, -1, 1, -1 };
     const int W = V.cols, rows = V.rows, cn = V.channels();
     const uchar* c = conf.ptr<uchar>(y);
@@ -266,7 +268,7 @@ void fillFromViewRow(const Mat& conf, Mat& V, Mat& D, int y, int R, float gap)
     float* Dy = D.ptr<float>(y);
     for (int x = 0; x < W; x++)
     {
-        if (c[x])
+        if (c[x] != 2)
             continue;
         float hd[8], hw[8];
         const T* hc[8];
@@ -281,7 +283,7 @@ void fillFromViewRow(const Mat& conf, Mat& V, Mat& D, int y, int R, float gap)
                 Y += dy[k];
                 if ((unsigned)X >= (unsigned)W || (unsigned)Y >= (unsigned)rows)
                     break;
-                if (conf.ptr<uchar>(Y)[X])
+                if (conf.ptr<uchar>(Y)[X] == 1)
                 {
                     hd[n] = D.ptr<float>(Y)[X];
                     hw[n] = 1.f / (k < 4 ? (float)t : (float)t * 1.41421356f);
@@ -448,8 +450,8 @@ private:
                     const uchar* h = H.ptr<uchar>(y);
                     const float* d = D.ptr<float>(y);
                     uchar* c = conf.ptr<uchar>(y);
-                    for (int x = 0; x < W; x++)
-                        c[x] = h[x] == 0 && d[x] >= 0.f;
+                    for (int x = 0; x < W; x++) // 1 confident, 2 no disparity, 0 a hole with one (branch-free)
+                        c[x] = (uchar)(((h[x] == 0) & (d[x] >= 0.f)) | ((d[x] < 0.f) << 1));
                 }
                 if (!info[y].runs.empty())
                     fillRow<T>(p, info[y].runs, I0.ptr<T>(y), I1.ptr<T>(y), V.ptr<T>(y), D.ptr<float>(y));

@@ -57,6 +57,11 @@ public:
         // the front end's D0, D1 have no unknown pixels (the check below fills its rejected
         // runs): no per-view pass for them
         twoSided_->setFillInvalid(false);
+        // estimated maps are wrong in places: a pixel both cameras see whose samples differ by
+        // more than l = 40 is a hole for the cameras' colour-matching fill, as in inverse mode
+        // (measured: doc/evaluation.md, issue 13)
+        twoSided_->setPhotometricHoles(true);
+        twoSided_->setColorThreshold(40.0);
         // The estimated D0, D1 get the renderer's left-right check (rejected runs take the
         // background disparity; measured: doc/evaluation.md, issue 13) once per frame in
         // CpuPath::frontEnd(), not once per view inside the warper.
@@ -347,8 +352,8 @@ private:
             {
                 const DisparityFirstWarper& w = *vs.twoSided_;
                 if (!disparityFirstWarpDevice(im, buf.checkedD0, buf.checkedD1, s, w.getColorThreshold(),
-                                              w.getGapThreshold(), w.getInterpolation(), view, buf.hole,
-                                              buf.viewDisparity))
+                                              w.getGapThreshold(), w.getInterpolation(), w.getPhotometricHoles(),
+                                              view, buf.hole, buf.viewDisparity))
                     return false;
             }
             else

@@ -312,6 +312,77 @@ TEST(DisparityFirstWarping, UnknownDisparitiesAreRenderedFromTheCameras)
     EXPECT_EQ(countNonZero(holes(both)), both.area());
 }
 
+/* setPhotometricHoles, the rule itself: a rendered pixel whose samples I0(x + s d) and
+   I1(x - (1-s) d), both inside, differ by more than colorThreshold (luma-weighted) is a hole
+   that keeps its projected disparity; every other rendered pixel stays as it was. Even
+   disparities at s = 0.5: integer sample positions, so the test recomputes the samples exactly.
+   A thin strip of the background is given a wrong disparity in both maps (the maps agree, so
+   it is projected as seen): without photometric holes it renders the wrong texture; with
+   them its inconsistent pixels become holes between right neighbours, and HoleHandler's
+   cameras' fill brings the strip much closer to the truth. Measured: printed. */
+TEST(DisparityFirstWarping, PhotometricHolesCatchAWrongDisparity)
+{
+    const Scene sc = stereoview_test::frontoParallelScene(3, Size(192, 144), 6, 20);
+    Rendered in = renderInputs(sc);
+    const Rect strip(40, 112, 3, 24); // background (d = 6), below the box
+    in.D0(strip).setTo(14.f);
+    in.D1(strip - Point(14, 0)).setTo(14.f); // the same points, matched with d = 14
+    Mat C, Dc;
+    sc.render(0.5, C, Dc);
+    const double l = 40.0;
+    Ptr<DisparityFirstWarper> w = DisparityFirstWarper::create(l, 2.0, INTER_LINEAR);
+    Mat vOff, hOff, dOff, vOn, hOn, dOn;
+    w->warp(in.I0, in.I1, in.D0, in.D1, 0.5, vOff, hOff, dOff);
+    w->setPhotometricHoles(true);
+    w->warp(in.I0, in.I1, in.D0, in.D1, 0.5, vOn, hOn, dOn);
+    int photometric = 0;
+    for (int y = 0; y < C.rows; y++)
+        for (int x = 0; x < C.cols; x++)
+        {
+            if (hOff.at<uchar>(y, x))
+            {
+                ASSERT_NE(hOn.at<uchar>(y, x), 0) << x << "," << y; // an unseen pixel stays a hole
+                continue;
+            }
+            const float d = dOff.at<float>(y, x);
+            ASSERT_EQ(d, std::floor(d)) << "an integer disparity: exact samples";
+            const int x0 = x + (int)(d / 2), x1 = x - (int)(d / 2);
+            bool inconsistent = false;
+            if (x0 < C.cols && x1 >= 0)
+            {
+                const Vec3b a = in.I0.at<Vec3b>(y, x0), b = in.I1.at<Vec3b>(y, x1);
+                const double diff = 0.114 * std::abs(a[0] - b[0]) + 0.587 * std::abs(a[1] - b[1]) +
+                                    0.299 * std::abs(a[2] - b[2]); // the module's luma weights
+                if (std::abs(diff - l) < 1e-3)
+                    continue; // on the threshold: float rounding decides
+                inconsistent = diff > l;
+            }
+            ASSERT_EQ(hOn.at<uchar>(y, x) != 0, inconsistent) << x << "," << y;
+            ASSERT_EQ(dOn.at<float>(y, x), d) << x << "," << y; // the disparity is kept
+            if (inconsistent)
+                photometric++;
+            else
+                ASSERT_EQ(vOn.at<Vec3b>(y, x), vOff.at<Vec3b>(y, x)) << x << "," << y;
+        }
+    // the wrong strip lands at x - 7 in the view; the only other inconsistent pixels are those
+    // one camera sees (the other samples the occluder: half-occlusions become holes too)
+    const Rect inView(strip.x - 7, strip.y, strip.width, strip.height);
+    EXPECT_GT(countNonZero(hOn(inView)), inView.area() / 2);
+    Mat expected = sc.visibleFromInput(0.5, true) != sc.visibleFromInput(0.5, false);
+    expected(inView).setTo(255);
+    EXPECT_EQ(countNonZero((hOn != 0) & (hOff == 0) & (expected == 0)), 0);
+    EXPECT_GT(countNonZero((hOn != 0) & (hOff == 0) & (expected != 0)), 0);
+    Ptr<HoleHandler> hh = HoleHandler::create();
+    hh->setFillMethod(HoleHandler::FILL_FROM_VIEW_BACKGROUND); // as the synthesizer: cameras' fill here
+    hh->handle(in.I0, in.I1, 0.5, vOff, hOff, dOff);
+    hh->handle(in.I0, in.I1, 0.5, vOn, hOn, dOn);
+    const double errOff = mean(stereoview_test::maxAbsDiffPerPixel(vOff, C)(inView))[0],
+                 errOn = mean(stereoview_test::maxAbsDiffPerPixel(vOn, C)(inView))[0];
+    std::printf("wrong strip: %d photometric holes, mean abs error %.2f without, %.2f with\n", photometric, errOff,
+                errOn);
+    EXPECT_LT(errOn, 0.5 * errOff);
+}
+
 TEST(DisparityFirstWarping, StereoSGBMInput)
 {
     const Scene sc = stereoview_test::frontoParallelScene(3, Size(192, 144), 6, 20);
@@ -419,8 +490,12 @@ TEST(DisparityFirstWarping, ReadWriteRoundTrip)
     EXPECT_EQ(b->getInterpolation(), (int)INTER_LINEAR);
     EXPECT_EQ(b->getGapThreshold(), 1.5);
     EXPECT_TRUE(b->getFillInvalid());
+    EXPECT_FALSE(b->getPhotometricHoles());
     a->setFillInvalid(false);
-    EXPECT_FALSE(stereoview_test::roundTrip(*a)->getFillInvalid());
+    a->setPhotometricHoles(true);
+    auto c = stereoview_test::roundTrip(*a);
+    EXPECT_FALSE(c->getFillInvalid());
+    EXPECT_TRUE(c->getPhotometricHoles());
     EXPECT_EQ(b->getDefaultName(), "StereoView.DisparityFirstWarper");
     // a node of another algorithm is refused
     Ptr<HoleHandler> hh = HoleHandler::create();

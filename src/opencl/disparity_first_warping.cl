@@ -230,7 +230,7 @@ __kernel void dfw_texture(__global const uchar* left, int left_step, int left_of
                           __global uchar* zz, int z_step, int z_offset,
                           __global uchar* view, int view_step, int view_offset,
                           __global uchar* hole, int hole_step, int hole_offset,
-                          int rows, int cols, float s, float l, float gap)
+                          int rows, int cols, float s, float l, float gap, int photometricHoles)
 {
     const int x = get_global_id(0), y = get_global_id(1), W = cols;
     if (x >= cols || y >= rows)
@@ -272,13 +272,24 @@ __kernel void dfw_texture(__global const uchar* left, int left_step, int left_of
 #endif
     float v0[CN], v1[CN];
     float diff = 0.f;
+    // photometric holes: both samples inside the images (whatever the visibility) and further
+    // apart than l
+    const bool test = photometricHoles && p0 <= (float)(W - 1) && p1 >= 0.f;
     for (int c = 0; c < CN; c++)
     {
-        v0[c] = inL ? sample(L, W, p0, c) : 0.f;
-        v1[c] = inR ? sample(R, W, p1, c) : 0.f;
+        v0[c] = inL || test ? sample(L, W, p0, c) : 0.f;
+        v1[c] = inR || test ? sample(R, W, p1, c) : 0.f;
         diff += g[c] * fabs(v0[c] - v1[c]);
     }
     const bool blend = inL && inR && diff <= l;
+    if (test && !(diff <= l))
+    {
+        // InverseWarper's hole detection: the disparity (kept in z) is doubtful
+        for (int c = 0; c < CN; c++)
+            out[c] = (DST_T)0;
+        hole[hole_offset + y * hole_step + x] = 255;
+        return;
+    }
     const bool useLeft = inL && (s <= 0.5f || !inR);
     for (int c = 0; c < CN; c++)
     {

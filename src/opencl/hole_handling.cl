@@ -233,8 +233,8 @@ __kernel void hole_fill(__global const uchar* left, int left_step, int left_offs
 }
 
 // HoleHandler::FILL_FROM_VIEW_BACKGROUND, after hole_fill (hole_handling.cpp, fillFromViewRow:
-// the same order of operations). One work-item per row; each non-confident pixel (decided on
-// disp0, the disparities before the fill) looks along the 8 directions for the nearest
+// the same order of operations). One work-item per row; each non-confident pixel without a
+// disparity (decided on disp0, the disparities before the fill) looks along the 8 directions for the nearest
 // confident pixel within R = max(16, ceil(dmax)); the hits within `gap` of the smallest hit
 // disparity give the colour and disparity, weighted 1 / distance. Only confident pixels are
 // read and only non-confident ones written, so the rows run in parallel in place.
@@ -258,8 +258,8 @@ __kernel void hole_fill_view(__global uchar* view, int view_step, int view_offse
     __global T* V = (__global T*)(view + view_offset + y * view_step);
     for (int x = 0; x < cols; x++)
     {
-        if (CONFIDENT(Hy, Dy, x))
-            continue;
+        if (CONFIDENT(Hy, Dy, x) || Dy[x] >= 0.f)
+            continue; // confident, or a hole with a disparity (hole_fill's value stays)
         float hd[8], hw[8];
         int hx[8], hy[8];
         int n = 0;

@@ -17,11 +17,12 @@ struct DfwCase
     double s;
     bool withD1;
     int interpolation;
+    bool photometricHoles;
 };
 inline void PrintTo(const DfwCase& c, std::ostream* os)
 {
     *os << c.channels << "ch_" << (c.depth == CV_8U ? "8U" : "32F") << "_s" << c.s << (c.withD1 ? "_D0D1" : "_D0")
-        << (c.interpolation == INTER_CUBIC ? "_cubic" : "_linear");
+        << (c.interpolation == INTER_CUBIC ? "_cubic" : "_linear") << (c.photometricHoles ? "_photometric" : "");
 }
 
 class OCL_DisparityFirstWarping : public ::testing::TestWithParam<DfwCase> {};
@@ -39,7 +40,8 @@ TEST_P(OCL_DisparityFirstWarping, UMatMatchesMat)
     sc.renderEnds(I0, D0, I1, D1);
     I0.convertTo(I0, p.depth);
     I1.convertTo(I1, p.depth);
-    Ptr<DisparityFirstWarper> w = DisparityFirstWarper::create(80.0, 2.0, p.interpolation);
+    Ptr<DisparityFirstWarper> w = DisparityFirstWarper::create(p.photometricHoles ? 40.0 : 80.0, 2.0, p.interpolation);
+    w->setPhotometricHoles(p.photometricHoles);
     Mat v, h, ds;
     w->warp(I0, I1, D0, p.withD1 ? D1 : Mat(), p.s, v, h, ds);
 
@@ -52,7 +54,8 @@ TEST_P(OCL_DisparityFirstWarping, UMatMatchesMat)
     const double fv = differingFraction(uv.getMat(ACCESS_READ), v, 1.0);
     const double fh = differingFraction(uh.getMat(ACCESS_READ), h);
     const double fd = differingFraction(uds.getMat(ACCESS_READ), ds);
-    std::printf("view %.4f %% > 1 level, holes %.4f %%, Ds %.4f %% differ\n", 100 * fv, 100 * fh, 100 * fd);
+    std::printf("view %.4f %% > 1 level, holes %.4f %%, Ds %.4f %% differ (holes %d)\n", 100 * fv, 100 * fh, 100 * fd,
+                countNonZero(h));
     EXPECT_LT(fv, 0.005);
     EXPECT_LT(fh, 0.005);
     EXPECT_LT(fd, 0.005);
@@ -64,15 +67,19 @@ TEST_P(OCL_DisparityFirstWarping, UMatMatchesMat)
 }
 
 INSTANTIATE_TEST_CASE_P(OCL, OCL_DisparityFirstWarping,
-                        ::testing::Values(DfwCase{ 3, CV_8U, 0.5, true, INTER_CUBIC },
-                                          DfwCase{ 3, CV_8U, 0.3, true, INTER_CUBIC },
-                                          DfwCase{ 3, CV_8U, 0.7, false, INTER_CUBIC },
-                                          DfwCase{ 3, CV_32F, 0.5, true, INTER_LINEAR },
-                                          DfwCase{ 1, CV_8U, 0.25, true, INTER_LINEAR },
-                                          DfwCase{ 1, CV_32F, 0.5, false, INTER_CUBIC },
-                                          DfwCase{ 3, CV_8U, 0.0, true, INTER_CUBIC },
-                                          DfwCase{ 3, CV_8U, 1.0, true, INTER_CUBIC },
-                                          DfwCase{ 3, CV_8U, 1.0, false, INTER_LINEAR }));
+                        ::testing::Values(DfwCase{ 3, CV_8U, 0.5, true, INTER_CUBIC, false },
+                                          DfwCase{ 3, CV_8U, 0.3, true, INTER_CUBIC, false },
+                                          DfwCase{ 3, CV_8U, 0.7, false, INTER_CUBIC, false },
+                                          DfwCase{ 3, CV_32F, 0.5, true, INTER_LINEAR, false },
+                                          DfwCase{ 1, CV_8U, 0.25, true, INTER_LINEAR, false },
+                                          DfwCase{ 1, CV_32F, 0.5, false, INTER_CUBIC, false },
+                                          DfwCase{ 3, CV_8U, 0.0, true, INTER_CUBIC, false },
+                                          DfwCase{ 3, CV_8U, 1.0, true, INTER_CUBIC, false },
+                                          DfwCase{ 3, CV_8U, 1.0, false, INTER_LINEAR, false },
+                                          // photometric holes (at the half-occlusions here)
+                                          DfwCase{ 3, CV_8U, 0.5, true, INTER_CUBIC, true },
+                                          DfwCase{ 1, CV_32F, 0.3, true, INTER_LINEAR, true },
+                                          DfwCase{ 3, CV_8U, 0.6, false, INTER_CUBIC, true }));
 
 // The left-right check on the device (estimated maps have inconsistent pixels): the checked maps
 // are the CPU's exactly (the same comparisons on the same floats, the same row fill).

@@ -100,6 +100,28 @@ class StereoviewTest(unittest.TestCase):
         # the device path matches the CPU path within the module's tolerance
         self.assertLess(cv.norm(view.get(), mat_view, cv.NORM_L1) / mat_view.size, 1.0)
 
+    def test_disparity_first_back_end(self):
+        # a constant, partly unknown disparity: the renderer's options and the view fill of
+        # HoleHandler through the bindings
+        d = np.full(self.small_left.shape[:2], 8, np.float32)
+        d[:, :4] = -1  # unknown: takes the background neighbour (setFillInvalid, default on)
+        w = cv.stereoview.DisparityFirstWarper_create()
+        self.assertTrue(w.getFillInvalid())
+        w.setPhotometricHoles(True)
+        self.assertTrue(w.getPhotometricHoles())
+        view, holes, vd = w.warp(self.small_left, self.small_right, d, d, 0.5)
+        self.assertEqual(view.shape, self.small_left.shape)
+        self.assertGreater(np.count_nonzero(holes), 0)  # a wrong disparity: photometric holes
+        hh = cv.stereoview.HoleHandler_create()
+        self.assertEqual(hh.getFillMethod(), cv.stereoview.HoleHandler_FILL_FROM_CAMERAS)
+        hh.setFillMethod(cv.stereoview.HoleHandler_FILL_FROM_VIEW_BACKGROUND)
+        self.assertEqual(hh.getFillMethod(), cv.stereoview.HoleHandler_FILL_FROM_VIEW_BACKGROUND)
+        filled, vd2 = hh.handle(self.small_left, self.small_right, 0.5, view, holes, vd)
+        self.assertTrue(np.all(vd2 >= 0))  # every hole got a disparity
+        with self.assertRaises(cv.error) as ctx:
+            hh.setFillMethod(7)
+        self.assertIn('fillMethod', str(ctx.exception))
+
     def test_bad_argument_raises_cv_error(self):
         with self.assertRaises(cv.error) as ctx:
             cv.stereoview.synthesize(self.small_left, self.small_right, s=1.5)

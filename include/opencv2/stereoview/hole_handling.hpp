@@ -54,7 +54,9 @@ Fill methods (setFillMethod()):
 - #FILL_FROM_VIEW_BACKGROUND: for the holes that neither camera sees, as
   DisparityFirstWarper leaves them (it has already taken every pixel a camera sees from that
   camera; sampling a camera at the background disparity there returns the occluder's colour).
-  Each hole pixel looks along the 8 directions (rows, columns, diagonals) for the nearest
+  It applies to the hole pixels whose viewDisparity is #INVALID_DISPARITY (nothing was projected
+  there); a hole pixel with a disparity (one a photometric test rejected: InverseWarper, or
+  DisparityFirstWarper::setPhotometricHoles) keeps the cameras' fill. Each such pixel looks along the 8 directions (rows, columns, diagonals) for the nearest
   confident view pixel, at most R = max(16, ceil(dmax)) pixels away (dmax: the largest
   confident disparity, as for Bw); of the pixels found, those within gapThreshold of the
   smallest disparity among them (the background) give the colour and the disparity, averaged

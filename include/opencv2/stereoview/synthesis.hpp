@@ -18,10 +18,12 @@ enum WarpingMode
     FORWARD_WARPING = 0, //!< the paper's path 1: D0 once (s = 0), splat I0 (ForwardWarper), hole handling
     INVERSE_WARPING = 1, //!< Ds per view, blend I0 and I1, hole detection, hole handling
     /** Forward path from both cameras: D0 (front end at s = 0) and D1 (front end at s = 1, the
-    right view's disparity, guide image I1) once per frame, then per view only
-    DisparityFirstWarper (with its left-right check on: projection, texture from both cameras)
-    and hole handling. Not in the paper; runs on the CPU (UMat outputs too). The `disparity`
-    output of synthesize() is D0. */
+    right view's disparity, guide image I1) once per frame and checked left-right, then per view
+    only DisparityFirstWarper (projection, texture from both cameras; photometric holes on,
+    colorThreshold 40) and HoleHandler with HoleHandler::FILL_FROM_VIEW_BACKGROUND (holes no
+    camera sees take the view's background; the photometric ones the cameras' colour match).
+    Not in the paper; on the CPU and, with UMat outputs, on the device. The `disparity` output of
+    synthesize() is D0. Measured: doc/evaluation.md, issue 13. */
     DISPARITY_FIRST_WARPING = 2
 };
 

@@ -154,6 +154,18 @@ public:
     HoleHandler::FILL_FROM_VIEW_BACKGROUND: mean NRMSE all 1.16 off, 1.11 on (Teddy 1.13 and 0.75). */
     CV_WRAP virtual bool getFillInvalid() const = 0;
     CV_WRAP virtual void setFillInvalid(bool fillInvalid) = 0;
+    /** Photometric holes (default off): a rendered view pixel whose two samples (I0 at
+    x + s*d, I1 at x - (1-s)*d, both inside their images) differ by more than `colorThreshold`
+    is a hole, InverseWarper's hole detection, whichever camera the maps say sees it (estimated
+    maps get visibility wrong as often as disparity). Its viewDisparity keeps the projected
+    value, so that HoleHandler (either fill method) fills it from the cameras with its colour
+    match. For estimated maps; true maps are right where the cameras' exposures disagree.
+    ViewSynthesizer's #DISPARITY_FIRST_WARPING turns it on with colorThreshold 40. Measured
+    (`stereoview_evaluate`, forward, mean NRMSE all / nonocc of the six 2005 scenes, see
+    doc/evaluation.md): tr 3.62 / 2.54 off, 3.48 / 2.37 on; sgm 2.71 / 1.82 off, 2.61 / 1.52 on;
+    l = 25 / 40 / 60 on: tr 3.51 / 3.48 / 3.49, sgm 2.64 / 2.61 / 2.61. */
+    CV_WRAP virtual bool getPhotometricHoles() const = 0;
+    CV_WRAP virtual void setPhotometricHoles(bool photometricHoles) = 0;
     /** Texture interpolation: cv::INTER_CUBIC (default; Keys a = -0.75, mean NRMSE nonocc 0.555
     vs 0.596 linear on the six 2005 scenes with true D0, D1) or cv::INTER_LINEAR. */
     CV_WRAP virtual int getInterpolation() const = 0;
