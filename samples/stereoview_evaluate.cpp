@@ -290,14 +290,16 @@ TruthRow runTrueDisparities(const SceneData& sd)
     sv::ForwardWarper::create(sv::ForwardWarper::FROM_LEFT)->warp(sc.left, sc.right, d0, 0.5, view, mask, vd);
     holes->handle(sc.left, sc.right, 0.5, view, mask, vd);
     score(view, r.splatAll, r.splatNonocc);
-    cv::Ptr<sv::DisparityFirstWarper> dfw = sv::DisparityFirstWarper::create();
-    dfw->warp(sc.left, sc.right, d0, 0.5, view, mask, vd);
-    holes->handle(sc.left, sc.right, 0.5, view, mask, vd);
-    score(view, r.d0All, r.d0Nonocc);
-    // with D1 every pixel a camera sees is rendered: the rest no camera sees (as the
-    // synthesizer's disparity-first mode fills them)
+    // the disparity-first renderer takes every pixel a camera sees from that camera (without
+    // D1, the right view's pixels D0 does not describe take the background neighbour): the
+    // holes left no camera sees, and take the view's background (as in the synthesizer's
+    // disparity-first mode)
     cv::Ptr<sv::HoleHandler> unseen = sv::HoleHandler::create();
     unseen->setFillMethod(sv::HoleHandler::FILL_FROM_VIEW_BACKGROUND);
+    cv::Ptr<sv::DisparityFirstWarper> dfw = sv::DisparityFirstWarper::create();
+    dfw->warp(sc.left, sc.right, d0, 0.5, view, mask, vd);
+    unseen->handle(sc.left, sc.right, 0.5, view, mask, vd);
+    score(view, r.d0All, r.d0Nonocc);
     const int64 t = cv::getTickCount();
     dfw->warp(sc.left, sc.right, d0, d1, 0.5, view, mask, vd);
     unseen->handle(sc.left, sc.right, 0.5, view, mask, vd);

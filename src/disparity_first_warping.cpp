@@ -28,10 +28,11 @@ void fillInvalidDisparities(Mat& D)
 //! disparity_first_warping.simd.hpp).
 static void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Mat& D1, double s,
                                   float colorThreshold, float gapThreshold, bool cubic, bool photometricHoles,
-                                  Mat& view, Mat& H, Mat& Ds)
+                                  bool fillRightOnly, Mat& view, Mat& H, Mat& Ds)
 {
     CV_CPU_DISPATCH(disparityFirstWarpCpu,
-                    (I0, I1, D0, D1, s, colorThreshold, gapThreshold, cubic, photometricHoles, view, H, Ds),
+                    (I0, I1, D0, D1, s, colorThreshold, gapThreshold, cubic, photometricHoles, fillRightOnly, view,
+                     H, Ds),
                     CV_CPU_DISPATCH_MODES_ALL);
 }
 
@@ -41,7 +42,7 @@ namespace {
 //! The device buffers of the renderer, per thread.
 struct DisparityFirstDeviceBuffers
 {
-    UMat c0, c1, d1, f0, f1;
+    UMat c0, c1, d1, f0, f1, p1; // p1: D0 projected to the right view, unknown pixels filled
 };
 
 String disparityFirstOpts(int cn, int depth, int interpolation)
@@ -69,7 +70,8 @@ bool crossCheckDisparitiesDevice(const UMat& D0, const UMat& D1, float gap, UMat
 }
 
 bool disparityFirstWarpDevice(const DeviceImages& im, const UMat& D0, const UMat& D1, double s, double l, double gap,
-                              int interpolation, bool photometricHoles, UMat& view, UMat& hole, UMat& viewDisparity)
+                              int interpolation, bool photometricHoles, bool fillInvalid, UMat& view, UMat& hole,
+                              UMat& viewDisparity)
 {
     const Size size = im.left.size();
     const int W = size.width, H = size.height;
@@ -88,6 +90,7 @@ bool disparityFirstWarpDevice(const DeviceImages& im, const UMat& D0, const UMat
         return true;
     }
     const UMat* right = &D1;
+    bool projectRight = !D1.empty();
     if (D1.empty())
     {
         // the right camera's disparity: D0 projected to s = 1, cracks closed (as the CPU path)
@@ -98,6 +101,16 @@ bool disparityFirstWarpDevice(const DeviceImages& im, const UMat& D0, const UMat
                  .run(H, 0))
             return false;
         right = &d1;
+        if (fillInvalid)
+        {
+            // the right camera's own pixels (D0 does not describe them): the background
+            // neighbour, projected like a given D1 (the CPU path's fillRightOnly)
+            UMat& p1 = deviceScratch<DisparityFirstDeviceBuffers>().p1;
+            if (!fillInvalidDisparitiesDevice(d1, p1))
+                return false;
+            right = &p1;
+            projectRight = true;
+        }
     }
     if (s == 1.0)
     {
@@ -109,7 +122,7 @@ bool disparityFirstWarpDevice(const DeviceImages& im, const UMat& D0, const UMat
     }
     Launch p("dfw_project", src, opts);
     if (!p.args(KA::ReadOnlyNoSize(D0), KA::ReadOnlyNoSize(*right), KA::WriteOnlyNoSize(viewDisparity), H, W, -fs,
-                1.f - fs, D1.empty() ? 0 : 1, fgap)
+                1.f - fs, projectRight ? 1 : 0, fgap)
              .run(H, 0))
         return false;
     Launch t("dfw_texture", src, opts);
@@ -157,7 +170,8 @@ static bool ocl_disparityFirstWarp(InputArray left, InputArray right, InputArray
         _viewDisparity.create(left.size(), CV_32FC1);
         Ds = _viewDisparity.getUMat();
     }
-    return disparityFirstWarpDevice(im, *a0, *a1, s, l, gap, interpolation, photometricHoles, view, hole, Ds);
+    return disparityFirstWarpDevice(im, *a0, *a1, s, l, gap, interpolation, photometricHoles, fillInvalid, view, hole,
+                                    Ds);
 }
 
 } // namespace detail
@@ -251,7 +265,7 @@ public:
         }
 
         detail::disparityFirstWarpCpu(I0, I1, D0, D1, s, (float)colorThreshold_, (float)gapThreshold_,
-                                      interpolation_ == INTER_CUBIC, photometricHoles_, view, H, Ds);
+                                      interpolation_ == INTER_CUBIC, photometricHoles_, fillInvalid_, view, H, Ds);
     }
 
     STEREOVIEW_IMPL_PROPERTY_CHECKED(double, ColorThreshold, colorThreshold_, checkColorThreshold(value))

@@ -21,10 +21,11 @@ void fillInvalidDisparities(Mat& D);
 /** DisparityFirstWarper::warp() on the host, after the left-right check: view (of I0's type),
 hole mask (CV_8UC1) and, unless Ds is empty, the view's disparity Ds (CV_32FC1) of the pair
 I0, I1 through the CV_32FC1 maps D0 and D1 (D1 empty: D0 projected to the right view), all of
-one size and allocated by the caller. */
+one size and allocated by the caller. fillRightOnly (D1 empty): the pixels of the right view
+that D0 does not describe take the background neighbour, and the right camera projects them. */
 void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Mat& D1, double s,
-                           float colorThreshold, float gapThreshold, bool cubic, bool photometricHoles, Mat& view,
-                           Mat& H, Mat& Ds);
+                           float colorThreshold, float gapThreshold, bool cubic, bool photometricHoles,
+                           bool fillRightOnly, Mat& view,                            Mat& H, Mat& Ds);
 
 #ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
 namespace {
@@ -530,8 +531,8 @@ void fillInvalidDisparities(Mat& D)
 }
 
 void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Mat& D1, double s,
-                           float colorThreshold, float gapThreshold, bool cubic, bool photometricHoles, Mat& view,
-                           Mat& H, Mat& Ds)
+                           float colorThreshold, float gapThreshold, bool cubic, bool photometricHoles,
+                           bool fillRightOnly, Mat& view,                            Mat& H, Mat& Ds)
 {
     static const float gray[1] = { 1.f };
     static const float luma[3] = { kLumaB, kLumaG, kLumaR };
@@ -549,8 +550,13 @@ void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Ma
     const bool is8u = CV_MAT_DEPTH(type) == CV_8U;
 
     const int cn = p.cn;
+    // D1 empty: the right camera's disparity is D0 projected to s = 1; with fillRightOnly its
+    // unknown pixels (seen by the right camera only) take the background neighbour, and it is
+    // projected to the view like a given D1
+    const bool projectD1 = haveD1 || fillRightOnly;
     parallel_for_(Range(0, I0.rows), [&](const Range& r) {
         std::vector<float> zbuf(W), rbuf(W);
+        std::vector<uchar> unknown(fillRightOnly && !haveD1 ? W : 0);
         ProjectScratch proj(W);
         float* z = zbuf.data();
 #if CV_SIMD
@@ -580,6 +586,12 @@ void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Ma
                 std::fill(rbuf.begin(), rbuf.end(), INVALID_DISPARITY);
                 projectRow(d0, W, -1.f, p.gap, rbuf.data(), proj);
                 closeCracks(rbuf.data(), W, p.gap);
+                if (fillRightOnly)
+                {
+                    for (int x = 0; x < W; x++)
+                        unknown[x] = rbuf[x] < 0.f;
+                    fillBackground(rbuf.data(), unknown.data(), W);
+                }
                 d1 = rbuf.data();
             }
             if (s == 0.0 || s == 1.0)
@@ -596,7 +608,7 @@ void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Ma
             }
             std::fill(zbuf.begin(), zbuf.end(), INVALID_DISPARITY);
             projectRow(d0, W, -p.s, p.gap, z, proj);
-            if (haveD1)
+            if (projectD1)
                 projectRow(d1, W, 1.f - p.s, p.gap, z, proj);
             closeCracks(z, W, p.gap);
             int x0 = 0;

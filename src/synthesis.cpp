@@ -353,7 +353,7 @@ private:
                 const DisparityFirstWarper& w = *vs.twoSided_;
                 if (!disparityFirstWarpDevice(im, buf.checkedD0, buf.checkedD1, s, w.getColorThreshold(),
                                               w.getGapThreshold(), w.getInterpolation(), w.getPhotometricHoles(),
-                                              view, buf.hole, buf.viewDisparity))
+                                              w.getFillInvalid(), view, buf.hole, buf.viewDisparity))
                     return false;
             }
             else

@@ -120,6 +120,15 @@ TEST(DisparityFirstWarping, FrontoParallelPlanesGiveTheTrueView)
             EXPECT_LE(maxErr, 1.0);
             // holes only where the truth is disoccluded for the cameras used, or at an edge
             EXPECT_EQ(countNonZero((holes != 0) & (seen != 0) & (edges == 0)), 0);
+            if (!withD1)
+            {
+                // the pixels only the right camera sees: D0 does not describe them, the fill
+                // of unknown pixels gives them the background (exact here), so they are rendered
+                Mat rightOnly = sc.visibleFromInput(s, false) & ~sc.visibleFromInput(s, true);
+                erode(rightOnly, rightOnly, Mat::ones(1, 3, CV_8U));
+                ASSERT_GT(countNonZero(rightOnly & (edges == 0)), 100);
+                EXPECT_EQ(countNonZero((holes != 0) & (rightOnly != 0) & (edges == 0)), 0);
+            }
             // the projected disparity is the true one where rendered
             Mat dErr;
             absdiff(Ds, Dc, dErr);
@@ -169,7 +178,22 @@ TEST(DisparityFirstWarping, SlantedPlaneHasNoCracks)
         absdiff(Ds, Dc, dErr);
         double maxD = 0;
         minMaxLoc(dErr, nullptr, &maxD, nullptr, nullptr, rendered);
-        EXPECT_LE(maxD, 1e-3);
+        // With D0 alone the right view's last ~12 columns are unknown to D0; setFillInvalid
+        // gives them the background neighbour's d (constant 11.8 where the plane goes on
+        // falling), and near the right border that guess wins the z-buffer by a little
+        // (measured 0.015 px at s = 0.5). Without the fill the projection is exact.
+        EXPECT_LE(maxD, 0.03);
+        {
+            Ptr<DisparityFirstWarper> exact = DisparityFirstWarper::create();
+            exact->setInterpolation(INTER_LINEAR);
+            exact->setFillInvalid(false);
+            Mat v3, h3, D3;
+            exact->warp(in.I0, in.I1, in.D0, Mat(), s, v3, h3, D3);
+            absdiff(D3, Dc, dErr);
+            minMaxLoc(dErr, nullptr, &maxD, nullptr, nullptr, (h3 == 0) & (inner != 0));
+            EXPECT_LE(maxD, 1e-3);
+            EXPECT_EQ(countNonZero((h3 != 0) & (inner != 0)), 0);
+        }
         // the paper's single-pixel splat leaves the cracks (the reason for this warper)
         Mat v2, h2;
         ForwardWarper::create()->warp(in.I0, in.I1, in.D0, s, v2, h2);

@@ -100,8 +100,10 @@ quality of a single view. Per view:
    (1-s)*I0 + s*I1; seen by both but inconsistent, or by one only: that camera (the nearer one,
    s <= 0.5 = left, when both see it); seen by neither: a hole.
 Without D1, the right camera's disparity is D0 projected to s = 1 (steps 1 and 2 with D0
-alone); the right-only parts of the right view are then unknown, so the right camera sees
-only what D0 describes.
+alone). Its unknown pixels are the parts of the right view that the left camera does not see:
+with setFillInvalid() (default) they take the background neighbour on their row, as unknown
+pixels of a given map do, and this map is projected to the view like a given D1; without it
+the right camera sees only what D0 describes.
 What is left (disocclusions, borders) is a hole for HoleHandler: holeMask 255, view pixel 0,
 viewDisparity #INVALID_DISPARITY. s = 0 gives I0 and s = 1 gives I1 back exactly, without
 holes (viewDisparity = D0 at s = 0, D1 at s = 1, D0 projected to s = 1 without D1).
@@ -149,9 +151,11 @@ public:
     each run of invalid pixels on a row of D0 and of D1 takes the smaller (background) of the
     valid disparities at its two ends (the one there is at the image border), as DIBR renderers
     fill the invalid pixels of StereoSGBM; the cameras then render those pixels, which a hole
-    filler can only guess. Off: invalid pixels project nothing. Measured with the true D0, D1
-    of the six 2005 scenes, whose unknown truth is invalid, and
-    HoleHandler::FILL_FROM_VIEW_BACKGROUND: mean NRMSE all 1.16 off, 1.11 on (Teddy 1.13 and 0.75). */
+    filler can only guess. Without D1 the same goes for the right view's pixels that D0 does not
+    describe (see the class description). Off: invalid pixels project nothing. Measured with
+    the true D0, D1 of the six 2005 scenes, whose unknown truth is invalid, and
+    HoleHandler::FILL_FROM_VIEW_BACKGROUND: mean NRMSE all 1.16 off, 1.11 on (Teddy 1.13 and
+    0.75); with the true D0 alone 1.82 off (cameras' fill), 1.60 on (view fill). */
     CV_WRAP virtual bool getFillInvalid() const = 0;
     CV_WRAP virtual void setFillInvalid(bool fillInvalid) = 0;
     /** Photometric holes (default off): a rendered view pixel whose two samples (I0 at
