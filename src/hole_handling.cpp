@@ -36,6 +36,8 @@
 // only at hole pixels (O(1) each).
 #include "hole_handling.hpp"
 #include "warping.hpp" // sampleLinear
+
+#include <cstring>
 #include "hole_handling.simd.hpp"
 #include "hole_handling.simd_declarations.hpp"
 
@@ -439,19 +441,28 @@ private:
         // Pass 2: fill only the runs (cost proportional to the number of holes).
         // FILL_FROM_VIEW_BACKGROUND (not at s = 0, 1) keeps the confidence of the rows first.
         const bool fromView = fillMethod_ == FILL_FROM_VIEW_BACKGROUND && s > 0.0 && s < 1.0;
+        // kept per thread between calls: a fresh buffer per call is a fresh mapping of pages
+        // (measured 0.1 ms of page faults a call at Teddy size)
+        thread_local Mat confBuf;
         Mat conf;
         if (fromView)
-            conf.create(V.size(), CV_8UC1);
+        {
+            confBuf.create(V.size(), CV_8UC1);
+            conf = confBuf;
+        }
         parallel_for_(Range(0, rows), [&](const Range& r) {
             for (int y = r.start; y < r.end; y++)
             {
                 if (fromView)
                 {
-                    const uchar* h = H.ptr<uchar>(y);
+                    // 1 confident; in the runs (the non-confident pixels): 2 without a
+                    // disparity, 0 with one
                     const float* d = D.ptr<float>(y);
                     uchar* c = conf.ptr<uchar>(y);
-                    for (int x = 0; x < W; x++) // 1 confident, 2 no disparity, 0 a hole with one (branch-free)
-                        c[x] = (uchar)(((h[x] == 0) & (d[x] >= 0.f)) | ((d[x] < 0.f) << 1));
+                    std::memset(c, 1, W);
+                    for (const detail::HoleRun& run : info[y].runs)
+                        for (int x = run.a; x < run.b; x++)
+                            c[x] = d[x] < 0.f ? 2 : 0;
                 }
                 if (!info[y].runs.empty())
                     fillRow<T>(p, info[y].runs, I0.ptr<T>(y), I1.ptr<T>(y), V.ptr<T>(y), D.ptr<float>(y));
