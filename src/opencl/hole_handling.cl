@@ -83,6 +83,15 @@ inline T toT(float v)
 #endif
 }
 
+//! The largest confident disparity of the view, from hole_scan's row maxima (-1 if none).
+inline float largestConfident(__global const float* rowMax, int rows)
+{
+    float maxD = -1.f;
+    for (int i = 0; i < rows; i++)
+        maxD = MAXV(maxD, rowMax[i]);
+    return maxD;
+}
+
 // disp0: the disparities before the fill (confidence is decided on them); dispOut may be the
 // same buffer as the caller's map (only run pixels are written). bwOut[0] = Bw used.
 __kernel void hole_fill(__global const uchar* left, int left_step, int left_offset,
@@ -97,9 +106,7 @@ __kernel void hole_fill(__global const uchar* left, int left_step, int left_offs
     const int y = get_global_id(0);
     if (y >= rows)
         return;
-    float maxD = -1.f;
-    for (int i = 0; i < rows; i++)
-        maxD = MAXV(maxD, rowMax[i]);
+    const float maxD = largestConfident(rowMax, rows);
     const int bw = borderWidth >= 0 ? borderWidth : (maxD > 0.f ? (int)ceil(maxD) : 0);
     const REAL eps = (REAL)1e-9;
     const int leftBand = min(cols, (int)ceil(((REAL)1 - s) * bw - eps));
@@ -247,9 +254,7 @@ __kernel void hole_fill_view(__global uchar* view, int view_step, int view_offse
     const int y = get_global_id(0);
     if (y >= rows)
         return;
-    float maxD = -1.f;
-    for (int i = 0; i < rows; i++)
-        maxD = MAXV(maxD, rowMax[i]);
+    const float maxD = largestConfident(rowMax, rows);
     const int R = min(maxD > 16.f ? (int)ceil(maxD) : 16, max(cols, rows));
     const int dx[8] = { 1, -1, 0, 0, 1, 1, -1, -1 }, dy[8] = { 0, 0, 1, -1, 1, -1, 1, -1 };
     __global const uchar* Hy = hole + hole_offset + y * hole_step;
