@@ -33,7 +33,9 @@
 //   replicated border. At s = 0 (s = 1) the view is the left (right) camera, which sees every
 //   pixel of it: all lookups go to that image (at x itself), so the end views are exact.
 // Cost: one read-only scan of mask and disparity per row (validation, runs, Bw), then work
-// only at hole pixels (O(1) each).
+// only at hole pixels (O(1) each). FILL_FROM_VIEW_BACKGROUND (the public header) adds a
+// confidence row per row with holes and a search of at most 8 R steps per hole pixel that no
+// camera sees (R = max(16, ceil(dmax))).
 #include "hole_handling.hpp"
 #include "warping.hpp" // sampleLinear
 
@@ -252,12 +254,12 @@ void fillRow(const FillParams& p, const std::vector<detail::HoleRun>& runs, cons
 }
 
 /* FILL_FROM_VIEW_BACKGROUND on row y (after fillRow, which it overrides where it finds
-   something): each non-confident pixel without a disparity looks along the 8 directions for the nearest confident
-   pixel within R; the hits within `gap` of the smallest hit disparity (the background) give
-   the colour and disparity, weighted 1 / distance. `conf` is the confidence before the fill;
-   only confident pixels are read and only non-confident ones written, so rows run in
-   parallel. The device form is hole_fill_view in src/opencl/hole_handling.cl (same order of
-   operations). */
+   something): each non-confident pixel without a disparity looks along the 8 directions for
+   the nearest confident pixel within R; the hits within `gap` of the smallest hit disparity
+   (the background) give the colour and disparity, weighted 1 / distance. `conf` is the
+   confidence before the fill; only confident pixels are read and only non-confident ones
+   written, so rows run in parallel. The device form is hole_fill_view in
+   src/opencl/hole_handling.cl (same order of operations). */
 template <typename T>
 void fillFromViewRow(const Mat& conf, Mat& V, Mat& D, int y, int R, float gap)
 {
@@ -441,8 +443,7 @@ private:
         // Pass 2: fill only the runs (cost proportional to the number of holes).
         // FILL_FROM_VIEW_BACKGROUND (not at s = 0, 1) keeps the confidence of the rows first.
         const bool fromView = fillMethod_ == FILL_FROM_VIEW_BACKGROUND && s > 0.0 && s < 1.0;
-        // kept per thread between calls: a fresh buffer per call is a fresh mapping of pages
-        // (measured 0.1 ms of page faults a call at Teddy size)
+        // kept per thread between calls, as the warpers' buffers (no allocation per view)
         thread_local Mat confBuf;
         Mat conf;
         if (fromView)
