@@ -25,7 +25,7 @@ one size and allocated by the caller. fillRightOnly (D1 empty): the pixels of th
 that D0 does not describe take the background neighbour, and the right camera projects them. */
 void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Mat& D1, double s,
                            float colorThreshold, float gapThreshold, bool cubic, bool photometricHoles,
-                           bool fillRightOnly, Mat& view,                            Mat& H, Mat& Ds);
+                           bool fillRightOnly, Mat& view, Mat& H, Mat& Ds);
 
 #ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
 namespace {
@@ -280,6 +280,14 @@ void fillBackground(float* d, const uchar* flag, int W)
     }
 }
 
+//! The runs of invalid pixels of row d take the background neighbour (flag: W bytes of scratch).
+void fillInvalidRow(float* d, uchar* flag, int W)
+{
+    for (int x = 0; x < W; x++)
+        flag[x] = d[x] < 0.f;
+    fillBackground(d, flag, W);
+}
+
 #if CV_SIMD
 //! mx[i] = the largest D over [i - kEdgeRadius + 1, i + kEdgeRadius] (clamped): the edge test of sees().
 void windowMax(const float* D, int W, float* mx)
@@ -522,17 +530,14 @@ void fillInvalidDisparities(Mat& D)
         std::vector<uchar> bad(W);
         for (int y = r.start; y < r.end; y++)
         {
-            float* d = D.ptr<float>(y);
-            for (int x = 0; x < W; x++)
-                bad[x] = d[x] < 0.f;
-            fillBackground(d, bad.data(), W);
+            fillInvalidRow(D.ptr<float>(y), bad.data(), W);
         }
     });
 }
 
 void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Mat& D1, double s,
                            float colorThreshold, float gapThreshold, bool cubic, bool photometricHoles,
-                           bool fillRightOnly, Mat& view,                            Mat& H, Mat& Ds)
+                           bool fillRightOnly, Mat& view, Mat& H, Mat& Ds)
 {
     static const float gray[1] = { 1.f };
     static const float luma[3] = { kLumaB, kLumaG, kLumaR };
@@ -587,11 +592,7 @@ void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Ma
                 projectRow(d0, W, -1.f, p.gap, rbuf.data(), proj);
                 closeCracks(rbuf.data(), W, p.gap);
                 if (fillRightOnly)
-                {
-                    for (int x = 0; x < W; x++)
-                        unknown[x] = rbuf[x] < 0.f;
-                    fillBackground(rbuf.data(), unknown.data(), W);
-                }
+                    fillInvalidRow(rbuf.data(), unknown.data(), W);
                 d1 = rbuf.data();
             }
             if (s == 0.0 || s == 1.0)

@@ -260,11 +260,17 @@ void fillRow(const FillParams& p, const std::vector<detail::HoleRun>& runs, cons
    confidence before the fill; only confident pixels are read and only non-confident ones
    written, so rows run in parallel. The device form is hole_fill_view in
    src/opencl/hole_handling.cl (same order of operations). */
+//! Codes of the confidence rows of FILL_FROM_VIEW_BACKGROUND.
+enum ViewFillConfidence : uchar
+{
+    HOLE_WITH_DISPARITY = 0, //!< not confident, has a disparity (a rejected one): the cameras' fill stays
+    CONFIDENT = 1,
+    HOLE_UNSEEN = 2 //!< not confident, no disparity (nothing projected there): this fill
+};
+
 template <typename T>
 void fillFromViewRow(const Mat& conf, Mat& V, Mat& D, int y, int R, float gap)
 {
-    // conf: 1 confident, 2 not confident without a disparity (no camera sees it: this fill),
-    // 0 not confident with a disparity (a rejected one: the cameras' fill stays)
     static const int dx[8] = { 1, -1, 0, 0, 1, 1, -1, -1 }, dy[8] = { 0, 0, 1, -1, 1, -1, 1, -1 };
     const int W = V.cols, rows = V.rows, cn = V.channels();
     const uchar* c = conf.ptr<uchar>(y);
@@ -272,7 +278,7 @@ void fillFromViewRow(const Mat& conf, Mat& V, Mat& D, int y, int R, float gap)
     float* Dy = D.ptr<float>(y);
     for (int x = 0; x < W; x++)
     {
-        if (c[x] != 2)
+        if (c[x] != HOLE_UNSEEN)
             continue;
         float hd[8], hw[8];
         const T* hc[8];
@@ -287,7 +293,7 @@ void fillFromViewRow(const Mat& conf, Mat& V, Mat& D, int y, int R, float gap)
                 Y += dy[k];
                 if ((unsigned)X >= (unsigned)W || (unsigned)Y >= (unsigned)rows)
                     break;
-                if (conf.ptr<uchar>(Y)[X] == 1)
+                if (conf.ptr<uchar>(Y)[X] == CONFIDENT)
                 {
                     hd[n] = D.ptr<float>(Y)[X];
                     hw[n] = 1.f / (k < 4 ? (float)t : (float)t * 1.41421356f);
@@ -456,14 +462,13 @@ private:
             {
                 if (fromView)
                 {
-                    // 1 confident; in the runs (the non-confident pixels): 2 without a
-                    // disparity, 0 with one
+                    // the runs are the non-confident pixels
                     const float* d = D.ptr<float>(y);
                     uchar* c = conf.ptr<uchar>(y);
-                    std::memset(c, 1, W);
+                    std::memset(c, CONFIDENT, W);
                     for (const detail::HoleRun& run : info[y].runs)
                         for (int x = run.a; x < run.b; x++)
-                            c[x] = d[x] < 0.f ? 2 : 0;
+                            c[x] = d[x] < 0.f ? HOLE_UNSEEN : HOLE_WITH_DISPARITY;
                 }
                 if (!info[y].runs.empty())
                     fillRow<T>(p, info[y].runs, I0.ptr<T>(y), I1.ptr<T>(y), V.ptr<T>(y), D.ptr<float>(y));
