@@ -34,8 +34,9 @@ static const char* kUsage =
     "                         one (default: the paper's tsukuba,venus,teddy,cones where\n"
     "                         present, else all)\n"
     "  --aggregators list     subset of sq,sh,bo,tr,aw,sgm (default the paper's five)\n"
-    "  --sgm P1,P2[,g[,paths[,w]]]  parameters of sgm: penalties, P2 gradient scale,\n"
-    "                         4 or 8 paths, cost window (default: its create() defaults)\n"
+    "  --sgm P1,P2[,g[,paths[,win[,dw[,dt]]]]]  parameters of sgm: penalties, P2 gradient\n"
+    "                         scale, 4 or 8 paths, cost window, derivative weight and\n"
+    "                         truncation (default: its create() defaults)\n"
     "  --modes list           subset of splat,forward,inverse (default all three): splat =\n"
     "                         the paper's forward path (FORWARD_WARPING, D0 splat), forward =\n"
     "                         D0 and D1 once, DisparityFirstWarper (DISPARITY_FIRST_WARPING)\n"
@@ -168,7 +169,7 @@ std::string mdTable(const std::vector<Row>& rows)
 }
 
 // --- one combination ------------------------------------------------------------------------
-//! --sgm P1,P2[,gradientScale[,paths[,windowSize]]]: parameters of the sgm aggregator (empty: its defaults).
+//! --sgm P1,P2[,gradientScale[,paths[,windowSize[,derivativeWeight[,derivativeTruncation]]]]]: parameters of the sgm aggregator (empty: its defaults).
 std::vector<std::string> g_sgmParams;
 
 cv::Ptr<sv::CostAggregator> makeAggregator(const std::string& agg)
@@ -189,6 +190,10 @@ cv::Ptr<sv::CostAggregator> makeAggregator(const std::string& agg)
             sgm->setNumPaths(std::stoi(p[3]));
         if (p.size() > 4)
             sgm->setWindowSize(std::stoi(p[4]));
+        if (p.size() > 5)
+            sgm->setDerivativeWeight(std::stod(p[5]));
+        if (p.size() > 6)
+            sgm->setDerivativeTruncation(std::stoi(p[6]));
     }
     return a;
 }

@@ -54,33 +54,26 @@ void sgmPathAggregation(const SgmCostSource& source, const Mat& guide, const Sgm
     CV_CPU_DISPATCH(sgmPathAggregation, (source, guide, p, lut, volume, disparity), CV_CPU_DISPATCH_MODES_ALL);
 }
 
-void sgmCostBlock(const ImagePlanes& left, const ImagePlanes& right, double s, int S, int truncation, int R, int B,
-                  int k, int part, Mat& buffer)
+void sgmCostBlock(const SgmCostInputs& in, int B, int k, int part, Mat& buffer)
 {
-    CV_CPU_DISPATCH(sgmCostBlock, (left, right, s, S, truncation, R, B, k, part, buffer), CV_CPU_DISPATCH_MODES_ALL);
+    CV_CPU_DISPATCH(sgmCostBlock, (in, B, k, part, buffer), CV_CPU_DISPATCH_MODES_ALL);
 }
 
-//! The module's TAD cost (optionally box-filtered), rounded to 8 bits, per block of rows.
+//! The aggregator's matching cost (SgmCostInputs), rounded to 8 bits, per block of rows.
 class TadCostSource CV_FINAL : public SgmCostSource
 {
 public:
-    TadCostSource(const ImagePlanes& left, const ImagePlanes& right, double s, int S, int truncation, int radius)
-        : left_(left), right_(right), s_(s), S_(S), t_(truncation), R_(radius)
-    {
-    }
+    explicit TadCostSource(const SgmCostInputs& in) : in_(in) {}
     int blockRows() const CV_OVERRIDE { return 16; }
     //! Groups of 16 disparities (whole 16-byte lane groups: few shared cache lines).
-    int blockParts() const CV_OVERRIDE { return (S_ + 15) / 16; }
+    int blockParts() const CV_OVERRIDE { return (in_.S + 15) / 16; }
     void computeBlock(int k, int part, Mat& buffer) const CV_OVERRIDE
     {
-        sgmCostBlock(left_, right_, s_, S_, t_, R_, blockRows(), k, part, buffer);
+        sgmCostBlock(in_, blockRows(), k, part, buffer);
     }
 
 private:
-    const ImagePlanes& left_;
-    const ImagePlanes& right_;
-    const double s_;
-    const int S_, t_, R_;
+    const SgmCostInputs in_;
 };
 
 // ---- OpenCL host code (kernels: src/opencl/aggregation_semiglobal.cl) -----------------------
@@ -89,15 +82,19 @@ private:
 struct SgmDeviceBuffers
 {
     UMat plane, boxed, cost, sum, guide, lut, padMask;
+    UMat dLeft, dRight, dPlane; // the luma derivatives and one packed plane of their TAD
 };
 
 /** The front end of semiGlobalAggregate() on the device: the 8-bit cost volume from the packed
 TAD planes (box-filtered as the CPU source when R > 0), one launch per path direction, then the
 WTA (and sub-pixel fit): one work-item per path line, 16 disparity lanes per vector as the CPU
 path's AVX2 variant. Holds an 8-bit and a 16-bit W x H x Sp volume on the device. */
-bool ocl_semiGlobalAggregate(const DeviceImages& im, const Mat& guide, const SgmParams& p, double s, int truncation,
-                             int R, bool subpixel, UMat& disparity)
+bool ocl_semiGlobalAggregate(const DeviceImages& im, const Mat& guide, const SgmParams& p, const SgmCostInputs& c,
+                             bool subpixel, UMat& disparity)
 {
+    const double s = c.s;
+    const int truncation = c.truncation, R = c.R;
+    const bool derivative = c.derivativeWeight > 0.f;
     const Size size = im.left.size();
     const int W = size.width, H = size.height, Sp = sgmPaddedRange(p.S), cn = im.left.channels();
     const String opts = format("-D SP=%d%s", Sp, subpixel ? " -D SUBPIXEL" : "");
@@ -113,6 +110,9 @@ bool ocl_semiGlobalAggregate(const DeviceImages& im, const Mat& guide, const Sgm
     pad.colRange(p.S, Sp).setTo(kSgmInf); // lanes d >= S never win a minimum
     pad.copyTo(b.padMask);
 
+    if (derivative &&
+        !(lumaDerivativeDevice(im.leftPix, cn, b.dLeft) && lumaDerivativeDevice(im.rightPix, cn, b.dRight)))
+        return false;
     CostLattice lattice;
     const bool useLattice = lattice.init(im.leftPix, im.rightPix, cn, s, kPack);
     for (int d0 = 0; d0 < p.S; d0 += kPack)
@@ -120,6 +120,14 @@ bool ocl_semiGlobalAggregate(const DeviceImages& im, const Mat& guide, const Sgm
         if (!tadCostPacked(im.leftPix, im.rightPix, cn, d0, kPack, s, truncation, useLattice ? &lattice : nullptr,
                            b.plane))
             return false;
+        if (derivative)
+        {
+            if (!tadCostPacked(b.dLeft, b.dRight, 1, d0, kPack, s, c.derivativeTruncation, nullptr, b.dPlane))
+                return false;
+            Launch blend("sgm_blend_cost", src, opts);
+            if (!blend.args(KA::ReadWrite(b.plane), KA::ReadOnlyNoSize(b.dPlane), c.derivativeWeight).run(W, H))
+                return false;
+        }
         if (R > 0 && !deviceBoxPass(b.plane, R, kPack, b.boxed, nullptr))
             return false;
         Launch l("sgm_store_cost", src, opts);
@@ -151,6 +159,18 @@ void checkNumPaths(int numPaths)
     if (numPaths != 4 && numPaths != 8)
         CV_Error_(Error::StsOutOfRange, ("stereoview: SemiGlobalAggregator numPaths = %d; accepted: 4 or 8", numPaths));
 }
+void checkDerivativeWeight(double w)
+{
+    if (!(w >= 0.0 && w <= 1.0))
+        CV_Error_(Error::StsOutOfRange,
+                  ("stereoview: SemiGlobalAggregator derivativeWeight = %g must be in [0, 1] (0: the TAD alone)", w));
+}
+void checkDerivativeTruncation(int t)
+{
+    if (t < 1 || t > 255)
+        CV_Error_(Error::StsOutOfRange,
+                  ("stereoview: SemiGlobalAggregator derivativeTruncation = %d must be in [1, 255] grey levels", t));
+}
 void checkGradientScale(double gradientScale)
 {
     if (!(gradientScale >= 0) || !std::isfinite(gradientScale))
@@ -162,12 +182,15 @@ void checkGradientScale(double gradientScale)
 class SemiGlobalAggregatorImpl CV_FINAL : public SemiGlobalAggregator, public VolumeAggregation
 {
 public:
-    SemiGlobalAggregatorImpl(int numPaths, int P1, int P2, double gradientScale, int windowSize)
+    SemiGlobalAggregatorImpl(int numPaths, int P1, int P2, double gradientScale, int windowSize,
+                             double derivativeWeight, int derivativeTruncation)
     {
         setNumPaths(numPaths);
         setPenalties(P1, P2);
         setGradientScale(gradientScale);
         setWindowSize(windowSize);
+        setDerivativeWeight(derivativeWeight);
+        setDerivativeTruncation(derivativeTruncation);
     }
 
     void setGuideImage(InputArray image) CV_OVERRIDE
@@ -195,12 +218,15 @@ public:
     void setP2(int P2) CV_OVERRIDE { setPenalties(P1_, P2); }
     STEREOVIEW_IMPL_PROPERTY_CHECKED(int, NumPaths, numPaths_, checkNumPaths(value))
     STEREOVIEW_IMPL_PROPERTY_CHECKED(double, GradientScale, gamma_, checkGradientScale(value))
+    STEREOVIEW_IMPL_PROPERTY_CHECKED(double, DerivativeWeight, derivativeWeight_, checkDerivativeWeight(value))
+    STEREOVIEW_IMPL_PROPERTY_CHECKED(int, DerivativeTruncation, derivativeTruncation_, checkDerivativeTruncation(value))
 
     void write(FileStorage& fs) const CV_OVERRIDE
     {
         writeFormat(fs);
         fs << "name" << getDefaultName() << "windowSize" << windowSize_ << "numPaths" << numPaths_ << "P1" << P1_
-           << "P2" << P2_ << "gradientScale" << gamma_;
+           << "P2" << P2_ << "gradientScale" << gamma_ << "derivativeWeight" << derivativeWeight_
+           << "derivativeTruncation" << derivativeTruncation_;
     }
     void read(const FileNode& fn) CV_OVERRIDE
     {
@@ -209,6 +235,11 @@ public:
         setNumPaths((int)fn["numPaths"]);
         setPenalties((int)fn["P1"], (int)fn["P2"]);
         setGradientScale((double)fn["gradientScale"]);
+        // written before the derivative cost existed: that aggregator's cost, the TAD alone
+        const bool hasDerivative = !fn["derivativeWeight"].empty();
+        setDerivativeWeight(hasDerivative ? (double)fn["derivativeWeight"] : 0.0);
+        if (hasDerivative)
+            setDerivativeTruncation((int)fn["derivativeTruncation"]);
     }
 
     void estimateWinners(const ImagePlanes& left, const ImagePlanes& right, double s, int S, int truncation,
@@ -216,7 +247,18 @@ public:
     {
         CV_INSTRUMENT_REGION();
         const SgmParams p = params(left.size(), S);
-        TadCostSource source(left, right, s, S, truncation, windowSize_ / 2);
+        SgmCostInputs in = costInputs(s, S, truncation);
+        in.left = &left;
+        in.right = &right;
+        thread_local ImagePlanes dLeft, dRight; // kept: no page faults per call
+        if (in.derivativeWeight > 0.f)
+        {
+            lumaDerivative(left, dLeft);
+            lumaDerivative(right, dRight);
+            in.dLeft = &dLeft;
+            in.dRight = &dRight;
+        }
+        TadCostSource source(in);
         // The volume is kept between calls: a fresh 506 MiB volume (1080p, S = 128) cost about
         // 1.5 s of page faults per call on this VM. A second caller of the same instance at the
         // same time gets a volume of its own.
@@ -233,10 +275,23 @@ public:
     {
         CV_INSTRUMENT_REGION();
         const SgmParams p = params(im.left.size(), S);
-        return ocl_semiGlobalAggregate(im, guide_, p, s, truncation, windowSize_ / 2, subpixel, rawDisparity);
+        return ocl_semiGlobalAggregate(im, guide_, p, costInputs(s, S, truncation), subpixel, rawDisparity);
     }
 
 private:
+    //! The cost settings of one call (the planes are the caller's).
+    SgmCostInputs costInputs(double s, int S, int truncation) const
+    {
+        SgmCostInputs in;
+        in.s = s;
+        in.S = S;
+        in.truncation = truncation;
+        in.R = windowSize_ / 2;
+        in.derivativeWeight = (float)derivativeWeight_;
+        in.derivativeTruncation = derivativeTruncation_;
+        return in;
+    }
+
     //! The checked parameters of one call on images of `size` with S disparities.
     SgmParams params(Size size, int S) const
     {
@@ -295,8 +350,8 @@ private:
         P2_ = P2;
     }
 
-    int numPaths_ = 8, P1_ = 64, P2_ = 2048, windowSize_ = 5;
-    double gamma_ = 64.0;
+    int numPaths_ = 8, P1_ = 64, P2_ = 2048, windowSize_ = 3, derivativeTruncation_ = 3;
+    double gamma_ = 64.0, derivativeWeight_ = 0.5;
     Mat guide_; // CV_8UC1 luma of the guide image
     mutable std::mutex volumeMutex_;
     mutable Mat volume_; // the summed path costs of the last call, reused
@@ -320,9 +375,11 @@ void semiGlobalAggregate(const SgmCostSource& source, const Mat& guide, const Sg
 } // namespace detail
 
 Ptr<SemiGlobalAggregator> SemiGlobalAggregator::create(int numPaths, int P1, int P2, double gradientScale,
-                                                       int windowSize)
+                                                       int windowSize, double derivativeWeight,
+                                                       int derivativeTruncation)
 {
-    return makePtr<detail::SemiGlobalAggregatorImpl>(numPaths, P1, P2, gradientScale, windowSize);
+    return makePtr<detail::SemiGlobalAggregatorImpl>(numPaths, P1, P2, gradientScale, windowSize, derivativeWeight,
+                                                     derivativeTruncation);
 }
 
 }} // namespace cv::stereoview

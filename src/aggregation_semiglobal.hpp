@@ -23,6 +23,22 @@ struct SgmParams
     int numPaths = 8;
 };
 
+/** The semi-global aggregator's matching cost at view position s: the module's TAD of the colour
+planes, blended with the TAD of the luma derivative planes (lumaDerivative()) as
+(1 - w) TAD + w TAD', where TAD' truncates at `derivativeTruncation` grey levels (both on the
+0..255 scale); then an optional box of radius R. w = 0: the TAD alone (dLeft/dRight unused). */
+struct SgmCostInputs
+{
+    const ImagePlanes* left = nullptr;
+    const ImagePlanes* right = nullptr;
+    const ImagePlanes* dLeft = nullptr;
+    const ImagePlanes* dRight = nullptr;
+    double s = 0.0;
+    int S = 1, truncation = 32, R = 0;
+    float derivativeWeight = 0.f;
+    int derivativeTruncation = 1;
+};
+
 //! Disparity lanes per 16-bit vector and the padded range.
 inline int sgmPaddedRange(int S) { return (S + 15) / 16 * 16; }
 

@@ -17,11 +17,10 @@ each guide step g = 0..255; `volume` and `disparity` allocated by the caller. */
 void sgmPathAggregation(const SgmCostSource& source, const Mat& guide, const SgmParams& p, const int* lut,
                         Mat& volume, Mat& disparity);
 
-/** Part `part` (disparities 16 part .. 16 part + 15) of block `k` of the module's TAD cost
-(optionally box-filtered, radius R), rounded to 8 bits, for S disparities (SgmCostSource::
-computeBlock() of blocks of B rows). */
-void sgmCostBlock(const ImagePlanes& left, const ImagePlanes& right, double s, int S, int truncation, int R, int B,
-                  int k, int part, Mat& buffer);
+/** Part `part` (disparities 16 part .. 16 part + 15) of block `k` of the cost `in` (TAD, or
+TAD blended with the derivative TAD, optionally box-filtered), rounded to 8 bits
+(SgmCostSource::computeBlock() of blocks of B rows). */
+void sgmCostBlock(const SgmCostInputs& in, int B, int k, int part, Mat& buffer);
 
 #ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
 namespace {
@@ -348,6 +347,22 @@ private:
     Mat block_[2];
 };
 
+//! a = a + w (b - a), the cost blend of SgmCostInputs (sgm_blend_cost on the device).
+inline void blendCostRow(float* a, const float* b, float w, int W)
+{
+    int x = 0;
+#if CV_SIMD
+    const v_float32 vw = vx_setall_f32(w);
+    for (; x <= W - v_float32::nlanes; x += v_float32::nlanes)
+    {
+        const v_float32 va = vx_load(a + x);
+        v_store(a + x, v_fma(vw, vx_load(b + x) - va, va));
+    }
+#endif
+    for (; x < W; x++)
+        a[x] = fmaAsSimd(w, b[x] - a[x], a[x]);
+}
+
 } // namespace
 
 void sgmPathAggregation(const SgmCostSource& source, const Mat& guide, const SgmParams& p, const int* lut,
@@ -357,9 +372,12 @@ void sgmPathAggregation(const SgmCostSource& source, const Mat& guide, const Sgm
     agg.run();
 }
 
-void sgmCostBlock(const ImagePlanes& left, const ImagePlanes& right, double s, int S, int truncation, int R, int B,
-                  int k, int part, Mat& buffer)
+void sgmCostBlock(const SgmCostInputs& in, int B, int k, int part, Mat& buffer)
 {
+    const ImagePlanes& left = *in.left;
+    const ImagePlanes& right = *in.right;
+    const double s = in.s;
+    const int S = in.S, truncation = in.truncation, R = in.R;
     const int H = left.rows(), W = left.cols();
     const int Sp = sgmPaddedRange(S), G = 16;
     const int y0 = k * B, y1 = std::min(H, y0 + B);
@@ -381,7 +399,17 @@ void sgmCostBlock(const ImagePlanes& left, const ImagePlanes& right, double s, i
     {
         Mat fc = R > 0 ? fcost.rowRange(0, c1 - c0) : fcost.rowRange(j * B, j * B + (c1 - c0));
         for (int y = c0; y < c1; y++)
-            tadCostRow(left, right, y, d0 + j, s, truncation, fc.ptr<float>(y - c0));
+        {
+            float* c = fc.ptr<float>(y - c0);
+            tadCostRow(left, right, y, d0 + j, s, truncation, c);
+            if (in.derivativeWeight > 0.f)
+            {
+                thread_local std::vector<float> dc;
+                dc.resize(W);
+                tadCostRow(*in.dLeft, *in.dRight, y, d0 + j, s, in.derivativeTruncation, dc.data());
+                blendCostRow(c, dc.data(), in.derivativeWeight, W);
+            }
+        }
         if (R > 0)
         {
             Mat out = fagg.rowRange(j * B, j * B + (y1 - y0));

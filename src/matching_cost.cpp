@@ -14,6 +14,31 @@ void tadCostRow(const ImagePlanes& left, const ImagePlanes& right, int y, int d,
     CV_CPU_DISPATCH(tadCostRow, (left, right, y, d, s, truncation, cost), CV_CPU_DISPATCH_MODES_ALL);
 }
 
+static void lumaDerivativeRow(const ImagePlanes& im, int y, float* out)
+{
+    CV_CPU_DISPATCH(lumaDerivativeRow, (im, y, out), CV_CPU_DISPATCH_MODES_ALL);
+}
+
+void lumaDerivative(const ImagePlanes& im, ImagePlanes& out)
+{
+    CV_Assert(im.channels() == 1 || im.channels() == 3);
+    const int H = im.rows(), W = im.cols(), pad = im.pad;
+    out.pad = pad;
+    out.storage.resize(1);
+    out.planes.resize(1);
+    out.storage[0].create(H, W + 2 * pad, CV_32F);
+    out.planes[0] = out.storage[0](Rect(pad, 0, W, H));
+    parallel_for_(Range(0, H), [&](const Range& r) {
+        for (int y = r.start; y < r.end; y++)
+        {
+            float* row = out.planes[0].ptr<float>(y);
+            lumaDerivativeRow(im, y, row);
+            std::fill(row - pad, row, row[0]);
+            std::fill(row + W, row + W + pad, row[W - 1]);
+        }
+    });
+}
+
 // ---- OpenCL host code (kernels: src/opencl/matching_cost.cl) --------------------------------
 
 namespace {
@@ -108,6 +133,14 @@ bool tadCostPacked(const UMat& L, const UMat& R, int cn, int d0, int npack, doub
     Launch l("tad_cost_x4", ocl::stereoview::matching_cost_oclsrc, opts);
     return l.args(KA::ReadOnlyNoSize(L), KA::ReadOnlyNoSize(R), KA::WriteOnly(cost), iL, fL, iR, fR, scale, trunc)
         .run((L.cols + 3) / 4, L.rows);
+}
+
+bool lumaDerivativeDevice(const UMat& pix, int cn, UMat& out)
+{
+    out.create(pix.size(), CV_32FC1);
+    Launch l("luma_derivative", ocl::stereoview::matching_cost_oclsrc,
+             format("-D CN=%d -D SRC_T=float -D NPACK=%d", cn, kPack));
+    return l.args(KA::ReadOnlyNoSize(pix), KA::WriteOnly(out)).run(pix.cols, pix.rows);
 }
 
 //! TruncatedAbsoluteDifference::compute() on the device: one cost plane (CV_32FC1 UMat).

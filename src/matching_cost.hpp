@@ -29,6 +29,12 @@ Shared by TruncatedAbsoluteDifference::compute() and the estimator's plane sweep
 void tadCostRow(const ImagePlanes& left, const ImagePlanes& right, int y, int d, double s,
                 int truncation, float* cost);
 
+/** The horizontal derivative of the luma of `im` (B, G, R or grey planes), the second matching
+cost of the semi-global aggregator: out(x) = (Y(x+1) - Y(x-1)) / 2 with the columns clamped at
+the borders, Y = kLumaR R + (kLumaG G + kLumaB B) in one fma chain (a grey plane is its own Y).
+One plane with the padding of `im` (replicated), so tadCostRow() reads it as a grey image. */
+void lumaDerivative(const ImagePlanes& im, ImagePlanes& out);
+
 /** The (integer, fraction) split of a sample offset, as tadCostRow() makes it for the samples
 x + s*d (left) and x - (1-s)*d (right): i = floor(offset), f = offset - i rounded to float,
 in double, f in [0, 1). An offset within 1e-9 of an integer is that integer (f = 0): s*d in
@@ -55,6 +61,9 @@ inline void splitOffset(double offset, int& i, float& f)
 
 //! Interleaved image -> float (CN=1) or float4 B,G,R,0 (CN=3) pixels (to_pixels).
 bool toPixels(const UMat& src, UMat& dst);
+
+//! lumaDerivative() on the device (luma_derivative): to_pixels() output -> CV_32FC1.
+bool lumaDerivativeDevice(const UMat& pix, int cn, UMat& out);
 
 //! The input pair on the device, as given and as to_pixels() output (kept per thread).
 struct DeviceImages

@@ -11,6 +11,8 @@ CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN
 void tadCostRow(const ImagePlanes& left, const ImagePlanes& right, int y, int d, double s,
                 int truncation, float* cost);
 
+void lumaDerivativeRow(const ImagePlanes& im, int y, float* out);
+
 #ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
 namespace {
 
@@ -96,6 +98,31 @@ void tadCostRow(const ImagePlanes& left, const ImagePlanes& right, int y, int d,
         cost[x] = scalarAt(x);
 }
 
+
+void lumaDerivativeRow(const ImagePlanes& im, int y, float* out)
+{
+    const int W = im.cols(), cn = im.channels();
+    const float* B = im.planes[0].ptr<float>(y);
+    const float* G = cn == 3 ? im.planes[1].ptr<float>(y) : B;
+    const float* R = cn == 3 ? im.planes[2].ptr<float>(y) : B;
+    // Y = kLumaR R + (kLumaG G + kLumaB B), one fma chain as the device's luma_derivative
+    auto luma = [&](int x) {
+        return cn == 3 ? fmaAsSimd(kLumaR, R[x], fmaAsSimd(kLumaG, G[x], kLumaB * B[x])) : B[x];
+    };
+    if (W == 1)
+    {
+        out[0] = 0.f;
+        return;
+    }
+    float prev = luma(0), cur = prev, next = luma(1);
+    for (int x = 0; x < W; x++)
+    {
+        out[x] = 0.5f * (next - prev);
+        prev = cur;
+        cur = next;
+        next = luma(std::min(x + 2, W - 1));
+    }
+}
 
 #endif // CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
 

@@ -188,7 +188,7 @@ TEST(SemiGlobal, RecoversUntexturedPlaneWhereSquareFails)
     const double bconst = bad(SemiGlobalAggregator::create(8, 64, 2048, 0.0, 5)); // large constant P2
     std::cout << "untextured interior bad > 1 px: sq " << bsq << ", sgm " << bsgm << ", sgm 4 paths " << bsgm4
               << ", sgm P2 = 128 constant " << bsmall << ", sgm P2 = 2048 constant " << bconst << std::endl;
-    // Measured: sq 0.69, sgm 0.00, 4 paths 0.00, P2 = 128 constant 0.00, P2 = 2048 constant 0.89
+    // Measured: sq 0.69, sgm 0.00, 4 paths 0.00, P2 = 128 constant 0.00, P2 = 2048 constant 0.87
     // (margins: sq > 0.5, sgm < 0.05). Without the adaptation the large P2 keeps the background
     // disparity across the plane's 6-px textured frame: the gradient at its outline is what lets
     // the default settings jump there.
@@ -281,11 +281,20 @@ TEST(SemiGlobal, RejectsBadParameters)
     expectError([] { SemiGlobalAggregator::create(8, 16, 128, -1.0); }, { "gradientScale = -1", ">= 0" });
     expectError([] { SemiGlobalAggregator::create(8, 16, 128, std::nan("")); }, { "gradientScale", "finite" });
     expectError([] { SemiGlobalAggregator::create(8, 16, 128, 0.0, 4); }, { "windowSize" });
+    expectError([] { SemiGlobalAggregator::create(8, 16, 128, 0.0, 3, -0.1); }, { "derivativeWeight = -0.1", "[0, 1]" });
+    expectError([] { SemiGlobalAggregator::create(8, 16, 128, 0.0, 3, 1.5); }, { "derivativeWeight = 1.5" });
+    expectError([] { SemiGlobalAggregator::create(8, 16, 128, 0.0, 3, std::nan("")); }, { "derivativeWeight = nan" });
+    expectError([] { SemiGlobalAggregator::create(8, 16, 128, 0.0, 3, 0.5, 0); }, { "derivativeTruncation = 0" });
+    expectError([] { SemiGlobalAggregator::create(8, 16, 128, 0.0, 3, 0.5, 256); }, { "derivativeTruncation = 256" });
     Ptr<SemiGlobalAggregator> a = SemiGlobalAggregator::create();
     expectError([&] { a->setP1(a->getP2() + 1); }, { "P2 = 2048", ">= P1 = 2049" });
     expectError([&] { a->setNumPaths(16); }, { "numPaths = 16" });
+    expectError([&] { a->setDerivativeWeight(2.0); }, { "derivativeWeight = 2" });
+    expectError([&] { a->setDerivativeTruncation(-3); }, { "derivativeTruncation = -3" });
     EXPECT_EQ(a->getP1(), 64); // unchanged after a rejected set
     EXPECT_EQ(a->getNumPaths(), 8);
+    EXPECT_EQ(a->getDerivativeWeight(), 0.5);
+    EXPECT_EQ(a->getDerivativeTruncation(), 3);
     Mat cost(10, 10, CV_32F, Scalar(1)), out;
     expectError([&] { a->aggregate(cost, out); }, { "sgm", "whole cost volume", "front end" });
     EXPECT_THROW(createCostAggregator("sgmx"), cv::Exception);
@@ -318,13 +327,24 @@ TEST(SemiGlobal, DeterministicAcrossThreadCounts)
 
 TEST(SemiGlobal, PersistsAndIsFoundByName)
 {
-    Ptr<SemiGlobalAggregator> a = SemiGlobalAggregator::create(4, 9, 300, 2.5, 5);
+    Ptr<SemiGlobalAggregator> a = SemiGlobalAggregator::create(4, 9, 300, 2.5, 5, 0.25, 7);
     auto b = stereoview_test::roundTrip(*a);
     EXPECT_EQ(b->getNumPaths(), 4);
     EXPECT_EQ(b->getP1(), 9);
     EXPECT_EQ(b->getP2(), 300);
     EXPECT_EQ(b->getGradientScale(), 2.5);
     EXPECT_EQ(b->getWindowSize(), 5);
+    EXPECT_EQ(b->getDerivativeWeight(), 0.25);
+    EXPECT_EQ(b->getDerivativeTruncation(), 7);
+
+    // a file written before the derivative cost existed: its aggregator had the TAD alone
+    const String old = "%YAML:1.0\n---\nformat: 1\nname: \"StereoView.SemiGlobalAggregator\"\nwindowSize: 5\n"
+                       "numPaths: 8\nP1: 64\nP2: 2048\ngradientScale: 64.\n";
+    FileStorage fs(old, FileStorage::READ | FileStorage::MEMORY);
+    Ptr<SemiGlobalAggregator> c = SemiGlobalAggregator::create();
+    c->read(fs.root());
+    EXPECT_EQ(c->getDerivativeWeight(), 0.0);
+    EXPECT_EQ(c->getWindowSize(), 5);
 
     // inside the estimator and the synthesizer
     Ptr<DisparityEstimator> e = DisparityEstimator::create(a, 32), e2 = DisparityEstimator::create();
@@ -340,6 +360,108 @@ TEST(SemiGlobal, PersistsAndIsFoundByName)
     ASSERT_FALSE(va.empty());
     EXPECT_EQ(va->getNumPaths(), 4);
     EXPECT_EQ(va->getWindowSize(), 5);
+}
+
+/** The 8-bit cost of the aggregator at (x, y, d), computed here in double from its definition
+(cost_aggregation.hpp): (1 - w) TAD + w TAD', TAD' on the luma derivative (Y(x+1) - Y(x-1)) / 2
+with clamped columns, both samples linearly interpolated with replicated borders. */
+int referenceCost(const Mat& L, const Mat& R, int y, int x, int d, double s, int t, double w, int td)
+{
+    const int W = L.cols;
+    const double lw[3] = { 0.114, 0.587, 0.299 };
+    auto px = [&](const Mat& im, int xx, int c) { return (double)im.at<Vec3b>(y, std::min(std::max(xx, 0), W - 1))[c]; };
+    auto luma = [&](const Mat& im, int xx) { return lw[0] * px(im, xx, 0) + lw[1] * px(im, xx, 1) + lw[2] * px(im, xx, 2); };
+    auto deriv = [&](const Mat& im, int xx) {
+        xx = std::min(std::max(xx, 0), W - 1);
+        return 0.5 * (luma(im, xx + 1) - luma(im, xx - 1));
+    };
+    auto sample = [&](const std::function<double(int)>& f, double pos) {
+        const double fl = std::floor(pos + 1e-12);
+        const double fr = pos - fl;
+        const double a = f((int)fl);
+        return fr < 1e-9 ? a : a + fr * (f((int)fl + 1) - a);
+    };
+    const double xl = x + s * d, xr = x - (1.0 - s) * d;
+    double tad = 0;
+    for (int c = 0; c < 3; c++)
+        tad += lw[c] * std::abs(sample([&](int i) { return px(L, i, c); }, xl) - sample([&](int i) { return px(R, i, c); }, xr));
+    tad = 255.0 / t * std::min(tad, (double)t);
+    double tadD = std::abs(sample([&](int i) { return deriv(L, i); }, xl) - sample([&](int i) { return deriv(R, i); }, xr));
+    tadD = 255.0 / td * std::min(tadD, (double)td);
+    return std::min(255, (int)std::floor((1 - w) * tad + w * tadD + 0.5));
+}
+
+// The matching cost itself: with P1 = P2 = 0 every path cost is the pixel's cost
+// (L_r(p, d) = C(p, d)), so the WTA of the estimator (no window, no median) is the per-pixel
+// argmin of C. Checked against referenceCost() for the TAD alone, the derivative alone and the
+// blend, on and off the sample lattice.
+TEST(SemiGlobal, CostIsTheBlendOfTadAndDerivativeTad)
+{
+    const Mat L = stereoview_test::randomImage(Size(48, 10), CV_8UC3, 11);
+    Mat R;
+    GaussianBlur(L, R, Size(3, 1), 0); // not a shifted copy: every pixel has a cost profile of its own
+    double worst = 1.0;
+    for (double w : { 0.0, 1.0, 0.5 })
+        for (double s : { 0.0, 0.3, 0.5 })
+        {
+            const int S = 9, t = 32, td = 5;
+            Ptr<DisparityEstimator> est =
+                DisparityEstimator::create(SemiGlobalAggregator::create(4, 0, 0, 0.0, 1, w, td), S, t, false);
+            Mat d;
+            est->compute(L, R, d, s);
+            int same = 0, n = 0;
+            for (int y = 0; y < L.rows; y++)
+                for (int x = 0; x < L.cols; x++)
+                {
+                    int best = 0, bestCost = 1 << 30;
+                    for (int k = 0; k < S; k++)
+                    {
+                        const int c = referenceCost(L, R, y, x, k, s, t, w, td);
+                        if (c < bestCost)
+                        {
+                            bestCost = c;
+                            best = k;
+                        }
+                    }
+                    same += d.at<float>(y, x) == (float)best;
+                    n++;
+                }
+            // float against double rounds a few costs across a half, which can move a tie:
+            // measured 100 % equal in every case; bound 98 %
+            EXPECT_GE(same, 0.98 * n) << "w=" << w << " s=" << s << ": " << same << " of " << n;
+            worst = std::min(worst, same / (double)n);
+        }
+    std::printf("sgm WTA of the cost against the reference: at least %.2f %% equal\n", 100 * worst);
+}
+
+// What the derivative term is for: a right image brighter by a constant (exposure, vignetting)
+// leaves every TAD saturated at its truncation, while the derivative does not see the offset.
+TEST(SemiGlobal, DerivativeCostHoldsUnderABrightnessOffset)
+{
+    stereoview_test::Scene sc = stereoview_test::layeredScene(3);
+    Mat L, R, truth, dr;
+    sc.renderEnds(L, truth, R, dr);
+    Mat brighter = R + Scalar::all(40);
+    Mat visible = sc.leftVisibleInRight();
+    erode(visible, visible, Mat(), Point(-1, -1), 2);
+    auto bad = [&](double w, const Mat& right) {
+        Mat d;
+        DisparityEstimator::create(SemiGlobalAggregator::create(8, 64, 2048, 64.0, 3, w, 3), 32)->compute(L, right, d, 0.0);
+        Mat e = abs(d - truth) > 1.f;
+        return countNonZero(e & visible) / (double)countNonZero(visible);
+    };
+    const double tadSame = bad(0.0, R), tadOffset = bad(0.0, brighter), derivOffset = bad(1.0, brighter),
+                 blendOffset = bad(0.5, brighter), blendSame = bad(0.5, R);
+    std::printf("sgm bad > 1 px, right image +40: TAD %.3f (%.3f without offset), derivative %.3f, default blend %.3f "
+                "(%.3f without offset)\n",
+                tadOffset, tadSame, derivOffset, blendOffset, blendSame);
+    // measured: TAD 0.002 -> 0.860 with the offset, derivative alone 0.032, default blend 0.075
+    // (0.004 without the offset); margins about 10x on the good side, 0.5 on the failing one
+    EXPECT_LT(tadSame, 0.05);
+    EXPECT_LT(blendOffset, 0.2);
+    EXPECT_LT(blendSame, 0.05);
+    EXPECT_GT(tadOffset, 0.5);
+    EXPECT_LT(derivOffset, 0.05);
 }
 
 // Tiny and degenerate inputs: one-row and two-column images, S = 1 and S = width - 1, grey,
@@ -371,9 +493,9 @@ TEST(SemiGlobal, ExtremeSizesAndInputs)
     DisparityEstimator::create(createCostAggregator("sgm"), 16)->compute(c, c, d, 0.5);
     EXPECT_EQ(countNonZero(d), 0);
     // a window larger than the image is refused with its name
-    Mat small(4, 30, CV_8UC3, Scalar::all(0));
+    Mat small(2, 30, CV_8UC3, Scalar::all(0));
     expectError([&] { DisparityEstimator::create(createCostAggregator("sgm"), 8)->compute(small, small, d, 0.0); },
-                { "windowSize = 5" });
+                { "windowSize = 3" });
 }
 
 } // namespace

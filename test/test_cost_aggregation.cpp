@@ -458,7 +458,7 @@ TEST(AggregatorRegistry, NamesGuidesAndDefaultWindows)
                         { "bo", "boundary", "StereoView.BoundaryGuidedAggregator", true, 21 },
                         { "tr", "truncated", "StereoView.TruncatedWindowsAggregator", false, 33 },
                         { "aw", "adaptive", "StereoView.AdaptiveWeightsAggregator", true, 33 },
-                        { "sgm", "semiglobal", "StereoView.SemiGlobalAggregator", true, 5 } };
+                        { "sgm", "semiglobal", "StereoView.SemiGlobalAggregator", true, 3 } };
     ASSERT_EQ(getCostAggregatorNames().size(), sizeof(table) / sizeof(table[0]));
     for (const E& e : table)
     {

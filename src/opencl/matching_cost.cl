@@ -30,6 +30,29 @@ __kernel void to_pixels(__global const uchar* src, int src_step, int src_offset,
     ((__global PIX*)(dst + dst_offset + y * dst_step))[x] = v;
 }
 
+// The horizontal luma derivative (lumaDerivative() in matching_cost.cpp), the semi-global
+// aggregator's second cost: out(x) = (Y(x+1) - Y(x-1)) / 2, columns clamped at the borders,
+// Y = LUMA_R R + (LUMA_G G + LUMA_B B) as the CPU's fma chain; a grey pixel is its own Y.
+inline float lumaOf(PIX p)
+{
+#if CN == 3
+    return fma(LUMA_R, p.z, fma(LUMA_G, p.y, LUMA_B * p.x));
+#else
+    return p;
+#endif
+}
+
+__kernel void luma_derivative(__global const uchar* src, int src_step, int src_offset,
+                              __global uchar* dst, int dst_step, int dst_offset, int rows, int cols)
+{
+    const int x = get_global_id(0), y = get_global_id(1);
+    if (x >= cols || y >= rows)
+        return;
+    __global const PIX* row = PIX_PTR(src, src_step, src_offset, y);
+    const float a = lumaOf(row[max(x - 1, 0)]), b = lumaOf(row[min(x + 1, cols - 1)]);
+    ((__global float*)(dst + dst_offset + y * dst_step))[x] = 0.5f * (b - a);
+}
+
 inline PIX sampleRow(__global const PIX* row, int cols, int x, int i, float f)
 {
     const PIX a = row[clamp(x + i, 0, cols - 1)];

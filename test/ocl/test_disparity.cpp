@@ -86,11 +86,13 @@ TEST(OCL_Disparity, SubpixelMatchesMat)
                 double mx = 0;
                 minMaxLoc(diff, nullptr, &mx);
                 // measured worst 1.4e-4 for the paper's five (float rounding of the aggregated costs);
-                // sgm rounds its costs to 8 bits, so where the device TAD rounds one cost across
-                // a half the sums beside the winner move by whole units: measured 2.9e-3 (s = 0.3).
+                // sgm rounds its costs to 8 bits, so where the device's box filter (another
+                // summation order) rounds one cost across a half, the path sums beside the winner
+                // move by whole units: measured 1.27e-2 (s = 0, window 3; without the box the two
+                // are identical, derivative cost included).
                 const bool sgm = name == "sgm";
                 (sgm ? worstSgm : worst) = std::max(sgm ? worstSgm : worst, mx);
-                EXPECT_LT(mx, sgm ? 6e-3 : 2e-3) << name << " s=" << s << " S=" << S;
+                EXPECT_LT(mx, sgm ? 3e-2 : 2e-3) << name << " s=" << s << " S=" << S;
                 // and the values are sub-pixel: most winners have a fractional part on the device too
                 int fractional = 0;
                 for (int y = 0; y < d.rows; y++)
@@ -102,10 +104,11 @@ TEST(OCL_Disparity, SubpixelMatchesMat)
 }
 
 // The semi-global paths on the device (sgm_path: one work-item per line, 16 lanes per vector)
-// against the CPU's, for 4 and 8 paths, constant and adapted P2, a window of 1 and 5, on the
-// left lattice (s = 0: whole-pixel samples, so both paths round the same TAD values to 8 bits
+// against the CPU's, for 4 and 8 paths, constant and adapted P2, a window of 1 and 5, the TAD
+// alone and blended with the derivative TAD (luma_derivative, sgm_blend_cost), on the left
+// lattice (s = 0: whole-pixel samples, so both paths round the same cost values to 8 bits
 // except where a float ulp crosses a half) and off it. Measured on PoCL: identical in every case
-// (printed); bound 0.1 %, for devices whose TAD rounds a few costs across a half.
+// (printed); bound 0.1 %, for devices whose cost rounds a few values across a half.
 TEST(OCL_SemiGlobal, PathsMatchCpu)
 {
     OCL_REQUIRE_DEVICE();
@@ -114,21 +117,25 @@ TEST(OCL_SemiGlobal, PathsMatchCpu)
     for (int paths : { 4, 8 })
         for (double gamma : { 0.0, 64.0 })
             for (int window : { 1, 5 })
-                for (double s : { 0.0, 0.5 })
-                {
-                    Ptr<DisparityEstimator> est = DisparityEstimator::create(
-                        SemiGlobalAggregator::create(paths, 16, 1024, gamma, window), 27, 32, false);
-                    Mat ref;
-                    est->compute(pair.left, pair.right, ref, s);
-                    UMat ud;
-                    const int64_t before = launches();
-                    est->compute(pair.left.getUMat(ACCESS_READ), pair.right.getUMat(ACCESS_READ), ud, s);
-                    // cost: 4 groups of 8 planes (TAD, box pair, store), then one launch per path and the WTA
-                    EXPECT_GE(launches() - before, 4 * 2 + paths + 1);
-                    const double frac = differingFraction(ud.getMat(ACCESS_READ), ref);
-                    worst = std::max(worst, frac);
-                    EXPECT_LT(frac, 0.001) << paths << " paths, gamma " << gamma << ", window " << window << ", s=" << s;
-                }
+                for (double w : { 0.0, 0.5 })
+                    for (double s : { 0.0, 0.5 })
+                    {
+                        Ptr<DisparityEstimator> est = DisparityEstimator::create(
+                            SemiGlobalAggregator::create(paths, 16, 1024, gamma, window, w, 3), 27, 32, false);
+                        Mat ref;
+                        est->compute(pair.left, pair.right, ref, s);
+                        UMat ud;
+                        const int64_t before = launches();
+                        est->compute(pair.left.getUMat(ACCESS_READ), pair.right.getUMat(ACCESS_READ), ud, s);
+                        // cost: 4 groups of 8 planes (TAD, box pair, store; with the derivative two
+                        // derivative images, then TAD' and the blend per group), then one launch per
+                        // path and the WTA
+                        EXPECT_GE(launches() - before, 4 * 2 + paths + 1 + (w > 0 ? 2 + 4 * 2 : 0));
+                        const double frac = differingFraction(ud.getMat(ACCESS_READ), ref);
+                        worst = std::max(worst, frac);
+                        EXPECT_LT(frac, 0.001) << paths << " paths, gamma " << gamma << ", window " << window
+                                               << ", w " << w << ", s=" << s;
+                    }
     std::printf("sgm UMat vs Mat: at most %.3f %% of the disparities differ\n", 100 * worst);
 }
 

@@ -167,16 +167,22 @@ public:
                                                          double gammaProximity = 40.0);
 };
 
-/** @brief Semi-global aggregation (SGM) after Hirschmueller 2008, on the module's TAD cost.
+/** @brief Semi-global aggregation (SGM) after Hirschmueller 2008, on the module's TAD cost blended
+with a TAD of the luma derivative.
 
 Not one of the paper's five aggregators, and not a per-plane filter: it aggregates the whole
 cost volume along `numPaths` scan-line paths r (4: left-right, right-left, top-down,
 bottom-up; 8: plus the four diagonals),
 \f$L_r(p,d) = C(p,d) + \min(L_r(p-r,d),\ L_r(p-r,d\pm 1) + P_1,\ \min_k L_r(p-r,k) + P_2(p)) - \min_k L_r(p-r,k)\f$,
 sums them and takes the same winner-takes-all (ties to the smaller d) and 3x3 median as the
-other aggregators. Paths start at the image border with \f$L_r = C\f$. The cost C is the TAD of
-eq. 5-6 (optionally box-filtered over `windowSize` x `windowSize`, renormalised at the border
-as SQ), rounded to 8 bits (0..255); path costs and their sum are 16-bit integers, exact: each
+other aggregators. Paths start at the image border with \f$L_r = C\f$. The cost C is
+\f$(1 - w)\,\mathrm{TAD} + w\,\mathrm{TAD}'\f$, w = `derivativeWeight`: TAD is the cost of
+eq. 5-6 (colour, truncated at the front end's truncation), TAD' the same cost on the horizontal
+luma derivative \f$(Y(x+1) - Y(x-1))/2\f$ of each image (Y = 0.299 R + 0.587 G + 0.114 B, columns
+clamped at the borders), sampled at the same positions \f$x + s d\f$, \f$x - (1-s) d\f$ and
+truncated at `derivativeTruncation` grey levels, both on the 0..255 scale (w = 0: the TAD
+alone, as the paper's aggregators). It is then optionally box-filtered over `windowSize` x
+`windowSize` (renormalised at the border as SQ) and rounded to 8 bits (0..255); path costs and their sum are 16-bit integers, exact: each
 \f$L_r \le 255 + P_2\f$, so `P2` <= 7936 keeps the sum of 8 paths within 65535.
 
 P2 adapts to the guide image (the left view I0, luma rounded to 8 bits) along the path:
@@ -213,13 +219,22 @@ public:
     //! Gamma of the P2 adaptation in grey levels, finite, >= 0 (0: constant P2).
     CV_WRAP virtual double getGradientScale() const = 0;
     CV_WRAP virtual void setGradientScale(double gradientScale) = 0;
-    /** @param windowSize odd, >= 1: box pre-filter of the TAD cost (1 = the pixel cost).
-    Defaults chosen on the six Middlebury 2005 scenes, half size, 128 disparities, inverse
-    warping, centre view (doc/evaluation.md): mean NRMSE all / nonocc 2.78 / 1.07. Without the
-    adaptation (gradientScale = 0) the mean is about the same (2.74 / 1.10), but the large P2
-    then keeps a background disparity across a thin textured outline (see the tests). */
+    //! Weight w of the derivative cost TAD' in [0, 1] (0: the TAD alone).
+    CV_WRAP virtual double getDerivativeWeight() const = 0;
+    CV_WRAP virtual void setDerivativeWeight(double derivativeWeight) = 0;
+    //! Truncation of TAD' in grey levels of the luma derivative, 1..255.
+    CV_WRAP virtual int getDerivativeTruncation() const = 0;
+    CV_WRAP virtual void setDerivativeTruncation(int derivativeTruncation) = 0;
+    /** @param windowSize odd, >= 1: box pre-filter of the cost (1 = the pixel cost).
+    Defaults chosen by the mean over the six Middlebury 2005 scenes (half size, 128 disparities)
+    and the paper's four, in both warping modes (doc/evaluation.md): the derivative term halves
+    the D0 bad-pixel rate (22.4 % -> 11.7 % on the six, below OpenCV StereoSGBM's 14.5 % on each
+    scene) and lowers the centre view's mean NRMSE all on the six from 2.85 to 2.48 (inverse)
+    and from 2.61 to 2.19 (disparity-first forward). A file written before the derivative term
+    existed reads back with derivativeWeight = 0, the cost it was written with. */
     CV_WRAP static Ptr<SemiGlobalAggregator> create(int numPaths = 8, int P1 = 64, int P2 = 2048,
-                                                    double gradientScale = 64.0, int windowSize = 5);
+                                                    double gradientScale = 64.0, int windowSize = 3,
+                                                    double derivativeWeight = 0.5, int derivativeTruncation = 3);
 };
 
 /** @brief Creates an aggregator at the paper's defaults from its short name.
