@@ -250,14 +250,6 @@ public:
         SgmCostInputs in = costInputs(s, S, truncation);
         in.left = &left;
         in.right = &right;
-        thread_local ImagePlanes dLeft, dRight; // kept: no page faults per call
-        if (in.derivativeWeight > 0.f)
-        {
-            lumaDerivative(left, dLeft);
-            lumaDerivative(right, dRight);
-            in.dLeft = &dLeft;
-            in.dRight = &dRight;
-        }
         TadCostSource source(in);
         // The volume is kept between calls: a fresh 506 MiB volume (1080p, S = 128) cost about
         // 1.5 s of page faults per call on this VM. A second caller of the same instance at the

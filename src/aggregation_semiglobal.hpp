@@ -24,15 +24,13 @@ struct SgmParams
 };
 
 /** The semi-global aggregator's matching cost at view position s: the module's TAD of the colour
-planes, blended with the TAD of the luma derivative planes (lumaDerivative()) as
+planes, blended with the TAD of the luma derivative (lumaDerivativeRows(), made per block) as
 (1 - w) TAD + w TAD', where TAD' truncates at `derivativeTruncation` grey levels (both on the
-0..255 scale); then an optional box of radius R. w = 0: the TAD alone (dLeft/dRight unused). */
+0..255 scale); then an optional box of radius R. w = 0: the TAD alone. */
 struct SgmCostInputs
 {
     const ImagePlanes* left = nullptr;
     const ImagePlanes* right = nullptr;
-    const ImagePlanes* dLeft = nullptr;
-    const ImagePlanes* dRight = nullptr;
     double s = 0.0;
     int S = 1, truncation = 32, R = 0;
     float derivativeWeight = 0.f;

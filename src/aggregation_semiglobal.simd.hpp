@@ -395,6 +395,16 @@ void sgmCostBlock(const SgmCostInputs& in, int B, int k, int part, Mat& buffer)
         fagg.create(G * B, W, CV_32F);
     const float* rowsOf[16][64];
     CV_Assert(B <= 64);
+    // the luma derivative of the block's rows [c0, c1) (row y at y - c0), once per part
+    const bool derivative = in.derivativeWeight > 0.f;
+    thread_local ImagePlanes dLeft, dRight;
+    thread_local std::vector<float> dc;
+    if (derivative)
+    {
+        lumaDerivativeRows(left, c0, c1, dLeft);
+        lumaDerivativeRows(right, c0, c1, dRight);
+        dc.resize(W);
+    }
     for (int j = 0; j < nd; j++)
     {
         Mat fc = R > 0 ? fcost.rowRange(0, c1 - c0) : fcost.rowRange(j * B, j * B + (c1 - c0));
@@ -402,11 +412,9 @@ void sgmCostBlock(const SgmCostInputs& in, int B, int k, int part, Mat& buffer)
         {
             float* c = fc.ptr<float>(y - c0);
             tadCostRow(left, right, y, d0 + j, s, truncation, c);
-            if (in.derivativeWeight > 0.f)
+            if (derivative)
             {
-                thread_local std::vector<float> dc;
-                dc.resize(W);
-                tadCostRow(*in.dLeft, *in.dRight, y, d0 + j, s, in.derivativeTruncation, dc.data());
+                tadCostRow(dLeft, dRight, y - c0, d0 + j, s, in.derivativeTruncation, dc.data());
                 blendCostRow(c, dc.data(), in.derivativeWeight, W);
             }
         }

@@ -19,24 +19,23 @@ static void lumaDerivativeRow(const ImagePlanes& im, int y, float* out)
     CV_CPU_DISPATCH(lumaDerivativeRow, (im, y, out), CV_CPU_DISPATCH_MODES_ALL);
 }
 
-void lumaDerivative(const ImagePlanes& im, ImagePlanes& out)
+void lumaDerivativeRows(const ImagePlanes& im, int y0, int y1, ImagePlanes& out)
 {
     CV_Assert(im.channels() == 1 || im.channels() == 3);
-    const int H = im.rows(), W = im.cols(), pad = im.pad;
+    CV_Assert(0 <= y0 && y0 <= y1 && y1 <= im.rows());
+    const int W = im.cols(), pad = im.pad;
     out.pad = pad;
     out.storage.resize(1);
     out.planes.resize(1);
-    out.storage[0].create(H, W + 2 * pad, CV_32F);
-    out.planes[0] = out.storage[0](Rect(pad, 0, W, H));
-    parallel_for_(Range(0, H), [&](const Range& r) {
-        for (int y = r.start; y < r.end; y++)
-        {
-            float* row = out.planes[0].ptr<float>(y);
-            lumaDerivativeRow(im, y, row);
-            std::fill(row - pad, row, row[0]);
-            std::fill(row + W, row + W + pad, row[W - 1]);
-        }
-    });
+    out.storage[0].create(std::max(y1 - y0, 1), W + 2 * pad, CV_32F); // kept when it fits
+    out.planes[0] = out.storage[0](Rect(pad, 0, W, y1 - y0));
+    for (int y = y0; y < y1; y++)
+    {
+        float* row = out.planes[0].ptr<float>(y - y0);
+        lumaDerivativeRow(im, y, row);
+        std::fill(row - pad, row, row[0]);
+        std::fill(row + W, row + W + pad, row[W - 1]);
+    }
 }
 
 // ---- OpenCL host code (kernels: src/opencl/matching_cost.cl) --------------------------------

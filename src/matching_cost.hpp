@@ -29,11 +29,13 @@ Shared by TruncatedAbsoluteDifference::compute() and the estimator's plane sweep
 void tadCostRow(const ImagePlanes& left, const ImagePlanes& right, int y, int d, double s,
                 int truncation, float* cost);
 
-/** The horizontal derivative of the luma of `im` (B, G, R or grey planes), the second matching
-cost of the semi-global aggregator: out(x) = (Y(x+1) - Y(x-1)) / 2 with the columns clamped at
-the borders, Y = kLumaR R + (kLumaG G + kLumaB B) in one fma chain (a grey plane is its own Y).
-One plane with the padding of `im` (replicated), so tadCostRow() reads it as a grey image. */
-void lumaDerivative(const ImagePlanes& im, ImagePlanes& out);
+/** Rows [y0, y1) of the horizontal derivative of the luma of `im` (B, G, R or grey planes), the
+second matching cost of the semi-global aggregator: out(x) = (Y(x+1) - Y(x-1)) / 2 with the
+columns clamped at the borders, Y = kLumaR R + (kLumaG G + kLumaB B) in one fma chain (a grey
+plane is its own Y). One plane of y1 - y0 rows (row y at y - y0) with the padding of `im`
+(replicated), so that tadCostRow() reads it as a grey image; `out` keeps its storage. Made
+per block of rows, so the derivative never costs a whole image of memory. */
+void lumaDerivativeRows(const ImagePlanes& im, int y0, int y1, ImagePlanes& out);
 
 /** The (integer, fraction) split of a sample offset, as tadCostRow() makes it for the samples
 x + s*d (left) and x - (1-s)*d (right): i = floor(offset), f = offset - i rounded to float,

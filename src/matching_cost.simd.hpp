@@ -102,26 +102,41 @@ void tadCostRow(const ImagePlanes& left, const ImagePlanes& right, int y, int d,
 void lumaDerivativeRow(const ImagePlanes& im, int y, float* out)
 {
     const int W = im.cols(), cn = im.channels();
-    const float* B = im.planes[0].ptr<float>(y);
-    const float* G = cn == 3 ? im.planes[1].ptr<float>(y) : B;
-    const float* R = cn == 3 ? im.planes[2].ptr<float>(y) : B;
-    // Y = kLumaR R + (kLumaG G + kLumaB B), one fma chain as the device's luma_derivative
-    auto luma = [&](int x) {
-        return cn == 3 ? fmaAsSimd(kLumaR, R[x], fmaAsSimd(kLumaG, G[x], kLumaB * B[x])) : B[x];
-    };
+    const float* Y = im.planes[0].ptr<float>(y); // a grey plane is its own luma
+    if (cn == 3)
+    {
+        // Y = kLumaR R + (kLumaG G + kLumaB B), one fma chain as the device's luma_derivative
+        const float* B = im.planes[0].ptr<float>(y);
+        const float* G = im.planes[1].ptr<float>(y);
+        const float* R = im.planes[2].ptr<float>(y);
+        thread_local std::vector<float> luma;
+        luma.resize(W);
+        float* l = luma.data();
+        int x = 0;
+#if CV_SIMD
+        const v_float32 vb = vx_setall_f32(kLumaB), vg = vx_setall_f32(kLumaG), vr = vx_setall_f32(kLumaR);
+        for (; x <= W - v_float32::nlanes; x += v_float32::nlanes)
+            v_store(l + x, v_fma(vr, vx_load(R + x), v_fma(vg, vx_load(G + x), vb * vx_load(B + x))));
+#endif
+        for (; x < W; x++)
+            l[x] = fmaAsSimd(kLumaR, R[x], fmaAsSimd(kLumaG, G[x], kLumaB * B[x]));
+        Y = l;
+    }
     if (W == 1)
     {
         out[0] = 0.f;
         return;
     }
-    float prev = luma(0), cur = prev, next = luma(1);
-    for (int x = 0; x < W; x++)
-    {
-        out[x] = 0.5f * (next - prev);
-        prev = cur;
-        cur = next;
-        next = luma(std::min(x + 2, W - 1));
-    }
+    out[0] = 0.5f * (Y[1] - Y[0]);
+    int x = 1;
+#if CV_SIMD
+    const v_float32 half = vx_setall_f32(0.5f);
+    for (; x <= W - 1 - v_float32::nlanes; x += v_float32::nlanes)
+        v_store(out + x, half * (vx_load(Y + x + 1) - vx_load(Y + x - 1)));
+#endif
+    for (; x < W - 1; x++)
+        out[x] = 0.5f * (Y[x + 1] - Y[x - 1]);
+    out[W - 1] = 0.5f * (Y[W - 1] - Y[W - 2]);
 }
 
 #endif // CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY

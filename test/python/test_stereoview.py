@@ -122,6 +122,21 @@ class StereoviewTest(unittest.TestCase):
             hh.setFillMethod(7)
         self.assertIn('fillMethod', str(ctx.exception))
 
+    def test_semi_global_derivative_cost(self):
+        sgm = cv.stereoview.SemiGlobalAggregator_create()
+        self.assertEqual(sgm.getDerivativeWeight(), 0.5)
+        self.assertEqual(sgm.getDerivativeTruncation(), 3)
+        sgm.setDerivativeWeight(0.0)  # the TAD alone
+        est = cv.stereoview.DisparityEstimator_create(sgm, 16)
+        d_tad = est.compute(self.small_left, self.small_right, s=0.0)
+        sgm.setDerivativeWeight(1.0)
+        d_der = est.compute(self.small_left, self.small_right, s=0.0)
+        self.assertEqual(d_tad.shape, self.small_left.shape[:2])
+        self.assertGreater(np.count_nonzero(d_tad != d_der), 0)  # the weight reaches the cost
+        with self.assertRaises(cv.error) as ctx:
+            sgm.setDerivativeWeight(1.5)
+        self.assertIn('derivativeWeight', str(ctx.exception))
+
     def test_bad_argument_raises_cv_error(self):
         with self.assertRaises(cv.error) as ctx:
             cv.stereoview.synthesize(self.small_left, self.small_right, s=1.5)
