@@ -1,5 +1,5 @@
 // Middlebury: bad-pixel rates (> 1 px, nonocc and all) of the left disparity D0 for the five
-// aggregators on Tsukuba, Venus, Teddy and Cones (paper Fig. 9). Each test prints its rows of
+// aggregators on Tsukuba, Venus, Teddy and Cones (paper Fig. 9), and of sgm on six scenes. Each test prints its rows of
 // the table in doc/frontend.md; thresholds = measured value + 1.5 points (0.015).
 #include "test_common.hpp"
 
@@ -99,5 +99,65 @@ TEST_P(MiddleburyFrontEnd, BadPixelRates)
 
 INSTANTIATE_TEST_CASE_P(Scenes, MiddleburyFrontEnd, ::testing::Range(0, 4),
                         [](const ::testing::TestParamInfo<int>& i) { return std::string(kScenes[i.param].name); });
+
+// The semi-global aggregator's D0 (default settings, median on) on the paper's four and three of
+// the 2005 scenes (half size, 128 disparities; Laundry, whose truth is unfilled, Art and Reindeer:
+// the dark, weakly textured ones). Thresholds: measured + 1.5 points. With the TAD alone
+// (derivativeWeight = 0) the rates are 1.2 (Venus) to 16 (Reindeer) points higher (measured), and
+// a derivative term that no longer reaches the cost fails the last check (rate < TAD alone's).
+// OpenCV StereoSGBM's rates on these scenes (../shared/docs/peers.md, their nonocc mask): Venus
+// 2.3, Teddy 13.4, Cones 6.3, Art 14.6, Laundry 23.0, Reindeer 11.4 %.
+struct SgmScene
+{
+    const char* name;
+    const char* left;
+    const char* right;
+    const char* leftTruth;
+    const char* rightTruth;
+    double scale;
+    int numDisparities;
+    double nonocc, tadAloneNonocc; // measured, default and derivativeWeight = 0
+};
+
+const SgmScene kSgmScenes[] = {
+    { "venus", "venus/view1.png", "venus/view5.png", "venus/disp1__.png", "venus/disp5__.png", 8.0, 24, 0.0161, 0.0285 },
+    { "teddy", "teddy/im2.png", "teddy/im6.png", "teddy/disp2.pgm", "teddy/disp6.pgm", 4.0, 60, 0.0810, 0.1178 },
+    { "cones", "cones/im2.png", "cones/im6.png", "cones/disp2.pgm", "cones/disp6.pgm", 4.0, 60, 0.0467, 0.0600 },
+    { "Art", "Art/view1.png", "Art/view5.png", "Art/disp1.png", "Art/disp5.png", 2.0, 128, 0.1216, 0.2622 },
+    { "Laundry", "Laundry/view1.png", "Laundry/view5.png", "Laundry/disp1_.png", "Laundry/disp5_.png", 2.0, 128, 0.1778, 0.2640 },
+    { "Reindeer", "Reindeer/view1.png", "Reindeer/view5.png", "Reindeer/disp1.png", "Reindeer/disp5.png", 2.0, 128, 0.0832, 0.2422 },
+};
+
+class MiddleburySemiGlobal : public ::testing::TestWithParam<int> {};
+
+TEST_P(MiddleburySemiGlobal, DerivativeCostLowersTheBadPixels)
+{
+    const SgmScene& sc = kSgmScenes[GetParam()];
+    SKIP_WITHOUT_MIDDLEBURY(sc.left);
+    const std::string dir = stereoview_test::middleburyDir() + "/";
+    Mat L = stereoview_io::readImage(dir + sc.left), R = stereoview_io::readImage(dir + sc.right);
+    Mat dl = stereoview_io::readGray(dir + sc.leftTruth) / sc.scale;
+    Mat dr = stereoview_io::readGray(dir + sc.rightTruth) / sc.scale;
+    const Mat nonocc = nonOccludedLeft(dl, dr);
+    Ptr<SemiGlobalAggregator> sgm = SemiGlobalAggregator::create();
+    Mat d;
+    DisparityEstimator::create(sgm, sc.numDisparities, 32, true)->compute(L, R, d, 0.0);
+    const double bn = stereoview_test::badRate(d, dl, nonocc);
+    sgm->setDerivativeWeight(0.0);
+    DisparityEstimator::create(sgm, sc.numDisparities, 32, true)->compute(L, R, d, 0.0);
+    const double tad = stereoview_test::badRate(d, dl, nonocc);
+    std::printf("| %s | sgm | %.2f | TAD alone %.2f |\n", sc.name, 100 * bn, 100 * tad);
+    if (sc.nonocc > 0)
+    {
+        EXPECT_LT(bn, sc.nonocc + 0.015) << sc.name;
+        EXPECT_GT(tad, sc.tadAloneNonocc - 0.015) << sc.name;
+    }
+    else
+        ADD_FAILURE() << "no measured threshold recorded for " << sc.name;
+    EXPECT_LT(bn, tad) << sc.name;
+}
+
+INSTANTIATE_TEST_CASE_P(Scenes, MiddleburySemiGlobal, ::testing::Range(0, 6),
+                        [](const ::testing::TestParamInfo<int>& i) { return std::string(kSgmScenes[i.param].name); });
 
 } // namespace
