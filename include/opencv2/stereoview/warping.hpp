@@ -166,7 +166,8 @@ public:
     match. For estimated maps; true maps are right where the cameras' exposures disagree.
     ViewSynthesizer's #DISPARITY_FIRST_WARPING turns it on with colorThreshold 40. Measured
     (`stereoview_evaluate`, forward, mean NRMSE all / nonocc of the six 2005 scenes, see
-    doc/evaluation.md): tr 3.62 / 2.54 off, 3.48 / 2.37 on; sgm 2.71 / 1.82 off, 2.61 / 1.52 on;
+    doc/evaluation.md; sgm before the derivative term in its cost): tr 3.62 / 2.54 off, 3.48 / 2.37
+    on; sgm 2.71 / 1.82 off, 2.61 / 1.52 on;
     l = 25 / 40 / 60 on: tr 3.51 / 3.48 / 3.49, sgm 2.64 / 2.61 / 2.61. */
     CV_WRAP virtual bool getPhotometricHoles() const = 0;
     CV_WRAP virtual void setPhotometricHoles(bool photometricHoles) = 0;
