@@ -62,18 +62,30 @@ Mat nonOccludedLeft(const Mat& dl, const Mat& dr)
     return mask;
 }
 
+//! A scene's pair and left truth (files under middleburyDir(); rightTruth "" when it has none),
+//! and the nonocc mask of nonOccludedLeft().
+void loadPair(const char* left, const char* right, const char* leftTruth, const char* rightTruth, double scale,
+              Mat& L, Mat& R, Mat& dl, Mat& nonocc)
+{
+    const std::string dir = stereoview_test::middleburyDir() + "/";
+    L = stereoview_io::readImage(dir + left);
+    R = stereoview_io::readImage(dir + right);
+    dl = stereoview_io::readGray(dir + leftTruth) / scale;
+    Mat dr;
+    if (*rightTruth)
+        dr = stereoview_io::readGray(dir + rightTruth) / scale;
+    nonocc = nonOccludedLeft(dl, dr);
+}
+
 class MiddleburyFrontEnd : public ::testing::TestWithParam<int> {};
 
 TEST_P(MiddleburyFrontEnd, BadPixelRates)
 {
     const FrontEndScene& sc = kScenes[GetParam()];
     SKIP_WITHOUT_MIDDLEBURY(sc.left);
-    const std::string dir = stereoview_test::middleburyDir() + "/";
-    Mat L = stereoview_io::readImage(dir + sc.left), R = stereoview_io::readImage(dir + sc.right);
-    Mat dl = stereoview_io::readGray(dir + sc.leftTruth) / sc.scale, dr;
-    if (*sc.rightTruth)
-        dr = stereoview_io::readGray(dir + sc.rightTruth) / sc.scale;
-    const Mat nonocc = nonOccludedLeft(dl, dr), all = dl > 0;
+    Mat L, R, dl, nonocc;
+    loadPair(sc.left, sc.right, sc.leftTruth, sc.rightTruth, sc.scale, L, R, dl, nonocc);
+    const Mat all = dl > 0;
     const char* names[5] = { "sq", "sh", "bo", "tr", "aw" };
     double rate[5] = { 0, 0, 0, 0, 0 };
     for (int a = 0; a < 5; a++)
@@ -134,11 +146,8 @@ TEST_P(MiddleburySemiGlobal, DerivativeCostLowersTheBadPixels)
 {
     const SgmScene& sc = kSgmScenes[GetParam()];
     SKIP_WITHOUT_MIDDLEBURY(sc.left);
-    const std::string dir = stereoview_test::middleburyDir() + "/";
-    Mat L = stereoview_io::readImage(dir + sc.left), R = stereoview_io::readImage(dir + sc.right);
-    Mat dl = stereoview_io::readGray(dir + sc.leftTruth) / sc.scale;
-    Mat dr = stereoview_io::readGray(dir + sc.rightTruth) / sc.scale;
-    const Mat nonocc = nonOccludedLeft(dl, dr);
+    Mat L, R, dl, nonocc;
+    loadPair(sc.left, sc.right, sc.leftTruth, sc.rightTruth, sc.scale, L, R, dl, nonocc);
     Ptr<SemiGlobalAggregator> sgm = SemiGlobalAggregator::create();
     Mat d;
     DisparityEstimator::create(sgm, sc.numDisparities, 32, true)->compute(L, R, d, 0.0);

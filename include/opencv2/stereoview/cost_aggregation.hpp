@@ -228,8 +228,8 @@ public:
     /** @param windowSize odd, >= 1: box pre-filter of the cost (1 = the pixel cost).
     Defaults chosen by the mean over the six Middlebury 2005 scenes (half size, 128 disparities)
     and the paper's four, in both warping modes (doc/evaluation.md): the derivative term halves
-    the D0 bad-pixel rate (22.4 % -> 11.7 % on the six, below OpenCV StereoSGBM's 14.5 % on each
-    scene) and lowers the centre view's mean NRMSE all on the six from 2.85 to 2.48 (inverse)
+    the D0 bad-pixel rate (22.4 % -> 11.7 % on the six; OpenCV StereoSGBM 14.5 %, and more than
+    sgm on every shared scene) and lowers the centre view's mean NRMSE all on the six from 2.85 to 2.48 (inverse)
     and from 2.61 to 2.19 (disparity-first forward). A file written before the derivative term
     existed reads back with derivativeWeight = 0, the cost it was written with. */
     CV_WRAP static Ptr<SemiGlobalAggregator> create(int numPaths = 8, int P1 = 64, int P2 = 2048,
