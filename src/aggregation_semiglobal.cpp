@@ -120,14 +120,9 @@ bool ocl_semiGlobalAggregate(const DeviceImages& im, const Mat& guide, const Sgm
         if (!tadCostPacked(im.leftPix, im.rightPix, cn, d0, kPack, s, truncation, useLattice ? &lattice : nullptr,
                            b.plane))
             return false;
-        if (derivative)
-        {
-            if (!tadCostPacked(b.dLeft, b.dRight, 1, d0, kPack, s, c.derivativeTruncation, nullptr, b.dPlane))
-                return false;
-            Launch blend("sgm_blend_cost", src, opts);
-            if (!blend.args(KA::ReadWrite(b.plane), KA::ReadOnlyNoSize(b.dPlane), c.derivativeWeight).run(W, H))
-                return false;
-        }
+        if (derivative && !derivativeCostPacked(b.dLeft, b.dRight, d0, kPack, s, c.derivativeWeight,
+                                                c.derivativeTruncation, b.dPlane, b.plane))
+            return false;
         if (R > 0 && !deviceBoxPass(b.plane, R, kPack, b.boxed, nullptr))
             return false;
         Launch l("sgm_store_cost", src, opts);
@@ -158,18 +153,6 @@ void checkNumPaths(int numPaths)
 {
     if (numPaths != 4 && numPaths != 8)
         CV_Error_(Error::StsOutOfRange, ("stereoview: SemiGlobalAggregator numPaths = %d; accepted: 4 or 8", numPaths));
-}
-void checkDerivativeWeight(double w)
-{
-    if (!(w >= 0.0 && w <= 1.0))
-        CV_Error_(Error::StsOutOfRange,
-                  ("stereoview: SemiGlobalAggregator derivativeWeight = %g must be in [0, 1] (0: the TAD alone)", w));
-}
-void checkDerivativeTruncation(int t)
-{
-    if (t < 1 || t > 255)
-        CV_Error_(Error::StsOutOfRange,
-                  ("stereoview: SemiGlobalAggregator derivativeTruncation = %d must be in [1, 255] grey levels", t));
 }
 void checkGradientScale(double gradientScale)
 {
@@ -218,8 +201,10 @@ public:
     void setP2(int P2) CV_OVERRIDE { setPenalties(P1_, P2); }
     STEREOVIEW_IMPL_PROPERTY_CHECKED(int, NumPaths, numPaths_, checkNumPaths(value))
     STEREOVIEW_IMPL_PROPERTY_CHECKED(double, GradientScale, gamma_, checkGradientScale(value))
-    STEREOVIEW_IMPL_PROPERTY_CHECKED(double, DerivativeWeight, derivativeWeight_, checkDerivativeWeight(value))
-    STEREOVIEW_IMPL_PROPERTY_CHECKED(int, DerivativeTruncation, derivativeTruncation_, checkDerivativeTruncation(value))
+    STEREOVIEW_IMPL_PROPERTY_CHECKED(double, DerivativeWeight, derivativeWeight_,
+                                     checkDerivativeWeight(value, "SemiGlobalAggregator "))
+    STEREOVIEW_IMPL_PROPERTY_CHECKED(int, DerivativeTruncation, derivativeTruncation_,
+                                     checkDerivativeTruncation(value, "SemiGlobalAggregator "))
 
     void write(FileStorage& fs) const CV_OVERRIDE
     {

@@ -347,22 +347,6 @@ private:
     Mat block_[2];
 };
 
-//! a = a + w (b - a), the cost blend of SgmCostInputs (sgm_blend_cost on the device).
-inline void blendCostRow(float* a, const float* b, float w, int W)
-{
-    int x = 0;
-#if CV_SIMD
-    const v_float32 vw = vx_setall_f32(w);
-    for (; x <= W - v_float32::nlanes; x += v_float32::nlanes)
-    {
-        const v_float32 va = vx_load(a + x);
-        v_store(a + x, v_fma(vw, vx_load(b + x) - va, va));
-    }
-#endif
-    for (; x < W; x++)
-        a[x] = fmaAsSimd(w, b[x] - a[x], a[x]);
-}
-
 } // namespace
 
 void sgmPathAggregation(const SgmCostSource& source, const Mat& guide, const SgmParams& p, const int* lut,
@@ -398,12 +382,10 @@ void sgmCostBlock(const SgmCostInputs& in, int B, int k, int part, Mat& buffer)
     // the luma derivative of the block's rows [c0, c1) (row y at y - c0), once per part
     const bool derivative = in.derivativeWeight > 0.f;
     thread_local ImagePlanes dLeft, dRight;
-    thread_local std::vector<float> dc;
     if (derivative)
     {
         lumaDerivativeRows(left, c0, c1, dLeft);
         lumaDerivativeRows(right, c0, c1, dRight);
-        dc.resize(W);
     }
     for (int j = 0; j < nd; j++)
     {
@@ -413,10 +395,7 @@ void sgmCostBlock(const SgmCostInputs& in, int B, int k, int part, Mat& buffer)
             float* c = fc.ptr<float>(y - c0);
             tadCostRow(left, right, y, d0 + j, s, truncation, c);
             if (derivative)
-            {
-                tadCostRow(dLeft, dRight, y - c0, d0 + j, s, in.derivativeTruncation, dc.data());
-                blendCostRow(c, dc.data(), in.derivativeWeight, W);
-            }
+                derivativeCostRow(dLeft, dRight, y - c0, d0 + j, s, in.derivativeWeight, in.derivativeTruncation, c);
         }
         if (R > 0)
         {

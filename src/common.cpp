@@ -62,6 +62,20 @@ void checkViewPosition(double s, const char* name)
         CV_Error_(Error::StsOutOfRange, ("stereoview: %s = %g is outside [0, 1] (0 = left view, 1 = right view)", name, s));
 }
 
+void checkDerivativeWeight(double w, const char* owner)
+{
+    if (!(w >= 0.0 && w <= 1.0)) // also rejects NaN
+        CV_Error_(Error::StsOutOfRange,
+                  ("stereoview: %sderivativeWeight = %g must be in [0, 1] (0: the TAD alone)", owner, w));
+}
+
+void checkDerivativeTruncation(int t, const char* owner)
+{
+    if (t < 1 || t > 255)
+        CV_Error_(Error::StsOutOfRange,
+                  ("stereoview: %sderivativeTruncation = %d must be in [1, 255] grey levels", owner, t));
+}
+
 void checkTruncation(int truncation)
 {
     if (truncation < 1 || truncation > 255)

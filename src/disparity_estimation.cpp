@@ -27,9 +27,9 @@ public:
         checkWindowSize(aggregator_->getWindowSize(), "aggregator windowSize", left.size());
         lastNumDisparities_ = S;
         CV_OCL_RUN(_disparity.isUMat(),
-                   ocl_estimateFrontEnd(left, right, s, S, truncation_, *aggregator_, median_, subpixel_, _disparity))
+                   ocl_estimateFrontEnd(left, right, s, S, costSettings(), *aggregator_, median_, subpixel_, _disparity))
         Mat disparity;
-        estimateFrontEnd(left, right, s, S, truncation_, *aggregator_, median_, subpixel_, disparity, nullptr);
+        estimateFrontEnd(left, right, s, S, costSettings(), *aggregator_, median_, subpixel_, disparity, nullptr);
         disparity.copyTo(_disparity);
     }
 

@@ -27,6 +27,9 @@ public:
     STEREOVIEW_IMPL_PROPERTY_CHECKED(int, NumDisparities, numDisparities_, checkNumDisparitiesSign(value))
     int getLastNumDisparities() const CV_OVERRIDE { return lastNumDisparities_; }
     STEREOVIEW_IMPL_PROPERTY_CHECKED(int, Truncation, truncation_, checkTruncation(value))
+    STEREOVIEW_IMPL_PROPERTY_CHECKED(double, DerivativeWeight, derivativeWeight_, checkDerivativeWeight(value, ""))
+    STEREOVIEW_IMPL_PROPERTY_CHECKED(int, DerivativeTruncation, derivativeTruncation_,
+                                     checkDerivativeTruncation(value, ""))
     STEREOVIEW_IMPL_PROPERTY(bool, MedianFilter, median_)
     STEREOVIEW_IMPL_PROPERTY(bool, SubpixelRefinement, subpixel_)
     Ptr<CostAggregator> getAggregator() const CV_OVERRIDE { return aggregator_; }
@@ -43,7 +46,8 @@ protected:
     {
         this->writeFormat(fs);
         fs << "name" << this->getDefaultName() << "numDisparities" << numDisparities_ << "truncation" << truncation_
-           << "medianFilter" << (int)median_ << "subpixelRefinement" << (int)subpixel_;
+           << "medianFilter" << (int)median_ << "subpixelRefinement" << (int)subpixel_ << "derivativeWeight"
+           << derivativeWeight_ << "derivativeTruncation" << derivativeTruncation_;
         writeAggregator(fs, "aggregator", *aggregator_);
     }
     //! Checks "name" and reads what writeFrontEnd() wrote (a missing aggregator keeps the current one).
@@ -55,8 +59,20 @@ protected:
         median_ = (int)fn["medianFilter"] != 0;
         // absent in files of earlier versions: keep the default
         readParam(fn, "subpixelRefinement", *this, &FrontEndParams::setSubpixelRefinement);
+        readDerivative(fn);
         if (!fn["aggregator"].empty())
             aggregator_ = readAggregator(fn["aggregator"]);
+    }
+    //! The derivative term; a file written before it existed had the TAD alone (weight 0).
+    void readDerivative(const FileNode& fn)
+    {
+        setDerivativeWeight(fn["derivativeWeight"].empty() ? 0.0 : (double)fn["derivativeWeight"]);
+        readParam(fn, "derivativeTruncation", *this, &FrontEndParams::setDerivativeTruncation);
+    }
+    //! The cost settings of a call.
+    CostSettings costSettings() const
+    {
+        return CostSettings(truncation_, (float)derivativeWeight_, derivativeTruncation_);
     }
 
     static void checkNumDisparitiesSign(int n) // the image width is checked per call
@@ -66,7 +82,8 @@ protected:
     }
 
     Ptr<CostAggregator> aggregator_;
-    int numDisparities_ = 0, truncation_ = 32, lastNumDisparities_ = 0;
+    int numDisparities_ = 0, truncation_ = 32, lastNumDisparities_ = 0, derivativeTruncation_ = 3;
+    double derivativeWeight_ = 0.0;
     bool median_ = true;
     bool subpixel_ = false;
 };

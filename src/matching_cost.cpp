@@ -19,6 +19,12 @@ static void lumaDerivativeRow(const ImagePlanes& im, int y, float* out)
     CV_CPU_DISPATCH(lumaDerivativeRow, (im, y, out), CV_CPU_DISPATCH_MODES_ALL);
 }
 
+void derivativeCostRow(const ImagePlanes& dLeft, const ImagePlanes& dRight, int yd, int d, double s, float weight,
+                       int truncation, float* cost)
+{
+    CV_CPU_DISPATCH(derivativeCostRow, (dLeft, dRight, yd, d, s, weight, truncation, cost), CV_CPU_DISPATCH_MODES_ALL);
+}
+
 void lumaDerivativeRows(const ImagePlanes& im, int y0, int y1, ImagePlanes& out)
 {
     CV_Assert(im.channels() == 1 || im.channels() == 3);
@@ -140,6 +146,15 @@ bool lumaDerivativeDevice(const UMat& pix, int cn, UMat& out)
     Launch l("luma_derivative", ocl::stereoview::matching_cost_oclsrc,
              format("-D CN=%d -D SRC_T=float -D NPACK=%d", cn, kPack));
     return l.args(KA::ReadOnlyNoSize(pix), KA::WriteOnly(out)).run(pix.cols, pix.rows);
+}
+
+bool derivativeCostPacked(const UMat& dLeft, const UMat& dRight, int d0, int npack, double s, float weight,
+                          int truncation, UMat& scratch, UMat& cost)
+{
+    if (!tadCostPacked(dLeft, dRight, 1, d0, npack, s, truncation, nullptr, scratch))
+        return false;
+    Launch l("blend_cost", ocl::stereoview::matching_cost_oclsrc, format("-D CN=1 -D SRC_T=float -D NPACK=%d", npack));
+    return l.args(KA::ReadWrite(cost), KA::ReadOnlyNoSize(scratch), weight).run(cost.cols, cost.rows);
 }
 
 //! TruncatedAbsoluteDifference::compute() on the device: one cost plane (CV_32FC1 UMat).

@@ -37,6 +37,24 @@ plane is its own Y). One plane of y1 - y0 rows (row y at y - y0) with the paddin
 per block of rows, so the derivative never costs a whole image of memory. */
 void lumaDerivativeRows(const ImagePlanes& im, int y0, int y1, ImagePlanes& out);
 
+/** The front end's matching cost settings: the TAD truncated at `truncation`, blended as
+(1 - w) TAD + w TAD' with the TAD of the luma derivative (lumaDerivativeRows()) when
+derivativeWeight w > 0, TAD' truncated at `derivativeTruncation` grey levels. */
+struct CostSettings
+{
+    int truncation = 32;
+    float derivativeWeight = 0.f;
+    int derivativeTruncation = 3;
+    CostSettings() {}
+    CostSettings(int t, float w, int td) : truncation(t), derivativeWeight(w), derivativeTruncation(td) {}
+};
+
+/** cost[x] += w (TAD'[x] - cost[x]) for row `yd` of the derivative planes (lumaDerivativeRows()
+rows, so yd is relative to their first row), disparity d at view position s: the blend of
+CostSettings, one rounding (v_fma), after tadCostRow() of the colour row. */
+void derivativeCostRow(const ImagePlanes& dLeft, const ImagePlanes& dRight, int yd, int d, double s, float weight,
+                       int truncation, float* cost);
+
 /** The (integer, fraction) split of a sample offset, as tadCostRow() makes it for the samples
 x + s*d (left) and x - (1-s)*d (right): i = floor(offset), f = offset - i rounded to float,
 in double, f in [0, 1). An offset within 1e-9 of an integer is that integer (f = 0): s*d in
@@ -64,8 +82,12 @@ inline void splitOffset(double offset, int& i, float& f)
 //! Interleaved image -> float (CN=1) or float4 B,G,R,0 (CN=3) pixels (to_pixels).
 bool toPixels(const UMat& src, UMat& dst);
 
-//! lumaDerivative() on the device (luma_derivative): to_pixels() output -> CV_32FC1.
+//! lumaDerivativeRows() of the whole image on the device (luma_derivative): to_pixels() output -> CV_32FC1.
 bool lumaDerivativeDevice(const UMat& pix, int cn, UMat& out);
+/** The device form of derivativeCostRow() on a packed plane (CV_32FC(npack), disparities
+d0..d0+npack-1): TAD' of the derivative images into `scratch`, then blend_cost into `cost`. */
+bool derivativeCostPacked(const UMat& dLeft, const UMat& dRight, int d0, int npack, double s, float weight,
+                          int truncation, UMat& scratch, UMat& cost);
 
 //! The input pair on the device, as given and as to_pixels() output (kept per thread).
 struct DeviceImages

@@ -13,6 +13,9 @@ void tadCostRow(const ImagePlanes& left, const ImagePlanes& right, int y, int d,
 
 void lumaDerivativeRow(const ImagePlanes& im, int y, float* out);
 
+void derivativeCostRow(const ImagePlanes& dLeft, const ImagePlanes& dRight, int yd, int d, double s, float weight,
+                       int truncation, float* cost);
+
 #ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
 namespace {
 
@@ -98,6 +101,28 @@ void tadCostRow(const ImagePlanes& left, const ImagePlanes& right, int y, int d,
         cost[x] = scalarAt(x);
 }
 
+
+void derivativeCostRow(const ImagePlanes& dLeft, const ImagePlanes& dRight, int yd, int d, double s, float weight,
+                       int truncation, float* cost)
+{
+    const int W = dLeft.cols();
+    thread_local std::vector<float> dc;
+    dc.resize(W);
+    float* b = dc.data();
+    CV_CPU_OPTIMIZATION_NAMESPACE::tadCostRow(dLeft, dRight, yd, d, s, truncation, b); // this variant's
+    // cost += w (TAD' - cost), one rounding (blend_cost on the device)
+    int x = 0;
+#if CV_SIMD
+    const v_float32 vw = vx_setall_f32(weight);
+    for (; x <= W - v_float32::nlanes; x += v_float32::nlanes)
+    {
+        const v_float32 va = vx_load(cost + x);
+        v_store(cost + x, v_fma(vw, vx_load(b + x) - va, va));
+    }
+#endif
+    for (; x < W; x++)
+        cost[x] = fmaAsSimd(weight, b[x] - cost[x], cost[x]);
+}
 
 void lumaDerivativeRow(const ImagePlanes& im, int y, float* out)
 {

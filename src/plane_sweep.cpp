@@ -23,7 +23,8 @@ namespace {
 struct SweepDeviceBuffers
 {
     UMat cost, agg, best, raw;
-    UMat below, above, prev; // sub-pixel state
+    UMat below, above, prev;   // sub-pixel state
+    UMat dLeft, dRight, dCost; // the derivative term: luma derivatives, one packed TAD' plane
 };
 
 } // namespace
@@ -45,7 +46,7 @@ static bool refineDevice(const UMat& raw, bool median, UMat& disparity, FrontEnd
     return true;
 }
 
-bool frontEndDevice(const DeviceImages& im, InputArray guideArg, double s, int S, int truncation,
+bool frontEndDevice(const DeviceImages& im, InputArray guideArg, double s, int S, const CostSettings& costSettings,
                     CostAggregator& aggregator, bool median, bool subpixel, UMat& disparity, FrontEndTimes* times,
                     Ptr<DeviceAggregationPass>* framePass, int guide)
 {
@@ -61,7 +62,7 @@ bool frontEndDevice(const DeviceImages& im, InputArray guideArg, double s, int S
         if (aggregator.usesGuideImage())
             aggregator.setGuideImage(guideArg);
         buf.raw.create(size, CV_32F);
-        if (!volume->estimateWinnersDevice(im, s, S, truncation, subpixel, buf.raw))
+        if (!volume->estimateWinnersDevice(im, s, S, costSettings.truncation, subpixel, buf.raw))
             return false;
         finishIf(times);
         if (times)
@@ -93,6 +94,10 @@ bool frontEndDevice(const DeviceImages& im, InputArray guideArg, double s, int S
 
     CostLattice lattice;
     const bool useLattice = lattice.init(im.leftPix, im.rightPix, cn, s, P);
+    const bool derivative = costSettings.derivativeWeight > 0.f;
+    if (derivative &&
+        !(lumaDerivativeDevice(im.leftPix, cn, buf.dLeft) && lumaDerivativeDevice(im.rightPix, cn, buf.dRight)))
+        return false;
     UMat &cost = buf.cost, &agg = buf.agg, &best = buf.best, &raw = buf.raw;
     best.create(size, CV_32F);
     raw.create(size, CV_32F);
@@ -113,7 +118,11 @@ bool frontEndDevice(const DeviceImages& im, InputArray guideArg, double s, int S
         const bool timed = times && g == sampled;
         finishIf(timed);
         int64 a = getTickCount();
-        if (!tadCostPacked(im.leftPix, im.rightPix, cn, d0, P, s, truncation, useLattice ? &lattice : nullptr, cost))
+        if (!tadCostPacked(im.leftPix, im.rightPix, cn, d0, P, s, costSettings.truncation,
+                           useLattice ? &lattice : nullptr, cost))
+            return false;
+        if (derivative && !derivativeCostPacked(buf.dLeft, buf.dRight, d0, P, s, costSettings.derivativeWeight,
+                                                costSettings.derivativeTruncation, buf.dCost, cost))
             return false;
         finishIf(timed);
         int64 b = getTickCount();
@@ -160,7 +169,7 @@ bool frontEndDevice(const DeviceImages& im, InputArray guideArg, double s, int S
     return refineDevice(raw, median, disparity, times);
 }
 
-bool ocl_estimateFrontEnd(InputArray left, InputArray right, double s, int S, int truncation,
+bool ocl_estimateFrontEnd(InputArray left, InputArray right, double s, int S, const CostSettings& cost,
                           CostAggregator& aggregator, bool median, bool subpixel, OutputArray _disparity,
                           FrontEndTimes* times)
 {
@@ -171,7 +180,7 @@ bool ocl_estimateFrontEnd(InputArray left, InputArray right, double s, int S, in
         return false;
     _disparity.create(left.size(), CV_32FC1);
     UMat disparity = _disparity.getUMat();
-    return frontEndDevice(im, left, s, S, truncation, aggregator, median, subpixel, disparity, times);
+    return frontEndDevice(im, left, s, S, cost, aggregator, median, subpixel, disparity, times);
 }
 
 // ---- CPU ------------------------------------------------------------------------------------
@@ -219,13 +228,17 @@ struct SubpixelState
 
 } // namespace
 
-void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double s, int S, int truncation,
+void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double s, int S, const CostSettings& costSettings,
                       const CostAggregator& aggregator, bool subpixel, Mat& disparity, FrontEndTimes* times)
 {
     CV_INSTRUMENT_REGION();
     const int H = left.rows(), W = left.cols();
     disparity.create(H, W, CV_32F);
     const BandAggregation* band = bandAggregation(&aggregator);
+    const int truncation = costSettings.truncation;
+    const bool derivative = costSettings.derivativeWeight > 0.f;
+    const float dw = costSettings.derivativeWeight;
+    const int dt = costSettings.derivativeTruncation;
     const double tick = 1000.0 / getTickFrequency();
     if (const VolumeAggregation* volume = volumeAggregation(&aggregator))
     {
@@ -245,10 +258,20 @@ void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double 
         if (subpixel)
             sub.reset(H, W);
         disparity.setTo(0);
+        ImagePlanes dl, dr;
+        if (derivative)
+        {
+            lumaDerivativeRows(left, 0, H, dl);
+            lumaDerivativeRows(right, 0, H, dr);
+        }
         for (int d = 0; d < S; d++)
         {
             for (int y = 0; y < H; y++)
+            {
                 tadCostRow(left, right, y, d, s, truncation, cost.ptr<float>(y));
+                if (derivative)
+                    derivativeCostRow(dl, dr, y, d, s, dw, dt, cost.ptr<float>(y));
+            }
             aggregator.aggregate(cost, agg);
             if (!subpixel)
             {
@@ -267,10 +290,11 @@ void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double 
 
     band->checkReady(Size(W, H));
     {
-        // A box aggregator (SQ) at s = k/q, q <= 16: cost, box sums and WTA in one fused sweep.
+        // A box aggregator (SQ) at s = k/q, q <= 16: cost, box sums and WTA in one fused sweep
+        // (the TAD alone: with the derivative term the band chain below runs).
         const int64 tf = getTickCount();
         const int boxR = band->boxRadius();
-        if (boxR >= 0 && fusedBoxSweepDispatch(boxR, left, right, s, S, truncation, subpixel, disparity))
+        if (boxR >= 0 && !derivative && fusedBoxSweepDispatch(boxR, left, right, s, S, truncation, subpixel, disparity))
         {
             if (times) // one fused pass: cost, aggregation and selection cannot be told apart
                 times->aggregation += (getTickCount() - tf) * tick;
@@ -288,6 +312,7 @@ void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double 
         thread_local BandScratch scratch;
         thread_local Mat costAll[kMaxPlanesPerPass], aggAll[kMaxPlanesPerPass], bestAll;
         thread_local SubpixelState sub;
+        thread_local ImagePlanes dl, dr; // the band's derivative rows (derivative term only)
         const int maxRows = bh + 2 * R;
         for (int p = 0; p < P; p++)
         {
@@ -315,13 +340,25 @@ void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double 
             bestDisp.setTo(0);
             if (subpixel)
                 sub.reset(y1 - y0, W);
+            if (derivative)
+            {
+                const int64 a = getTickCount();
+                lumaDerivativeRows(left, c0, c1, dl);
+                lumaDerivativeRows(right, c0, c1, dr);
+                cCost += getTickCount() - a;
+            }
             for (int d0 = 0; d0 < S; d0 += P)
             {
                 const int np = std::min(P, S - d0);
                 int64 a = getTickCount();
                 for (int p = 0; p < np; p++)
                     for (int y = c0; y < c1; y++)
-                        tadCostRow(left, right, y, d0 + p, s, truncation, costBuf[p].ptr<float>(y - c0));
+                    {
+                        float* c = costBuf[p].ptr<float>(y - c0);
+                        tadCostRow(left, right, y, d0 + p, s, truncation, c);
+                        if (derivative)
+                            derivativeCostRow(dl, dr, y - c0, d0 + p, s, dw, dt, c);
+                    }
                 int64 bt = getTickCount();
                 if (np == 1)
                     band->aggregateBand(costBuf[0], c0, y0, y1, aggBuf[0], scratch);
@@ -367,7 +404,7 @@ void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double 
     }
 }
 
-void estimateFrontEnd(InputArray left, InputArray right, double s, int S, int truncation,
+void estimateFrontEnd(InputArray left, InputArray right, double s, int S, const CostSettings& cost,
                       CostAggregator& aggregator, bool median, bool subpixel, Mat& disparity, FrontEndTimes* times,
                       int guide)
 {
@@ -389,7 +426,7 @@ void estimateFrontEnd(InputArray left, InputArray right, double s, int S, int tr
     toPlanes(left, L, S + 1);
     toPlanes(right, R, S + 1);
     thread_local Mat raw;
-    sweepDisparities(L, R, s, S, truncation, aggregator, subpixel, median ? raw : disparity, times);
+    sweepDisparities(L, R, s, S, cost, aggregator, subpixel, median ? raw : disparity, times);
     if (median)
     {
         t = getTickCount();

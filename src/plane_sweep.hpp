@@ -18,12 +18,13 @@ struct FrontEndTimes
     double cost = 0, aggregation = 0, selection = 0, refinement = 0;
 };
 
-/** The plane sweep: for d in 0..S-1, per band of rows: TAD cost rows, aggregation, WTA
-update. Memory: a few band buffers per worker, independent of S. `aggregator` must have its
+/** The plane sweep: for d in 0..S-1, per band of rows: cost rows (the TAD, blended with the
+derivative TAD by `cost`; sgm has its own cost settings and takes only the truncation),
+aggregation, WTA update. Memory: a few band buffers per worker, independent of S. `aggregator` must have its
 guide set (when it uses one). Writes the raw WTA disparity (CV_32F), refined to sub-pixel
 values (subpixelFitRow()) when `subpixel` is set. */
 void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double s, int numDisparities,
-                      int truncation, const CostAggregator& aggregator, bool subpixel, Mat& disparity,
+                      const CostSettings& cost, const CostAggregator& aggregator, bool subpixel, Mat& disparity,
                       FrontEndTimes* times);
 
 //! Where a guided aggregator's guide image comes from (estimateFrontEnd()).
@@ -36,7 +37,7 @@ enum FrontEndGuide
 
 /** Full front end on already validated input: guide (`guide`: FrontEndGuide), sweep (sub-pixel
 or not), optional median. */
-void estimateFrontEnd(InputArray left, InputArray right, double s, int numDisparities, int truncation,
+void estimateFrontEnd(InputArray left, InputArray right, double s, int numDisparities, const CostSettings& cost,
                       CostAggregator& aggregator, bool median, bool subpixel, Mat& disparity, FrontEndTimes* times,
                       int guide = GUIDE_FROM_LEFT);
 
@@ -46,12 +47,12 @@ gave it, for a guide prepared on the host: the left image, or the right one with
 sweep (eight disparities per float8: cost -> aggregation -> WTA), median. False: the CPU path
 must run. `framePass` (optional): the aggregator's device pass of this frame for this guide
 (guide data, AW weights), made by the first call and reused by later views of the same frame. */
-bool frontEndDevice(const DeviceImages& im, InputArray guideArg, double s, int numDisparities, int truncation,
+bool frontEndDevice(const DeviceImages& im, InputArray guideArg, double s, int numDisparities, const CostSettings& cost,
                     CostAggregator& aggregator, bool median, bool subpixel, UMat& disparity, FrontEndTimes* times,
                     Ptr<DeviceAggregationPass>* framePass = nullptr, int guide = GUIDE_FROM_LEFT);
 
 //! DisparityEstimator::compute() on the device (validated input, UMat output).
-bool ocl_estimateFrontEnd(InputArray left, InputArray right, double s, int numDisparities, int truncation,
+bool ocl_estimateFrontEnd(InputArray left, InputArray right, double s, int numDisparities, const CostSettings& cost,
                           CostAggregator& aggregator, bool median, bool subpixel, OutputArray disparity,
                           FrontEndTimes* times = nullptr);
 

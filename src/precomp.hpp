@@ -98,6 +98,10 @@ void checkImage(InputArray image, const char* name);
 void checkViewPosition(double s, const char* name = "s");
 //! t in 1..255.
 void checkTruncation(int truncation);
+/** The derivative term of a matching cost (SemiGlobalAggregator, StereoFrontEnd): weight in
+[0, 1], truncation in 1..255 grey levels; `owner` prefixes the parameter in the message. */
+void checkDerivativeWeight(double w, const char* owner);
+void checkDerivativeTruncation(int t, const char* owner);
 /** A finite parameter, >= 0 (or > 0 with `positive`); `hint` (unit, default) ends the message:
 "stereoview: <name> = <v> must be finite and >= 0 (<hint>)". */
 void checkFiniteParameter(double value, const char* name, bool positive, const char* hint);

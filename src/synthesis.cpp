@@ -146,6 +146,10 @@ public:
             CV_Error_(Error::StsOutOfRange, ("stereoview: mode = %d; accepted: FORWARD_WARPING (0), INVERSE_WARPING (1), "
                                              "DISPARITY_FIRST_WARPING (2)", mode));
         mode_ = mode;
+        // the front ends of the disparity-first chain (D0 at s = 0, D1 at s = 1, no interpolated
+        // samples) gain from the derivative term, inverse mode's view-centred one does not
+        // (measured: doc/evaluation.md, "The derivative term for the paper's aggregators")
+        setDerivativeWeight(mode == DISPARITY_FIRST_WARPING ? 0.5 : 0.0);
         // the disparity-first renderer has taken every pixel a camera sees from that camera:
         // what is left no camera sees (measured: doc/evaluation.md, issue 13)
         holes_->setFillMethod(mode == DISPARITY_FIRST_WARPING ? HoleHandler::FILL_FROM_VIEW_BACKGROUND
@@ -168,6 +172,7 @@ public:
     {
         readFrontEnd(fn);
         setMode((int)fn["mode"]);
+        readDerivative(fn); // after setMode(), which sets the mode's default
         setColorThreshold((double)fn["colorThreshold"]);
         setBorderWidth((int)fn["borderWidth"]);
         setGapThreshold((double)fn["gapThreshold"]);
@@ -251,7 +256,7 @@ private:
         void estimate(double s, int from, Mat& d)
         {
             FrontEndTimes ft;
-            estimateFrontEnd(left, right, s, vs.S_, vs.truncation_, *vs.aggregator_, vs.median_, vs.subpixel_, d, &ft,
+            estimateFrontEnd(left, right, s, vs.S_, vs.costSettings(), *vs.aggregator_, vs.median_, vs.subpixel_, d, &ft,
                              guide == from ? GUIDE_ALREADY_SET : from);
             guide = from;
             addFrontEndTimes(ft, vs.times_);
@@ -317,7 +322,7 @@ private:
         {
             FrontEndTimes ft;
             buf.D.create(im.left.size(), CV_32FC1);
-            if (!frontEndDevice(im, left, s, vs.S_, vs.truncation_, *vs.aggregator_, vs.median_, vs.subpixel_, buf.D,
+            if (!frontEndDevice(im, left, s, vs.S_, vs.costSettings(), *vs.aggregator_, vs.median_, vs.subpixel_, buf.D,
                                 &ft, &framePass))
                 return false;
             addFrontEndTimes(ft, st);
@@ -325,7 +330,7 @@ private:
             {
                 // D1: the right view's lattice, guided by I1; then the left-right check, once
                 buf.D1.create(im.left.size(), CV_32FC1);
-                if (!frontEndDevice(im, right, 1.0, vs.S_, vs.truncation_, *vs.aggregator_, vs.median_, vs.subpixel_,
+                if (!frontEndDevice(im, right, 1.0, vs.S_, vs.costSettings(), *vs.aggregator_, vs.median_, vs.subpixel_,
                                     buf.D1, &ft, &framePassRight, GUIDE_FROM_RIGHT))
                     return false;
                 addFrontEndTimes(ft, st);

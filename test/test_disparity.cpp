@@ -278,6 +278,107 @@ TEST(DisparityEstimator, GreyAndColourAndPersistence)
     EXPECT_TRUE(back->getSubpixelRefinement());
     EXPECT_EQ(back->getAggregator()->getShortName(), "sq");
     EXPECT_EQ(back->getAggregator()->getWindowSize(), 9);
+    EXPECT_EQ(back->getDerivativeWeight(), 0.0); // the paper's TAD by default
+    est->setDerivativeWeight(0.25);
+    est->setDerivativeTruncation(6);
+    stereoview_test::readBack(*est, *back);
+    EXPECT_EQ(back->getDerivativeWeight(), 0.25);
+    EXPECT_EQ(back->getDerivativeTruncation(), 6);
+    // a file written before the derivative term: the TAD alone
+    FileStorage old("%YAML:1.0\n---\nformat: 1\nname: \"StereoView.DisparityEstimator\"\nnumDisparities: 32\n"
+                    "truncation: 40\nmedianFilter: 1\n",
+                    FileStorage::READ | FileStorage::MEMORY);
+    back->read(old.root());
+    EXPECT_EQ(back->getDerivativeWeight(), 0.0);
+    EXPECT_EQ(back->getDerivativeTruncation(), 6); // absent: kept
+}
+
+/** The derivative term of the paper's five: the band sweep against the plain chain of the public
+stages, the cost plane made as (1 - w) TAD + w TAD' with TruncatedAbsoluteDifference on the
+colour pair and on the pair's horizontal luma derivatives (float grey images). The blend here
+rounds twice and the library's once (fma), and the luma is summed in another order, so a few
+costs differ by an ulp and can move a tie: measured at least 99.99 % of the disparities equal;
+bound 99 %. */
+TEST(DisparityEstimator, DerivativeTermEqualsPlainChain)
+{
+    Scene sc = stereoview_test::layeredScene(3, Size(96, 80));
+    Mat L, R, dl, dr;
+    sc.renderEnds(L, dl, R, dr);
+    auto derivative = [](const Mat& im) {
+        Mat f, luma(im.size(), CV_32F), out(im.size(), CV_32F);
+        im.convertTo(f, CV_32F);
+        for (int y = 0; y < im.rows; y++)
+            for (int x = 0; x < im.cols; x++)
+            {
+                const Vec3f p = f.at<Vec3f>(y, x);
+                luma.at<float>(y, x) = 0.299f * p[2] + (0.587f * p[1] + 0.114f * p[0]);
+            }
+        for (int y = 0; y < im.rows; y++)
+            for (int x = 0; x < im.cols; x++)
+                out.at<float>(y, x) = 0.5f * (luma.at<float>(y, std::min(x + 1, im.cols - 1)) -
+                                              luma.at<float>(y, std::max(x - 1, 0)));
+        return out;
+    };
+    const Mat DL = derivative(L), DR = derivative(R);
+    const int S = 30, td = 3;
+    const float w = 0.5f;
+    double worst = 1.0;
+    for (const char* name : { "sq", "sh", "bo", "tr", "aw" })
+        for (double s : { 0.0, 0.5, 0.3 })
+        {
+            Ptr<CostAggregator> agg = createCostAggregator(name);
+            if (agg->getWindowSize() > 33)
+                continue;
+            agg->setGuideImage(L);
+            auto tad = TruncatedAbsoluteDifference::create(32), tadD = TruncatedAbsoluteDifference::create(td);
+            Mat best(L.size(), CV_32F, Scalar(FLT_MAX)), plain(L.size(), CV_32F, Scalar(0)), cost, costD, a;
+            for (int d = 0; d < S; d++)
+            {
+                tad->compute(L, R, d, s, cost);
+                tadD->compute(DL, DR, d, s, costD);
+                cost = cost + w * (costD - cost);
+                agg->aggregate(cost, a);
+                selectWinnerTakesAll(a, d, best, plain);
+            }
+            Ptr<DisparityEstimator> est = DisparityEstimator::create(agg, S, 32, false);
+            est->setDerivativeWeight(w);
+            est->setDerivativeTruncation(td);
+            Mat fast, tadOnly;
+            est->compute(L, R, fast, s);
+            const double same = countNonZero(fast == plain) / (double)fast.total();
+            worst = std::min(worst, same);
+            EXPECT_GE(same, 0.99) << name << " s=" << s;
+            est->setDerivativeWeight(0.0);
+            est->compute(L, R, tadOnly, s);
+            EXPECT_GT(norm(fast, tadOnly, NORM_INF), 0.0) << name << " s=" << s << ": the weight reaches the cost";
+        }
+    std::printf("front-end derivative term: at least %.2f %% of the disparities equal the plain chain's\n",
+                100 * worst);
+}
+
+// What the derivative term is for, on the paper's aggregators too: a right image brighter by a
+// constant saturates every TAD; the derivative does not see the offset.
+TEST(DisparityEstimator, DerivativeTermHoldsUnderABrightnessOffset)
+{
+    Scene sc = stereoview_test::layeredScene(3);
+    Mat L, R, truth, dr;
+    sc.renderEnds(L, truth, R, dr);
+    Mat brighter = R + Scalar::all(40);
+    const Mat visible = sc.leftVisibleInRight();
+    for (const char* name : { "sq", "tr" })
+    {
+        Ptr<DisparityEstimator> est = DisparityEstimator::create(createCostAggregator(name), 32);
+        Mat d0, d1;
+        est->compute(L, brighter, d0, 0.0);
+        est->setDerivativeWeight(1.0);
+        est->compute(L, brighter, d1, 0.0);
+        const double tad = stereoview_test::badRate(d0, truth, visible), der = stereoview_test::badRate(d1, truth, visible);
+        std::printf("%s, right image +40, bad > 1 px: TAD %.3f, derivative alone %.3f\n", name, tad, der);
+        // measured sq 0.894 / 0.050, tr 0.918 / 0.094 (the derivative alone has no colour to
+        // match in flat areas); bounds 0.5 and 0.2
+        EXPECT_GT(tad, 0.5) << name;
+        EXPECT_LT(der, 0.2) << name;
+    }
 }
 
 // "Model only what the scene requires": numDisparities = 0 estimates the range.
@@ -318,6 +419,19 @@ TEST(DisparityEstimator, RejectsBadInput)
     EXPECT_THROW(est->compute(L, R, d), cv::Exception);
     EXPECT_THROW(DisparityEstimator::create(SquareWindowAggregator::create(21), 10)->compute(L, R, d), cv::Exception);
     EXPECT_THROW(est->setTruncation(0), cv::Exception);
+    for (double w : { -0.5, 1.01, std::nan("") })
+        try
+        {
+            est->setDerivativeWeight(w);
+            ADD_FAILURE() << "no cv::Exception for derivativeWeight " << w;
+        }
+        catch (const cv::Exception& e)
+        {
+            EXPECT_NE(std::string(e.what()).find("derivativeWeight"), std::string::npos) << e.what();
+        }
+    EXPECT_THROW(est->setDerivativeTruncation(0), cv::Exception);
+    EXPECT_THROW(est->setDerivativeTruncation(256), cv::Exception);
+    EXPECT_EQ(est->getDerivativeWeight(), 0.0);
 }
 
 } // namespace

@@ -131,6 +131,20 @@ TEST(Synthesis, PersistsEveryParameter)
     EXPECT_TRUE(b->getSubpixelRefinement());
     EXPECT_EQ(b->getAggregator()->getShortName(), "aw");
     EXPECT_EQ(b->getAggregator()->getWindowSize(), 21);
+    EXPECT_EQ(b->getDerivativeWeight(), 0.0);
+
+    // the derivative term: the disparity-first mode's default, and a value set after setMode()
+    Ptr<ViewSynthesizer> c = ViewSynthesizer::create(createCostAggregator("tr"), DISPARITY_FIRST_WARPING, 32);
+    EXPECT_EQ(c->getDerivativeWeight(), 0.5);
+    c->setMode(INVERSE_WARPING);
+    EXPECT_EQ(c->getDerivativeWeight(), 0.0);
+    c->setMode(DISPARITY_FIRST_WARPING);
+    c->setDerivativeWeight(0.3);
+    c->setDerivativeTruncation(5);
+    stereoview_test::readBack(*c, *b);
+    EXPECT_EQ(b->getMode(), DISPARITY_FIRST_WARPING);
+    EXPECT_EQ(b->getDerivativeWeight(), 0.3);
+    EXPECT_EQ(b->getDerivativeTruncation(), 5);
 }
 
 TEST(Synthesis, AcceptsStereoSGBMStyleRangeEstimate)

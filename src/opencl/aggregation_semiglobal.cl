@@ -30,20 +30,6 @@ __kernel void sgm_store_cost(__global const uchar* plane, int plane_step, int pl
         o[j] = (uchar)min(255, (int)(v[j] + 0.5f));
 }
 
-// The cost blend of the aggregator (SgmCostInputs, blendCostRow() on the CPU) on a packed
-// plane: a = a + w (b - a), a the TAD plane, b the derivative TAD plane of the same disparities.
-__kernel void sgm_blend_cost(__global uchar* a, int a_step, int a_offset, int rows, int cols,
-                             __global const uchar* b, int b_step, int b_offset, float w)
-{
-    const int x = get_global_id(0), y = get_global_id(1);
-    if (x >= cols || y >= rows)
-        return;
-    __global float* pa = (__global float*)(a + a_offset + y * a_step);
-    __global const float* pb = (__global const float*)(b + b_offset + y * b_step);
-    const float8 va = vload8(x, pa);
-    vstore8(fma((float8)(w), vload8(x, pb) - va, va), x, pa);
-}
-
 // The first pixel of path line `line` for direction (dx, dy): the pixels whose predecessor
 // p - r lies outside the image, enumerated as the entry row (W of them, vertical and diagonal
 // directions) then the rest of the entry column (horizontal: the H rows; diagonal: H - 1).

@@ -53,6 +53,20 @@ __kernel void luma_derivative(__global const uchar* src, int src_step, int src_o
     ((__global float*)(dst + dst_offset + y * dst_step))[x] = 0.5f * (b - a);
 }
 
+// The cost blend of CostSettings (derivativeCostRow() on the CPU) on a packed plane of NPACK
+// floats per pixel: a = a + w (b - a), a the TAD plane, b the derivative TAD plane.
+__kernel void blend_cost(__global uchar* a, int a_step, int a_offset, int rows, int cols,
+                         __global const uchar* b, int b_step, int b_offset, float w)
+{
+    const int x = get_global_id(0), y = get_global_id(1);
+    if (x >= cols || y >= rows)
+        return;
+    __global float* pa = (__global float*)(a + a_offset + y * a_step) + x * NPACK;
+    __global const float* pb = (__global const float*)(b + b_offset + y * b_step) + x * NPACK;
+    for (int k = 0; k < NPACK; k++)
+        pa[k] = fma(w, pb[k] - pa[k], pa[k]);
+}
+
 inline PIX sampleRow(__global const PIX* row, int cols, int x, int i, float f)
 {
     const PIX a = row[clamp(x + i, 0, cols - 1)];

@@ -58,6 +58,36 @@ INSTANTIATE_TEST_CASE_P(OCL, OCL_Disparity,
                                           FrontCase{ "sgm", 0.0, 3, true }, FrontCase{ "sgm", 0.5, 3, true },
                                           FrontCase{ "sgm", 0.3, 1, false }, FrontCase{ "sgm", 1.0, 3, true }));
 
+// The front end's derivative term on the device (luma_derivative, tad_cost_x4 on the derivative,
+// blend_cost per group of planes) against the CPU band sweep, every paper aggregator, on and off
+// the sample lattice: the same tolerance as UMatMatchesMat (ties under float rounding).
+TEST(OCL_Disparity, DerivativeTermMatchesMat)
+{
+    OCL_REQUIRE_DEVICE();
+    Pair pair(3);
+    double worst = 0;
+    for (const char* name : { "sq", "sh", "bo", "tr", "aw" })
+        for (double s : { 0.0, 0.5, 0.3 })
+        {
+            Ptr<DisparityEstimator> est = DisparityEstimator::create(createCostAggregator(name), 32, 32, true);
+            est->setDerivativeWeight(0.5);
+            Mat ref, tadOnly;
+            est->compute(pair.left, pair.right, ref, s);
+            UMat ud;
+            const int64_t before = launches();
+            est->compute(pair.left.getUMat(ACCESS_READ), pair.right.getUMat(ACCESS_READ), ud, s);
+            // two derivative images, then per group of eight planes: TAD, TAD', blend, aggregation
+            EXPECT_GE(launches() - before, 2 + 4 * 4) << name;
+            const double frac = differingFraction(ud.getMat(ACCESS_READ), ref);
+            worst = std::max(worst, frac);
+            EXPECT_LT(frac, 0.005) << name << " s=" << s;
+            est->setDerivativeWeight(0.0);
+            est->compute(pair.left, pair.right, tadOnly, s);
+            EXPECT_GT(differingFraction(tadOnly, ref), 0.0) << name << " s=" << s;
+        }
+    std::printf("derivative term UMat vs Mat: at most %.3f %% of the disparities differ\n", 100 * worst);
+}
+
 // Sub-pixel refinement on the device (wta_store with -D SUBPIXEL, subpixel_fit) against the CPU:
 // where the integer winner agrees, the sub-pixel values agree to float rounding of the
 // aggregated costs (different summation order); the winners differ only on ties, as above.
@@ -105,7 +135,7 @@ TEST(OCL_Disparity, SubpixelMatchesMat)
 
 // The semi-global paths on the device (sgm_path: one work-item per line, 16 lanes per vector)
 // against the CPU's, for 4 and 8 paths, constant and adapted P2, a window of 1 and 5, the TAD
-// alone and blended with the derivative TAD (luma_derivative, sgm_blend_cost), on the left
+// alone and blended with the derivative TAD (luma_derivative, blend_cost), on the left
 // lattice (s = 0: whole-pixel samples, so both paths round the same cost values to 8 bits
 // except where a float ulp crosses a half) and off it. Measured on PoCL: identical in every case
 // (printed); bound 0.1 %, for devices whose cost rounds a few values across a half.

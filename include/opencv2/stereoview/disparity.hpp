@@ -23,6 +23,20 @@ public:
     //! Truncation t of the TAD cost, 1..255.
     CV_WRAP virtual int getTruncation() const = 0;
     CV_WRAP virtual void setTruncation(int truncation) = 0;
+    /** Weight w of a derivative term in the matching cost of the paper's five aggregators, in
+    [0, 1]: the cost becomes (1 - w) TAD + w TAD', TAD' the TAD of the horizontal luma derivatives
+    (Y(x+1) - Y(x-1)) / 2 of the two samples, truncated at derivativeTruncation grey levels (both on
+    the 0..255 scale; the same cost as SemiGlobalAggregator's, which has its own settings and
+    ignores these). 0, the default of DisparityEstimator and of ViewSynthesizer's paper modes: the
+    paper's TAD. ViewSynthesizer::setMode(#DISPARITY_FIRST_WARPING) sets 0.5 (measured,
+    doc/evaluation.md: its front ends at s = 0 and 1 gain, the view-centred one of inverse
+    warping does not); set it after setMode() to choose another. With w > 0 the square window
+    runs the band sweep instead of its fused one. */
+    CV_WRAP virtual double getDerivativeWeight() const = 0;
+    CV_WRAP virtual void setDerivativeWeight(double derivativeWeight) = 0;
+    //! Truncation t' of TAD' in grey levels of the luma derivative, 1..255 (default 3).
+    CV_WRAP virtual int getDerivativeTruncation() const = 0;
+    CV_WRAP virtual void setDerivativeTruncation(int derivativeTruncation) = 0;
     //! 3x3 median refinement (default on).
     CV_WRAP virtual bool getMedianFilter() const = 0;
     CV_WRAP virtual void setMedianFilter(bool enabled) = 0;
