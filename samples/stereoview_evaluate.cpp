@@ -37,6 +37,9 @@ static const char* kUsage =
     "  --sgm P1,P2[,g[,paths[,win[,dw[,dt]]]]]  parameters of sgm: penalties, P2 gradient\n"
     "                         scale, 4 or 8 paths, cost window, derivative weight and\n"
     "                         truncation (default: its create() defaults)\n"
+    "  --derivative w[,t]     the front end's derivative term for the paper's aggregators,\n"
+    "                         weight and truncation, in every mode (default: the mode's own,\n"
+    "                         0.5,2 in forward, 0 otherwise)\n"
     "  --modes list           subset of splat,forward,inverse (default all three): splat =\n"
     "                         the paper's forward path (FORWARD_WARPING, D0 splat), forward =\n"
     "                         D0 and D1 once, DisparityFirstWarper (DISPARITY_FIRST_WARPING)\n"
@@ -169,6 +172,9 @@ std::string mdTable(const std::vector<Row>& rows)
 }
 
 // --- one combination ------------------------------------------------------------------------
+//! --derivative w[,t']: the front end's derivative term (paper aggregators) in every mode (empty: the mode's default).
+std::vector<std::string> g_derivativeParams;
+
 //! --sgm P1,P2[,gradientScale[,paths[,windowSize[,derivativeWeight[,derivativeTruncation]]]]]: parameters of the sgm aggregator (empty: its defaults).
 std::vector<std::string> g_sgmParams;
 
@@ -215,6 +221,12 @@ public:
             sv::ViewSynthesizer::create(makeAggregator(agg), mode, sd.numDisparities, truncation, median);
         if (subpixel_ >= 0)
             synth->setSubpixelRefinement(subpixel_ != 0);
+        if (!g_derivativeParams.empty())
+        {
+            synth->setDerivativeWeight(std::stod(g_derivativeParams[0]));
+            if (g_derivativeParams.size() > 1)
+                synth->setDerivativeTruncation(std::stoi(g_derivativeParams[1]));
+        }
         std::vector<sv::StageTimes> times;
         cv::Mat view, disparity;
         for (int i = 0; i < repeat; i++)
@@ -234,8 +246,12 @@ public:
 
         if (sc.hasLeftRightTruth())
         {
+            // the front end's cost settings are part of the key: the disparity-first mode's
+            // derivative term gives it a D0 of its own
             const std::string key = sc.name + "/" + agg + "/" + (median ? "1" : "0") + "/" + std::to_string(truncation) +
-                                    "/" + std::to_string(sd.numDisparities);
+                                    "/" + std::to_string(sd.numDisparities) + "/" +
+                                    std::to_string(synth->getDerivativeWeight()) + "/" +
+                                    std::to_string(synth->getDerivativeTruncation());
             cv::Mat d0;
             auto it = d0Cache_.find(key);
             if (it != d0Cache_.end())
@@ -248,6 +264,8 @@ public:
                 {
                     cv::Ptr<sv::DisparityEstimator> est =
                         sv::DisparityEstimator::create(makeAggregator(agg), sd.numDisparities, truncation, median);
+                    est->setDerivativeWeight(synth->getDerivativeWeight());
+                    est->setDerivativeTruncation(synth->getDerivativeTruncation());
                     est->setSubpixelRefinement(synth->getSubpixelRefinement());
                     est->compute(sc.left, sc.right, d0, 0.0);
                 }
@@ -643,7 +661,7 @@ int main(int argc, char** argv)
     return runSample("stereoview_evaluate", [&]() -> int {
         Args args(argc, argv, {"data", "out", "scenes", "aggregators", "modes", "num-disparities", "truncation", "median", "subpixel",
                                "repeat", "sweeps", "sweep-scenes", "sweep-modes", "truncations", "sweep-repeat", "sgm",
-                               "true-disparities"});
+                               "true-disparities", "derivative"});
         if (args.help())
         {
             std::printf(kUsage, sceneLayoutsHelp().c_str());
@@ -666,6 +684,8 @@ int main(int argc, char** argv)
         const std::vector<std::string> sweepModes = parseNameList(args.str("sweep-modes", "inverse"), "sweep-modes", {"splat", "forward", "inverse"});
         if (args.has("sgm"))
             g_sgmParams = splitList(args.str("sgm"));
+        if (args.has("derivative"))
+            g_derivativeParams = splitList(args.str("derivative"));
         const std::vector<int> truncs = parseIntList(args.str("truncations", "4,8,16,32,64,128,255"), "truncations", 1, 255);
         const int sweepRepeat = (int)args.integer("sweep-repeat", 1, 1, 1000);
         const fs::path dataDir = args.str("data"), outDir = args.str("out");

@@ -82,7 +82,7 @@ protected:
     }
 
     Ptr<CostAggregator> aggregator_;
-    int numDisparities_ = 0, truncation_ = 32, lastNumDisparities_ = 0, derivativeTruncation_ = 3;
+    int numDisparities_ = 0, truncation_ = 32, lastNumDisparities_ = 0, derivativeTruncation_ = 2;
     double derivativeWeight_ = 0.0;
     bool median_ = true;
     bool subpixel_ = false;

@@ -44,7 +44,7 @@ struct CostSettings
 {
     int truncation = 32;
     float derivativeWeight = 0.f;
-    int derivativeTruncation = 3;
+    int derivativeTruncation = 2;
     CostSettings() {}
     CostSettings(int t, float w, int td) : truncation(t), derivativeWeight(w), derivativeTruncation(td) {}
 };

@@ -291,6 +291,7 @@ TEST(DisparityEstimator, GreyAndColourAndPersistence)
     back->read(old.root());
     EXPECT_EQ(back->getDerivativeWeight(), 0.0);
     EXPECT_EQ(back->getDerivativeTruncation(), 6); // absent: kept
+    EXPECT_EQ(DisparityEstimator::create()->getDerivativeTruncation(), 2);
 }
 
 /** The derivative term of the paper's five: the band sweep against the plain chain of the public

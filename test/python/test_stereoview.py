@@ -137,6 +137,18 @@ class StereoviewTest(unittest.TestCase):
             sgm.setDerivativeWeight(1.5)
         self.assertIn('derivativeWeight', str(ctx.exception))
 
+    def test_front_end_derivative_term(self):
+        est = cv.stereoview.DisparityEstimator_create(cv.stereoview.createCostAggregator('tr'), 16)
+        self.assertEqual(est.getDerivativeWeight(), 0.0)  # the paper's TAD
+        self.assertEqual(est.getDerivativeTruncation(), 2)
+        d_tad = est.compute(self.small_left, self.small_right, s=0.0)
+        est.setDerivativeWeight(0.5)
+        d_der = est.compute(self.small_left, self.small_right, s=0.0)
+        self.assertGreater(np.count_nonzero(d_tad != d_der), 0)
+        synth = cv.stereoview.ViewSynthesizer_create(cv.stereoview.createCostAggregator('tr'),
+                                                     cv.stereoview.DISPARITY_FIRST_WARPING, 16)
+        self.assertEqual(synth.getDerivativeWeight(), 0.5)
+
     def test_bad_argument_raises_cv_error(self):
         with self.assertRaises(cv.error) as ctx:
             cv.stereoview.synthesize(self.small_left, self.small_right, s=1.5)

@@ -34,7 +34,7 @@ public:
     runs the band sweep instead of its fused one. */
     CV_WRAP virtual double getDerivativeWeight() const = 0;
     CV_WRAP virtual void setDerivativeWeight(double derivativeWeight) = 0;
-    //! Truncation t' of TAD' in grey levels of the luma derivative, 1..255 (default 3).
+    //! Truncation t' of TAD' in grey levels of the luma derivative, 1..255 (default 2).
     CV_WRAP virtual int getDerivativeTruncation() const = 0;
     CV_WRAP virtual void setDerivativeTruncation(int derivativeTruncation) = 0;
     //! 3x3 median refinement (default on).
