@@ -77,7 +77,9 @@ TEST(DisparityFirstWarping, EndPositionsGiveTheInputsExactly)
         EXPECT_EQ(norm(view, in.I1, NORM_INF), 0.0);
         EXPECT_EQ(countNonZero(holes), 0);
         if (withD1)
+        {
             EXPECT_EQ(norm(Ds, in.D1, NORM_INF), 0.0);
+        }
     }
     // and through the synthesizer mode (estimated D0, D1), after hole handling
     Ptr<ViewSynthesizer> vs = ViewSynthesizer::create(createCostAggregator("tr"), DISPARITY_FIRST_WARPING, 32);

@@ -152,9 +152,13 @@ TEST(InverseWarping, MatchesScalarReference)
                     }
                     const bool outside = d >= 0 && (x + s * d > W - 1 || x - (1 - s) * d < 0);
                     if (d < 0 || outside)
+                    {
                         EXPECT_EQ(holes.at<uchar>(y, x), 255) << x << "," << y;
+                    }
                     else if (std::abs(diff - l) > 1e-3)
+                    {
                         EXPECT_EQ(holes.at<uchar>(y, x), diff > l ? 255 : 0) << x << "," << y << " diff " << diff;
+                    }
                 }
         }
 }
