@@ -93,8 +93,8 @@ bool ocl_semiGlobalAggregate(const DeviceImages& im, const Mat& guide, const Sgm
                              bool subpixel, UMat& disparity)
 {
     const double s = c.s;
-    const int truncation = c.truncation, R = c.R;
-    const bool derivative = c.derivativeWeight > 0.f;
+    const int truncation = c.cost.truncation, R = c.R;
+    const bool derivative = c.cost.derivativeWeight > 0.f;
     const Size size = im.left.size();
     const int W = size.width, H = size.height, Sp = sgmPaddedRange(p.S), cn = im.left.channels();
     const String opts = format("-D SP=%d%s", Sp, subpixel ? " -D SUBPIXEL" : "");
@@ -120,8 +120,8 @@ bool ocl_semiGlobalAggregate(const DeviceImages& im, const Mat& guide, const Sgm
         if (!tadCostPacked(im.leftPix, im.rightPix, cn, d0, kPack, s, truncation, useLattice ? &lattice : nullptr,
                            b.plane))
             return false;
-        if (derivative && !derivativeCostPacked(b.dLeft, b.dRight, d0, kPack, s, c.derivativeWeight,
-                                                c.derivativeTruncation, b.dPlane, b.plane))
+        if (derivative && !derivativeCostPacked(b.dLeft, b.dRight, d0, kPack, s, c.cost.derivativeWeight,
+                                                c.cost.derivativeTruncation, b.dPlane, b.plane))
             return false;
         if (R > 0 && !deviceBoxPass(b.plane, R, kPack, b.boxed, nullptr))
             return false;
@@ -262,10 +262,8 @@ private:
         SgmCostInputs in;
         in.s = s;
         in.S = S;
-        in.truncation = truncation;
         in.R = windowSize_ / 2;
-        in.derivativeWeight = (float)derivativeWeight_;
-        in.derivativeTruncation = derivativeTruncation_;
+        in.cost = CostSettings(truncation, (float)derivativeWeight_, derivativeTruncation_);
         return in;
     }
 

@@ -5,6 +5,7 @@
 #define OPENCV_STEREOVIEW_AGGREGATION_SEMIGLOBAL_HPP
 
 #include "aggregation.hpp"
+#include "matching_cost.hpp" // CostSettings
 
 namespace cv {
 namespace stereoview {
@@ -23,18 +24,16 @@ struct SgmParams
     int numPaths = 8;
 };
 
-/** The semi-global aggregator's matching cost at view position s: the module's TAD of the colour
-planes, blended with the TAD of the luma derivative (lumaDerivativeRows(), made per block) as
-(1 - w) TAD + w TAD', where TAD' truncates at `derivativeTruncation` grey levels (both on the
-0..255 scale); then an optional box of radius R. w = 0: the TAD alone. */
+/** The semi-global aggregator's matching cost at view position s: `cost` (CostSettings: the TAD
+of the colour planes, blended with the TAD of the luma derivative, made per block by
+lumaDerivativeRows(), when its weight is > 0), then an optional box of radius R. */
 struct SgmCostInputs
 {
     const ImagePlanes* left = nullptr;
     const ImagePlanes* right = nullptr;
     double s = 0.0;
-    int S = 1, truncation = 32, R = 0;
-    float derivativeWeight = 0.f;
-    int derivativeTruncation = 1;
+    int S = 1, R = 0;
+    CostSettings cost;
 };
 
 //! Disparity lanes per 16-bit vector and the padded range.

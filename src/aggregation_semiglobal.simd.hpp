@@ -361,7 +361,7 @@ void sgmCostBlock(const SgmCostInputs& in, int B, int k, int part, Mat& buffer)
     const ImagePlanes& left = *in.left;
     const ImagePlanes& right = *in.right;
     const double s = in.s;
-    const int S = in.S, truncation = in.truncation, R = in.R;
+    const int S = in.S, truncation = in.cost.truncation, R = in.R;
     const int H = left.rows(), W = left.cols();
     const int Sp = sgmPaddedRange(S), G = 16;
     const int y0 = k * B, y1 = std::min(H, y0 + B);
@@ -380,7 +380,7 @@ void sgmCostBlock(const SgmCostInputs& in, int B, int k, int part, Mat& buffer)
     const float* rowsOf[16][64];
     CV_Assert(B <= 64);
     // the luma derivative of the block's rows [c0, c1) (row y at y - c0), once per part
-    const bool derivative = in.derivativeWeight > 0.f;
+    const bool derivative = in.cost.derivativeWeight > 0.f;
     thread_local ImagePlanes dLeft, dRight;
     if (derivative)
     {
@@ -395,7 +395,8 @@ void sgmCostBlock(const SgmCostInputs& in, int B, int k, int part, Mat& buffer)
             float* c = fc.ptr<float>(y - c0);
             tadCostRow(left, right, y, d0 + j, s, truncation, c);
             if (derivative)
-                derivativeCostRow(dLeft, dRight, y - c0, d0 + j, s, in.derivativeWeight, in.derivativeTruncation, c);
+                derivativeCostRow(dLeft, dRight, y - c0, d0 + j, s, in.cost.derivativeWeight,
+                                  in.cost.derivativeTruncation, c);
         }
         if (R > 0)
         {
