@@ -220,11 +220,10 @@ public:
         setNumPaths((int)fn["numPaths"]);
         setPenalties((int)fn["P1"], (int)fn["P2"]);
         setGradientScale((double)fn["gradientScale"]);
-        // written before the derivative cost existed: that aggregator's cost, the TAD alone
-        const bool hasDerivative = !fn["derivativeWeight"].empty();
-        setDerivativeWeight(hasDerivative ? (double)fn["derivativeWeight"] : 0.0);
-        if (hasDerivative)
-            setDerivativeTruncation((int)fn["derivativeTruncation"]);
+        // written before the derivative cost existed: that aggregator's cost, the TAD alone (as
+        // FrontEndParams::readDerivative())
+        setDerivativeWeight(fn["derivativeWeight"].empty() ? 0.0 : (double)fn["derivativeWeight"]);
+        readParam(fn, "derivativeTruncation", *this, &SemiGlobalAggregatorImpl::setDerivativeTruncation);
     }
 
     void estimateWinners(const ImagePlanes& left, const ImagePlanes& right, double s, int S, int truncation,

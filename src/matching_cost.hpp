@@ -29,8 +29,8 @@ Shared by TruncatedAbsoluteDifference::compute() and the estimator's plane sweep
 void tadCostRow(const ImagePlanes& left, const ImagePlanes& right, int y, int d, double s,
                 int truncation, float* cost);
 
-/** Rows [y0, y1) of the horizontal derivative of the luma of `im` (B, G, R or grey planes), the
-second matching cost of the semi-global aggregator: out(x) = (Y(x+1) - Y(x-1)) / 2 with the
+/** Rows [y0, y1) of the horizontal derivative of the luma of `im` (B, G, R or grey planes), for
+the derivative term of CostSettings (sgm's cost, and the front end's): out(x) = (Y(x+1) - Y(x-1)) / 2 with the
 columns clamped at the borders, Y = kLumaR R + (kLumaG G + kLumaB B) in one fma chain (a grey
 plane is its own Y). One plane of y1 - y0 rows (row y at y - y0) with the padding of `im`
 (replicated), so that tadCostRow() reads it as a grey image; `out` keeps its storage. Made

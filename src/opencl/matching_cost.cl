@@ -30,8 +30,8 @@ __kernel void to_pixels(__global const uchar* src, int src_step, int src_offset,
     ((__global PIX*)(dst + dst_offset + y * dst_step))[x] = v;
 }
 
-// The horizontal luma derivative (lumaDerivative() in matching_cost.cpp), the semi-global
-// aggregator's second cost: out(x) = (Y(x+1) - Y(x-1)) / 2, columns clamped at the borders,
+// The horizontal luma derivative (lumaDerivativeRows() in matching_cost.cpp) of the derivative
+// term of the cost (CostSettings: sgm's, and the front end's with setDerivativeWeight): out(x) = (Y(x+1) - Y(x-1)) / 2, columns clamped at the borders,
 // Y = LUMA_R R + (LUMA_G G + LUMA_B B) as the CPU's fma chain; a grey pixel is its own Y.
 inline float lumaOf(PIX p)
 {
