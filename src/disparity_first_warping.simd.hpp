@@ -40,8 +40,13 @@ namespace {
    floor(p + 0.5), the nearest lattice pixel. The z-buffer keeps the larger disparity. */
 inline void zwrite(float* z, int W, int xi, float d)
 {
-    if ((unsigned)xi < (unsigned)W && d > z[xi])
-        z[xi] = d;
+    // A max, not a branch: where the two cameras' surfaces meet (D1 projected over D0's nearly
+    // equal values) "d > z" is a coin toss for the branch predictor.
+    if ((unsigned)xi < (unsigned)W)
+    {
+        const float old = z[xi];
+        z[xi] = d > old ? d : old;
+    }
 }
 
 //! Scratch of projectRow(): the positions and the reciprocal segment lengths of one row.
@@ -62,13 +67,13 @@ void projectRow(const float* D, int W, float kd, float gap, float* z, ProjectScr
     for (int x = 0; x + 1 < W; x++)
         inv[x] = 1.f / (P[x + 1] - P[x]);
     bool segLeft = false; // x-1 and x form a segment
-    for (int x = 0; x < W; x++)
-    {
+    // One source pixel: its half-pixel extensions and its segment to x + 1.
+    auto pixel = [&](int x) {
         const float d = D[x];
         if (!(d >= 0.f))
         {
             segLeft = false;
-            continue; // invalid: does not project
+            return; // invalid: does not project
         }
         const float p = P[x];
         const int fp = cvFloor(p);
@@ -98,7 +103,61 @@ void projectRow(const float* D, int W, float kd, float gap, float* z, ProjectScr
                 zwrite(z, W, xi, d);
         }
         segLeft = segRight;
+    };
+    int x = 0;
+#if CV_SIMD
+    // The usual case, VL source pixels at a time: valid, each with a segment to its right
+    // neighbour (one surface) that holds exactly one lattice pixel, floor(p) + 1. A run of such
+    // pixels writes consecutive lattice pixels, with one load, max and store; the same values as
+    // the pixel loop. A pixel that is not like that (a depth edge, a stretched or squeezed
+    // surface) goes through the pixel loop, after the run before it; so do the borders.
+    const int VL = v_float32::nlanes;
+    const v_float32 vzero = vx_setzero_f32(), vgap = vx_setall_f32(gap);
+    const v_int32 vione = vx_setall_s32(1);
+    float laneIdx[v_float32::nlanes];
+    for (int i = 0; i < VL; i++)
+        laneIdx[i] = (float)i;
+    const v_float32 vlane = vx_load(laneIdx);
+    while (x + VL < W)
+    {
+        const int first = cvFloor(P[x]) + 1; // the lattice pixel of lane 0's segment
+        if (first < 0 || first + VL > W)
+        {
+            for (int i = 0; i < VL; i++)
+                pixel(x++);
+            continue;
+        }
+        const v_float32 d = vx_load(D + x), dn = vx_load(D + x + 1);
+        const v_float32 p = vx_load(P + x);
+        const v_int32 fp = v_floor(p), fq = v_floor(vx_load(P + x + 1));
+        const v_float32 good = (d >= vzero) & (dn >= vzero) & (v_abs(dn - d) <= vgap) &
+                               v_reinterpret_as_f32(fq - fp == vione);
+        const int bad = v_signmask(~good);
+        // the run: lanes before the first one that is not like that
+        const int run = bad ? (int)trailingZeros32((unsigned)bad) : VL;
+        if (run > 0)
+        {
+            if (!segLeft) // lane 0's left half-pixel, as in pixel()
+            {
+                const float p0 = P[x], d0 = D[x];
+                for (int xi = cvFloor(p0 - 0.5f) + 1; xi <= cvFloor(p0); xi++)
+                    zwrite(z, W, xi, d0);
+            }
+            const v_float32 xi = v_cvt_f32(fp + vione);
+            const v_float32 val = d + (dn - d) * ((xi - p) * vx_load(inv + x));
+            const v_float32 old = vx_load(z + first);
+            // lanes past the run store back what they read (the pixel loop writes them later)
+            const v_float32 mine = run == VL ? good : vlane < vx_setall_f32((float)run);
+            v_store(z + first, v_select(mine & (val > old), val, old));
+            segLeft = true;
+            x += run;
+        }
+        if (run < VL)
+            pixel(x++);
     }
+#endif
+    for (; x < W; x++)
+        pixel(x);
 }
 
 /* Step 2, crack closing on the projected row. A pixel is "open" when it is empty or more than
@@ -346,6 +405,33 @@ void loadPlanes(const uchar* src, int cn, int W, float* const* planes)
     for (; x < W; x++)
         for (int c = 0; c < cn; c++)
             planes[c][x] = (float)src[x * cn + c];
+}
+
+//! The first n pixels of float planes (B, G, R for colour) into an 8-bit row: saturate_cast<uchar>, interleaved.
+void storePlanes(const float* const* planes, int cn, int n, uchar* dst)
+{
+    int x = 0;
+    const int VB = v_uint8::nlanes, VF = v_float32::nlanes;
+    if (cn == 3 || cn == 1)
+        for (; x <= n - VB; x += VB)
+        {
+            v_uint8 ch[3];
+            for (int c = 0; c < cn; c++)
+            {
+                // v_round: to nearest, ties to even (cvRound); the packs saturate: saturate_cast<uchar>
+                const float* src = planes[c] + x;
+                const v_int16 lo = v_pack(v_round(vx_load(src)), v_round(vx_load(src + VF)));
+                const v_int16 hi = v_pack(v_round(vx_load(src + 2 * VF)), v_round(vx_load(src + 3 * VF)));
+                ch[c] = v_pack_u(lo, hi);
+            }
+            if (cn == 3)
+                v_store_interleave(dst + 3 * x, ch[0], ch[1], ch[2]);
+            else
+                v_store(dst + x, ch[0]);
+        }
+    for (; x < n; x++)
+        for (int c = 0; c < cn; c++)
+            dst[x * cn + c] = saturate_cast<uchar>(planes[c][x]);
 }
 
 /** True when the lanes of i are base, base + 1, ..., base + VL - 1 with base in [lo, hi]: the
@@ -628,12 +714,7 @@ void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Ma
             windowMax(d1, W, mx1);
             x0 = textureRowSimd(p, Lp, Rp, d0, d1, mx0, mx1, z, Op, H.ptr<uchar>(y));
             if (is8u)
-            {
-                uchar* v = view.ptr<uchar>(y);
-                for (int x = 0; x < x0; x++)
-                    for (int c = 0; c < cn; c++)
-                        v[x * cn + c] = saturate_cast<uchar>(Op[c][x]);
-            }
+                storePlanes(Op, cn, x0, view.ptr<uchar>(y));
             else
             {
                 float* v = view.ptr<float>(y);
