@@ -4,6 +4,9 @@
 // crossCheckDisparities() in disparity_first_warping.cpp. No include guard.
 #include "precomp.hpp"
 #include "warping.hpp" // sampleLinear
+#ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
+#include "warping_rows.hpp" // loadPlanes, storePlanes, LaneRows (one variant per translation unit)
+#endif
 
 #include <cstring>
 
@@ -368,84 +371,6 @@ void windowMax(const float* D, int W, float* mx)
     }
 }
 
-//! One row as float planes (B, G, R for colour).
-template <typename T>
-void loadPlanes(const T* src, int cn, int W, float* const* planes)
-{
-    for (int x = 0; x < W; x++)
-        for (int c = 0; c < cn; c++)
-            planes[c][x] = (float)src[x * cn + c];
-}
-
-void loadPlanes(const uchar* src, int cn, int W, float* const* planes)
-{
-    int x = 0;
-    const int VL = v_uint8::nlanes;
-    if (cn == 3)
-        for (; x <= W - VL; x += VL)
-        {
-            v_uint8 b, g, r;
-            v_load_deinterleave(src + 3 * x, b, g, r);
-            const v_uint8* ch[3] = { &b, &g, &r };
-            for (int c = 0; c < 3; c++)
-            {
-                v_uint16 lo, hi;
-                v_expand(*ch[c], lo, hi);
-                v_uint32 a0, a1, a2, a3;
-                v_expand(lo, a0, a1);
-                v_expand(hi, a2, a3);
-                float* dst = planes[c] + x;
-                const int q = v_float32::nlanes;
-                v_store(dst, v_cvt_f32(v_reinterpret_as_s32(a0)));
-                v_store(dst + q, v_cvt_f32(v_reinterpret_as_s32(a1)));
-                v_store(dst + 2 * q, v_cvt_f32(v_reinterpret_as_s32(a2)));
-                v_store(dst + 3 * q, v_cvt_f32(v_reinterpret_as_s32(a3)));
-            }
-        }
-    for (; x < W; x++)
-        for (int c = 0; c < cn; c++)
-            planes[c][x] = (float)src[x * cn + c];
-}
-
-//! The first n pixels of float planes (B, G, R for colour) into an 8-bit row: saturate_cast<uchar>, interleaved.
-void storePlanes(const float* const* planes, int cn, int n, uchar* dst)
-{
-    int x = 0;
-    const int VB = v_uint8::nlanes, VF = v_float32::nlanes;
-    if (cn == 3 || cn == 1)
-        for (; x <= n - VB; x += VB)
-        {
-            v_uint8 ch[3];
-            for (int c = 0; c < cn; c++)
-            {
-                // v_round: to nearest, ties to even (cvRound); the packs saturate: saturate_cast<uchar>
-                const float* src = planes[c] + x;
-                const v_int16 lo = v_pack(v_round(vx_load(src)), v_round(vx_load(src + VF)));
-                const v_int16 hi = v_pack(v_round(vx_load(src + 2 * VF)), v_round(vx_load(src + 3 * VF)));
-                ch[c] = v_pack_u(lo, hi);
-            }
-            if (cn == 3)
-                v_store_interleave(dst + 3 * x, ch[0], ch[1], ch[2]);
-            else
-                v_store(dst + x, ch[0]);
-        }
-    for (; x < n; x++)
-        for (int c = 0; c < cn; c++)
-            dst[x * cn + c] = saturate_cast<uchar>(planes[c][x]);
-}
-
-/** True when the lanes of i are base, base + 1, ..., base + VL - 1 with base in [lo, hi]: the
-samples of one surface on consecutive pixels, every tap inside the row. */
-inline bool consecutive(const v_int32& i, const v_int32& lane, int lo, int hi, int& base)
-{
-    const v_int32 b = i - lane;
-    const int mn = v_reduce_min(b);
-    if (mn != v_reduce_max(b) || mn < lo || mn > hi)
-        return false;
-    base = mn;
-    return true;
-}
-
 /* textureRow() with universal intrinsics, VL view pixels at a time, on float planes L, R of
    the inputs: the same tests and arithmetic (cubic weights included), lane by lane. Writes
    the float planes `out`, H and z for x < the returned end; the scalar loop does the rest. */
@@ -485,14 +410,12 @@ int textureRowSimd(const Params& p, const float* const* L, const float* const* R
         const v_float32 xf = vx_setall_f32((float)x) + vlane;
         const v_float32 p0 = xf + vs * dd, p1 = xf - vs1 * dd;
         const v_int32 i0 = v_floor(p0), i1 = v_floor(p1);
-        // Lanes whose samples lie on consecutive pixels (one surface, the usual case), away from
-        // the borders: the table reads below are contiguous loads at base + offset, the same
-        // values as the clamped gathers.
-        int base0 = 0, base1 = 0;
-        const bool run0 = consecutive(i0, vlaneI, tapsBefore, W - VL - tapsAfter, base0);
-        const bool run1 = consecutive(i1, vlaneI, tapsBefore, W - VL - tapsAfter, base1);
-        auto at0 = [&](const float* tab, const v_int32& idx, int off) { return run0 ? vx_load(tab + base0 + off) : v_lut(tab, idx); };
-        auto at1 = [&](const float* tab, const v_int32& idx, int off) { return run1 ? vx_load(tab + base1 + off) : v_lut(tab, idx); };
+        // Lanes whose samples lie on one or two runs of consecutive pixels (one surface, the
+        // usual case), away from the borders: the table reads below are contiguous loads, the
+        // same values as the clamped gathers (warping_lanes.hpp).
+        const LaneRows rows0(i0, vlaneI, tapsBefore, W - VL - tapsAfter), rows1(i1, vlaneI, tapsBefore, W - VL - tapsAfter);
+        auto at0 = [&](const float* tab, const v_int32& idx, int off) { return rows0.at(tab, idx, off); };
+        auto at1 = [&](const float* tab, const v_int32& idx, int off) { return rows1.at(tab, idx, off); };
         // visibility (sees()): 0 / 1 (next to an occluding edge) / 2
         const v_int32 a0 = v_min(v_max(i0, vizero), vWm1), b0 = v_min(v_max(i0 + vione, vizero), vWm1);
         const v_int32 a1 = v_min(v_max(i1, vizero), vWm1), b1 = v_min(v_max(i1 + vione, vizero), vWm1);
@@ -716,12 +639,7 @@ void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Ma
             if (is8u)
                 storePlanes(Op, cn, x0, view.ptr<uchar>(y));
             else
-            {
-                float* v = view.ptr<float>(y);
-                for (int x = 0; x < x0; x++)
-                    for (int c = 0; c < cn; c++)
-                        v[x * cn + c] = Op[c][x];
-            }
+                storePlanes(Op, cn, x0, view.ptr<float>(y));
 #endif
             if (is8u)
                 textureRow<uchar>(p, I0.ptr<uchar>(y), I1.ptr<uchar>(y), d0, d1, z, view.ptr<uchar>(y),

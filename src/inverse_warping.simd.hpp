@@ -2,8 +2,9 @@
 // Inverse warping, the CPU rows (eq. 20-21): a dispatched file (see cpu_path.simd.hpp), called
 // through inverseWarpCpu() in inverse_warping.cpp. No include guard.
 #include "warping.hpp"
-
-#include <type_traits>
+#ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
+#include "warping_rows.hpp" // loadPlanes, storePlanes, LaneRows (one variant per translation unit)
+#endif
 
 namespace cv {
 namespace stereoview {
@@ -70,9 +71,14 @@ void inverseRow(const RowArgs& a, const float* D, uchar* hole)
     const v_float32 vzero = vx_setzero_f32();
     const v_int32 vWm1 = vx_setall_s32(a.W - 1), vizero = vx_setzero_s32(), vione = vx_setall_s32(1);
     float laneIdx[v_float32::nlanes];
+    int laneIdxI[v_int32::nlanes];
     for (int i = 0; i < VL; i++)
+    {
         laneIdx[i] = (float)i;
+        laneIdxI[i] = i;
+    }
     const v_float32 vlane = vx_load(laneIdx);
+    const v_int32 vlaneI = vx_load(laneIdxI);
     v_float32 vg[3];
     for (int c = 0; c < a.cn; c++)
         vg[c] = vx_setall_f32(a.g[c]);
@@ -88,11 +94,14 @@ void inverseRow(const RowArgs& a, const float* D, uchar* hole)
         const v_float32 f0 = p0 - v_cvt_f32(i0), f1 = p1 - v_cvt_f32(i1);
         const v_int32 a0 = v_min(v_max(i0, vizero), vWm1), b0 = v_min(v_max(i0 + vione, vizero), vWm1);
         const v_int32 a1 = v_min(v_max(i1, vizero), vWm1), b1 = v_min(v_max(i1 + vione, vizero), vWm1);
+        // contiguous loads where the lanes' samples lie on one or two runs of consecutive
+        // pixels inside the row (taps i, i + 1), gathers of the clamped indices otherwise
+        const LaneRows rows0(i0, vlaneI, 0, a.W - VL - 1), rows1(i1, vlaneI, 0, a.W - VL - 1);
         v_float32 diff = vzero;
         for (int c = 0; c < a.cn; c++)
         {
-            const v_float32 l0 = v_lut(a.L[c], a0), h0 = v_lut(a.L[c], b0);
-            const v_float32 l1 = v_lut(a.R[c], a1), h1 = v_lut(a.R[c], b1);
+            const v_float32 l0 = rows0.at(a.L[c], a0, 0), h0 = rows0.at(a.L[c], b0, 1);
+            const v_float32 l1 = rows1.at(a.R[c], a1, 0), h1 = rows1.at(a.R[c], b1, 1);
             const v_float32 v0 = l0 + f0 * (h0 - l0), v1 = l1 + f1 * (h1 - l1);
             v_store(a.out[c] + x, v_select(valid, vs1 * v0 + vs * v1, vzero));
             diff = v_fma(vg[c], v_absdiff(v0, v1), diff);
@@ -107,74 +116,6 @@ void inverseRow(const RowArgs& a, const float* D, uchar* hole)
 #endif
     for (; x < a.W; x++)
         pixelScalar(a, D, x, hole);
-}
-
-//! One image row as float planes (B, G, R for colour).
-template <typename T>
-void loadRow(const T* src, int cn, int W, float* const* planes)
-{
-    if (cn == 1)
-    {
-        for (int x = 0; x < W; x++)
-            planes[0][x] = (float)src[x];
-        return;
-    }
-    float* p0 = planes[0];
-    float* p1 = planes[1];
-    float* p2 = planes[2];
-    for (int x = 0; x < W; x++)
-    {
-        p0[x] = (float)src[3 * x];
-        p1[x] = (float)src[3 * x + 1];
-        p2[x] = (float)src[3 * x + 2];
-    }
-}
-
-template <typename T>
-void storeRow(float* const* planes, int cn, int W, T* dst)
-{
-    if (cn == 1)
-    {
-        int x = 0;
-#if CV_SIMD
-        if (std::is_same<T, uchar>::value)
-        {
-            const int VL = v_float32::nlanes;
-            for (; x <= W - 4 * VL; x += 4 * VL)
-            {
-                const float* p = planes[0] + x;
-                const v_int16 a = v_pack(v_round(vx_load(p)), v_round(vx_load(p + VL)));
-                const v_int16 b = v_pack(v_round(vx_load(p + 2 * VL)), v_round(vx_load(p + 3 * VL)));
-                v_store((uchar*)dst + x, v_pack_u(a, b));
-            }
-        }
-#endif
-        for (; x < W; x++)
-            dst[x] = saturate_cast<T>(planes[0][x]);
-        return;
-    }
-    int x = 0;
-#if CV_SIMD
-    if (std::is_same<T, uchar>::value)
-    {
-        const int VL = v_float32::nlanes;
-        for (; x <= W - 4 * VL; x += 4 * VL)
-        {
-            v_uint8 ch[3];
-            for (int c = 0; c < 3; c++)
-            {
-                const float* p = planes[c] + x;
-                const v_int16 a = v_pack(v_round(vx_load(p)), v_round(vx_load(p + VL)));
-                const v_int16 b = v_pack(v_round(vx_load(p + 2 * VL)), v_round(vx_load(p + 3 * VL)));
-                ch[c] = v_pack_u(a, b);
-            }
-            v_store_interleave((uchar*)dst + 3 * x, ch[0], ch[1], ch[2]);
-        }
-    }
-#endif
-    for (; x < W; x++)
-        for (int c = 0; c < cn; c++)
-            dst[x * cn + c] = saturate_cast<T>(planes[c][x]);
 }
 
 } // namespace
@@ -205,19 +146,19 @@ void inverseWarpCpu(const Mat& I0, const Mat& I1, const Mat& D, float s, float l
         {
             if (depth == CV_8U)
             {
-                loadRow(I0.ptr<uchar>(y), cn, W, Lrow);
-                loadRow(I1.ptr<uchar>(y), cn, W, Rrow);
+                loadPlanes(I0.ptr<uchar>(y), cn, W, Lrow);
+                loadPlanes(I1.ptr<uchar>(y), cn, W, Rrow);
             }
             else
             {
-                loadRow(I0.ptr<float>(y), cn, W, Lrow);
-                loadRow(I1.ptr<float>(y), cn, W, Rrow);
+                loadPlanes(I0.ptr<float>(y), cn, W, Lrow);
+                loadPlanes(I1.ptr<float>(y), cn, W, Rrow);
             }
             inverseRow(a, D.ptr<float>(y), holeMask.ptr<uchar>(y));
             if (depth == CV_8U)
-                storeRow(a.out, cn, W, view.ptr<uchar>(y));
+                storePlanes(a.out, cn, W, view.ptr<uchar>(y));
             else
-                storeRow(a.out, cn, W, view.ptr<float>(y));
+                storePlanes(a.out, cn, W, view.ptr<float>(y));
         }
     });
 }
