@@ -189,9 +189,9 @@ bool ocl_estimateFrontEnd(InputArray left, InputArray right, double s, int S, co
 
 //! The widest compiled variant of fusedBoxSweep this CPU runs (see plane_sweep_fused.simd.hpp).
 static bool fusedBoxSweepDispatch(int R, const ImagePlanes& left, const ImagePlanes& right, double s, int S,
-                                  int truncation, bool subpixel, Mat& disparity)
+                                  const CostSettings& cost, bool subpixel, Mat& disparity)
 {
-    CV_CPU_DISPATCH(fusedBoxSweep, (R, left, right, s, S, truncation, subpixel, disparity), CV_CPU_DISPATCH_MODES_ALL);
+    CV_CPU_DISPATCH(fusedBoxSweep, (R, left, right, s, S, cost, subpixel, disparity), CV_CPU_DISPATCH_MODES_ALL);
 }
 
 // ---- the band chain ---------------------------------------------------------------------------
@@ -290,11 +290,11 @@ void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double 
 
     band->checkReady(Size(W, H));
     {
-        // A box aggregator (SQ) at s = k/q, q <= 16: cost, box sums and WTA in one fused sweep
-        // (the TAD alone: with the derivative term the band chain below runs).
+        // A box aggregator (SQ): cost (with the derivative term when set), box sums and WTA in
+        // one fused sweep, at any s.
         const int64 tf = getTickCount();
         const int boxR = band->boxRadius();
-        if (boxR >= 0 && !derivative && fusedBoxSweepDispatch(boxR, left, right, s, S, truncation, subpixel, disparity))
+        if (boxR >= 0 && fusedBoxSweepDispatch(boxR, left, right, s, S, costSettings, subpixel, disparity))
         {
             if (times) // one fused pass: cost, aggregation and selection cannot be told apart
                 times->aggregation += (getTickCount() - tf) * tick;

@@ -17,7 +17,7 @@ CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN
 /** The fused SQ sweep (see below); false when it does not apply (width) or this variant has
 no universal intrinsics, and the band chain runs instead. */
 bool fusedBoxSweep(int R, const ImagePlanes& left, const ImagePlanes& right, double s, int S,
-                   int truncation, bool subpixel, Mat& disparity);
+                   const CostSettings& cost, bool subpixel, Mat& disparity);
 
 #ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
 #if CV_SIMD && (CV_SIMD_WIDTH == 16 || CV_SIMD_WIDTH == 32 || CV_SIMD_WIDTH == 64)
@@ -96,8 +96,14 @@ lattice rows built once per band; at any other s, 16 rows of tadCostRow itself (
 over x) transposed into the lane layout, so that the views at s = k/9 of a multi-view display
 take the fused sweep too. */
 bool fusedBoxSweep(int R, const ImagePlanes& left, const ImagePlanes& right, double s, int S,
-                             int truncation, bool subpixel, Mat& disparity)
+                   const CostSettings& costSettings, bool subpixel, Mat& disparity)
 {
+    const int truncation = costSettings.truncation;
+    // The derivative term (CostSettings): the TAD of the band's luma derivative rows, blended in
+    // as derivativeCostRow() does, cost += w (TAD' - cost), on the lattice or per transposed row.
+    const bool derivative = costSettings.derivativeWeight > 0.f;
+    const float dw = costSettings.derivativeWeight;
+    const int dt = costSettings.derivativeTruncation;
     int q = 0, la = 0, rb = 0; // left lattice index q*x + la*d, right lattice index q*x - rb*d
     if (s == 0.0) { q = 1; la = 0; rb = 1; }
     else if (s == 1.0) { q = 1; la = 1; rb = 0; }
@@ -111,6 +117,7 @@ bool fusedBoxSweep(int R, const ImagePlanes& left, const ImagePlanes& right, dou
     const int P = K + 1, QW = q * W, LW = lattice ? QW + 2 * P : 0, RING = 2 * R + 2;
     const int bh = bandHeight(H, R), nbands = (H + bh - 1) / bh;
     const float scale = 255.f / truncation, trunc = (float)truncation;
+    const float scaleD = 255.f / dt, truncD = (float)dt;
     const float luma[3] = { kLumaB, kLumaG, kLumaR }, gray[1] = { 1.f };
     const float* g = cn == 1 ? gray : luma;
     const int B = kBoxBlock, xb = std::min(W, R), xe = std::max(xb, W - R);
@@ -120,6 +127,8 @@ bool fusedBoxSweep(int R, const ImagePlanes& left, const ImagePlanes& right, dou
         // than the work at Teddy size
         thread_local std::vector<float> tmp, lat, ringBuf, V, invX, bestC, planes;
         thread_local std::vector<float> subBelow, subAbove, subPrev; // sub-pixel state (wtaUpdateRowSubpixel)
+        thread_local std::vector<float> latD;  // the derivative's lattice rows: [row][image][LW]
+        thread_local ImagePlanes dl, dr;       // the band's derivative rows (lumaDerivativeRows)
         tmp.resize((size_t)LW);
         if (!lattice)
             planes.resize((size_t)K * W);
@@ -140,6 +149,17 @@ bool fusedBoxSweep(int R, const ImagePlanes& left, const ImagePlanes& right, dou
                     buildLatticeRow(left.planes[c].ptr<float>(c0 + r), W, q, P, false, &lat[((size_t)(r * 2 + 0) * cn + c) * LW], tmp.data());
                     buildLatticeRow(right.planes[c].ptr<float>(c0 + r), W, q, P, true, &lat[((size_t)(r * 2 + 1) * cn + c) * LW], tmp.data());
                 }
+            if (derivative)
+            {
+                lumaDerivativeRows(left, c0, c1, dl);
+                lumaDerivativeRows(right, c0, c1, dr);
+                latD.resize((size_t)nr * 2 * LW);
+                for (int r = 0; r < nr && lattice; r++)
+                {
+                    buildLatticeRow(dl.planes[0].ptr<float>(r), W, q, P, false, &latD[(size_t)(r * 2 + 0) * LW], tmp.data());
+                    buildLatticeRow(dr.planes[0].ptr<float>(r), W, q, P, true, &latD[(size_t)(r * 2 + 1) * LW], tmp.data());
+                }
+            }
             bestC.assign((size_t)(y1 - y0) * W, FLT_MAX);
             if (subpixel)
             {
@@ -169,7 +189,11 @@ bool fusedBoxSweep(int R, const ImagePlanes& left, const ImagePlanes& right, dou
                     float* out = &ringBuf[(size_t)(r % RING) * W * K];
                     for (int k = 0; k < K; k++)
                         if (k < nvalid)
+                        {
                             tadCostRow(left, right, r, d0 + k, s, truncation, &planes[(size_t)k * W]);
+                            if (derivative)
+                                derivativeCostRow(dl, dr, r - c0, d0 + k, s, dw, dt, &planes[(size_t)k * W]);
+                        }
                         else
                             std::fill(&planes[(size_t)k * W], &planes[(size_t)k * W] + W, 0.f);
                     auto column = [&](int x, int k0, const v_float32& c) { // lanes k0..k0+NL-1 of x
@@ -214,6 +238,9 @@ bool fusedBoxSweep(int R, const ImagePlanes& left, const ImagePlanes& right, dou
                         Rr[c] = &lat[((size_t)((r - c0) * 2 + 1) * cn + c) * LW + P];
                     }
                     const v_float32 vscale = vx_setall_f32(scale), vtrunc = vx_setall_f32(trunc);
+                    const v_float32 vscaleD = vx_setall_f32(scaleD), vtruncD = vx_setall_f32(truncD), vw = vx_setall_f32(dw);
+                    const float* LrD = derivative ? &latD[(size_t)((r - c0) * 2 + 0) * LW + P] : nullptr;
+                    const float* RrD = derivative ? &latD[(size_t)((r - c0) * 2 + 1) * LW + P] : nullptr;
                     for (int x = 0; x < W; x++)
                     {
                         // lattice start indices of lanes k = 0..15, clamped into the padding
@@ -232,6 +259,18 @@ bool fusedBoxSweep(int R, const ImagePlanes& left, const ImagePlanes& right, dou
                         Lanes cost;
                         for (int i = 0; i < NV; i++)
                             cost.v[i] = vscale * v_min(sum.v[i], vtrunc);
+                        if (derivative)
+                        {
+                            // as derivativeCostRow(): tadCostRow() of the grey derivative planes
+                            // (weight 1: fma(1, |a - b|, 0) = |a - b|), then one fma
+                            const Lanes a = la ? Lanes::load(LrD + mL) : Lanes::all(LrD[mL]);
+                            const Lanes b = rb ? Lanes::load(RrD + mR) : Lanes::all(RrD[mR]);
+                            for (int i = 0; i < NV; i++)
+                            {
+                                const v_float32 cd = vscaleD * v_min(v_absdiff(a.v[i], b.v[i]), vtruncD);
+                                cost.v[i] = v_fma(vw, cd - cost.v[i], cost.v[i]);
+                            }
+                        }
                         cost.store(out + x * K);
                         if (Vu)
                         {
@@ -364,7 +403,7 @@ bool fusedBoxSweep(int R, const ImagePlanes& left, const ImagePlanes& right, dou
     return true;
 }
 #else
-bool fusedBoxSweep(int, const ImagePlanes&, const ImagePlanes&, double, int, int, bool, Mat&)
+bool fusedBoxSweep(int, const ImagePlanes&, const ImagePlanes&, double, int, const CostSettings&, bool, Mat&)
 {
     return false;
 }

@@ -126,23 +126,30 @@ TEST(DisparityEstimator, ShiftableSweepEqualsPlainChain)
 
 // SQ's fused sweep (cost, box sums and WTA in one pass, whose stage times show no separate
 // cost or selection) runs at every s, not only at 0, 0.5 and 1 (its half-pixel lattice): the
-// eight views at s = k/9 of a multi-view display take it too.
+// eight views at s = k/9 of a multi-view display take it too; and with the front end's
+// derivative term (the disparity-first mode's default), whose disparities equal the plain
+// chain's (DerivativeTermEqualsPlainChain).
 TEST(DisparityEstimator, BoxSweepIsFusedAtEveryViewPosition)
 {
     Scene sc = stereoview_test::layeredScene(3, Size(96, 80));
     Mat L, R, dl, dr;
     sc.renderEnds(L, dl, R, dr);
-    auto fused = [&](double s) {
-        Ptr<ViewSynthesizer> vs = ViewSynthesizer::create(createCostAggregator("sq"), INVERSE_WARPING, 30);
+    auto fused = [&](double s, int mode, double derivativeWeight) {
+        Ptr<ViewSynthesizer> vs = ViewSynthesizer::create(createCostAggregator("sq"), mode, 30);
+        vs->setDerivativeWeight(derivativeWeight);
         Mat view;
         vs->synthesize(L, R, s, view);
         const StageTimes t = vs->getLastStageTimes();
         return t.cost == 0.0 && t.selection == 0.0 && t.aggregation > 0.0;
     };
-    if (!fused(0.5))
+    if (!fused(0.5, INVERSE_WARPING, 0.0))
         STEREOVIEW_TEST_SKIP("this build has no fused box sweep (it needs AVX2 and FMA)");
     for (double s : { 0.0, 1.0, 1.0 / 3, 4.0 / 9, 8.0 / 9, 0.3, 0.123, 0.7071 })
-        EXPECT_TRUE(fused(s)) << "s = " << s;
+    {
+        EXPECT_TRUE(fused(s, INVERSE_WARPING, 0.0)) << "s = " << s;
+        EXPECT_TRUE(fused(s, INVERSE_WARPING, 0.5)) << "s = " << s << ", derivative term";
+    }
+    EXPECT_TRUE(fused(0.5, DISPARITY_FIRST_WARPING, 0.5)) << "both front ends of the disparity-first mode";
     // the band chain still runs for other aggregators
     Ptr<ViewSynthesizer> vs = ViewSynthesizer::create(createCostAggregator("tr"), INVERSE_WARPING, 30);
     Mat view;

@@ -30,8 +30,8 @@ public:
     ignores these). 0, the default of DisparityEstimator and of ViewSynthesizer's paper modes: the
     paper's TAD. ViewSynthesizer::setMode(#DISPARITY_FIRST_WARPING) sets 0.5 (measured,
     doc/evaluation.md: its front ends at s = 0 and 1 gain, the view-centred one of inverse
-    warping does not); set it after setMode() to choose another. With w > 0 the square window
-    runs the band sweep instead of its fused one. */
+    warping does not); set it after setMode() to choose another. The square window's fused
+    sweep takes the term too (about 10 % more time at Teddy, perf/profile_notes.md). */
     CV_WRAP virtual double getDerivativeWeight() const = 0;
     CV_WRAP virtual void setDerivativeWeight(double derivativeWeight) = 0;
     //! Truncation t' of TAD' in grey levels of the luma derivative, 1..255 (default 2).
