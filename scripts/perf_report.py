@@ -272,6 +272,22 @@ def main():
         L.append("Many views (`synthesizeViews`, Teddy; 1 view at s = 0.5, 8 views at s = k/9): forward reuses D0, inverse estimates Ds per view:\n")
         L.append(table(["agg", "mode", "1 view ms", "8 views ms", "8 / 1", "ms per view (8)"], rows) + "\n")
     rows = []
+    for m in ["D0_D1", "D0"]:
+        k = f"DisparityFirst/view/teddy/{m}"
+        if k in res:
+            rows.append([f"one more view, {m.replace('_', ' + ')}", fmt(val(res, k)), fmt(val(res, k, "t_warping")),
+                         fmt(val(res, k, "t_holes")), ""])
+    for a in ["sq", "tr"]:
+        for m in ["forward", "splat"]:
+            one, eight = val(res, f"DisparityFirst/views/teddy/{a}/{m}/1"), val(res, f"DisparityFirst/views/teddy/{a}/{m}/8")
+            if one is not None or eight is not None:
+                rows.append([f"{a} {m}, 1 / 8 views", f"{fmt(one)} / {fmt(eight)}", "", "", fmt(ratio(eight, one))])
+    if rows:
+        L.append("Disparity-first mode (`DisparityFirst/*`, Teddy): one more view from given D0, D1 (warp + holes, "
+                 "the chain's settings) or D0 alone, and whole frames of 1 or 8 views (forward: the disparity-first "
+                 "mode, both front ends included; splat: the paper's forward warping):\n")
+        L.append(table(["case", "ms", "warp ms", "holes ms", "8 / 1"], rows) + "\n")
+    rows = []
     for pct in ["0.5", "2", "8", "32"]:
         k = f"Growth/Holes/teddy/{pct}"
         if k in res:
