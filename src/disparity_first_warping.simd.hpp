@@ -96,8 +96,10 @@ void projectRow(const float* D, int W, float kd, float gap, float* z, ProjectScr
             // (p, q]: the interpolated disparity
             const float r = inv[x];
             const int fq = cvFloor(q);
+            // one explicit fma, as the vector path below and the device's contracted form:
+            // the value must not depend on the compiler's contraction of a*b + c
             for (int xi = fp + 1; xi <= fq; xi++)
-                zwrite(z, W, xi, d + (dn - d) * (((float)xi - p) * r));
+                zwrite(z, W, xi, fmaAsSimd(dn - d, ((float)xi - p) * r, d));
         }
         else // (p, p + 0.5]
         {
@@ -147,7 +149,7 @@ void projectRow(const float* D, int W, float kd, float gap, float* z, ProjectScr
                     zwrite(z, W, xi, d0);
             }
             const v_float32 xi = v_cvt_f32(fp + vione);
-            const v_float32 val = d + (dn - d) * ((xi - p) * vx_load(inv + x));
+            const v_float32 val = v_fma(dn - d, (xi - p) * vx_load(inv + x), d);
             const v_float32 old = vx_load(z + first);
             // lanes past the run store back what they read (the pixel loop writes them later)
             const v_float32 mine = run == VL ? good : vlane < vx_setall_f32((float)run);
