@@ -307,6 +307,18 @@ void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double 
     const int64 t0 = getTickCount();
     // Planes aggregated per call (a fixed count, so the memory does not grow with S).
     const int P = std::max(1, std::min(band->planesPerPass(), kMaxPlanesPerPass));
+    // Planes whose cost rows are made together, row by row, then aggregated P at a time: a
+    // band's image rows, read once per plane, stay in the cache for the next planes of the
+    // group. At 1920 columns those rows of both images are megabytes, more than L2, and were
+    // streamed from memory again for every plane. The group's cost planes must still fit half
+    // of a 1 MiB L2 for the aggregator to read them from there, unless one plane alone does not
+    // (then the largest group wins). Measured in perf/profile_notes.md (2026-12-19).
+    int G = P;
+    if (P == 1)
+    {
+        const size_t planeBytes = (size_t)(bh + 2 * R) * W * sizeof(float), budget = (size_t)512 << 10;
+        G = planeBytes > budget ? kMaxPlanesPerPass : std::max(1, std::min(kMaxPlanesPerPass, (int)(budget / planeBytes)));
+    }
     parallel_for_(Range(0, nbands), [&](const Range& r) {
         // per worker thread, reused across calls (sized for the largest band, viewed per band)
         thread_local BandScratch scratch;
@@ -314,13 +326,12 @@ void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double 
         thread_local SubpixelState sub;
         thread_local ImagePlanes dl, dr; // the band's derivative rows (derivative term only)
         const int maxRows = bh + 2 * R;
-        for (int p = 0; p < P; p++)
-        {
+        for (int p = 0; p < G; p++)
             if (costAll[p].rows < maxRows || costAll[p].cols != W)
                 costAll[p].create(maxRows, W, CV_32F);
+        for (int p = 0; p < P; p++)
             if (aggAll[p].rows < bh || aggAll[p].cols != W)
                 aggAll[p].create(bh, W, CV_32F);
-        }
         if (bestAll.rows < bh || bestAll.cols != W)
             bestAll.create(bh, W, CV_32F);
         Mat costBuf[kMaxPlanesPerPass], aggBuf[kMaxPlanesPerPass], bestCost;
@@ -329,11 +340,10 @@ void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double 
         {
             const int y0 = b * bh, y1 = std::min(H, y0 + bh);
             const int c0 = std::max(0, y0 - R), c1 = std::min(H, y1 + R);
-            for (int p = 0; p < P; p++)
-            {
+            for (int p = 0; p < G; p++)
                 costBuf[p] = costAll[p].rowRange(0, c1 - c0);
+            for (int p = 0; p < P; p++)
                 aggBuf[p] = aggAll[p].rowRange(0, y1 - y0);
-            }
             bestCost = bestAll.rowRange(0, y1 - y0);
             bestCost.setTo(FLT_MAX);
             Mat bestDisp = disparity.rowRange(y0, y1);
@@ -347,39 +357,42 @@ void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double 
                 lumaDerivativeRows(right, c0, c1, dr);
                 cCost += getTickCount() - a;
             }
-            for (int d0 = 0; d0 < S; d0 += P)
+            for (int g0 = 0; g0 < S; g0 += G)
             {
-                const int np = std::min(P, S - d0);
-                int64 a = getTickCount();
-                for (int p = 0; p < np; p++)
-                    for (int y = c0; y < c1; y++)
+                const int ng = std::min(G, S - g0);
+                const int64 a = getTickCount();
+                for (int y = c0; y < c1; y++)
+                    for (int p = 0; p < ng; p++)
                     {
                         float* c = costBuf[p].ptr<float>(y - c0);
-                        tadCostRow(left, right, y, d0 + p, s, truncation, c);
+                        tadCostRow(left, right, y, g0 + p, s, truncation, c);
                         if (derivative)
-                            derivativeCostRow(dl, dr, y - c0, d0 + p, s, dw, dt, c);
+                            derivativeCostRow(dl, dr, y - c0, g0 + p, s, dw, dt, c);
                     }
-                int64 bt = getTickCount();
-                if (np == 1)
-                    band->aggregateBand(costBuf[0], c0, y0, y1, aggBuf[0], scratch);
-                else
-                    band->aggregateBands(costBuf, np, c0, y0, y1, aggBuf, scratch);
-                int64 c = getTickCount();
-                // Planes in increasing d, as the plain chain: the same ties.
-                for (int p = 0; p < np; p++)
-                    for (int y = 0; y < y1 - y0; y++)
-                    {
-                        if (subpixel)
-                            sub.update(aggBuf[p].ptr<float>(y), y, (float)(d0 + p), bestCost.ptr<float>(y),
-                                       bestDisp.ptr<float>(y), W);
-                        else
-                            wtaUpdateRow(aggBuf[p].ptr<float>(y), (float)(d0 + p), bestCost.ptr<float>(y),
-                                         bestDisp.ptr<float>(y), W);
-                    }
-                int64 e = getTickCount();
-                cCost += bt - a;
-                cAgg += c - bt;
-                cSel += e - c;
+                cCost += getTickCount() - a;
+                for (int q0 = 0; q0 < ng; q0 += P)
+                {
+                    const int d0 = g0 + q0, np = std::min(P, ng - q0);
+                    const int64 bt = getTickCount();
+                    if (np == 1)
+                        band->aggregateBand(costBuf[q0], c0, y0, y1, aggBuf[0], scratch);
+                    else
+                        band->aggregateBands(costBuf + q0, np, c0, y0, y1, aggBuf, scratch);
+                    const int64 c = getTickCount();
+                    // Planes in increasing d, as the plain chain: the same ties.
+                    for (int p = 0; p < np; p++)
+                        for (int y = 0; y < y1 - y0; y++)
+                        {
+                            if (subpixel)
+                                sub.update(aggBuf[p].ptr<float>(y), y, (float)(d0 + p), bestCost.ptr<float>(y),
+                                           bestDisp.ptr<float>(y), W);
+                            else
+                                wtaUpdateRow(aggBuf[p].ptr<float>(y), (float)(d0 + p), bestCost.ptr<float>(y),
+                                             bestDisp.ptr<float>(y), W);
+                        }
+                    cAgg += c - bt;
+                    cSel += getTickCount() - c;
+                }
             }
             if (subpixel)
             {
