@@ -70,6 +70,12 @@ void projectRow(const float* D, int W, float kd, float gap, float* z, ProjectScr
     for (int x = 0; x + 1 < W; x++)
         inv[x] = 1.f / (P[x + 1] - P[x]);
     bool segLeft = false; // x-1 and x form a segment
+    // (p - 0.5, p] of source pixel x, when no left segment covered it
+    auto leftHalfPixel = [&](int x) {
+        const float p = P[x];
+        for (int xi = cvFloor(p - 0.5f) + 1; xi <= cvFloor(p); xi++)
+            zwrite(z, W, xi, D[x]);
+    };
     // One source pixel: its half-pixel extensions and its segment to x + 1.
     auto pixel = [&](int x) {
         const float d = D[x];
@@ -88,9 +94,8 @@ void projectRow(const float* D, int W, float kd, float gap, float* z, ProjectScr
             q = P[x + 1];
             segRight = dn >= 0.f && std::abs(dn - d) <= gap && q > p;
         }
-        if (!segLeft) // (p - 0.5, p]; with a left segment the segment covered it
-            for (int xi = cvFloor(p - 0.5f) + 1; xi <= fp; xi++)
-                zwrite(z, W, xi, d);
+        if (!segLeft)
+            leftHalfPixel(x);
         if (segRight)
         {
             // (p, q]: the interpolated disparity
@@ -119,10 +124,7 @@ void projectRow(const float* D, int W, float kd, float gap, float* z, ProjectScr
     const int VL = v_float32::nlanes;
     const v_float32 vzero = vx_setzero_f32(), vgap = vx_setall_f32(gap);
     const v_int32 vione = vx_setall_s32(1);
-    float laneIdx[v_float32::nlanes];
-    for (int i = 0; i < VL; i++)
-        laneIdx[i] = (float)i;
-    const v_float32 vlane = vx_load(laneIdx);
+    const v_float32 vlane = laneIndicesF();
     while (x + VL < W)
     {
         const int first = cvFloor(P[x]) + 1; // the lattice pixel of lane 0's segment
@@ -142,17 +144,13 @@ void projectRow(const float* D, int W, float kd, float gap, float* z, ProjectScr
         const int run = bad ? (int)trailingZeros32((unsigned)bad) : VL;
         if (run > 0)
         {
-            if (!segLeft) // lane 0's left half-pixel, as in pixel()
-            {
-                const float p0 = P[x], d0 = D[x];
-                for (int xi = cvFloor(p0 - 0.5f) + 1; xi <= cvFloor(p0); xi++)
-                    zwrite(z, W, xi, d0);
-            }
+            if (!segLeft) // lane 0's, as in pixel()
+                leftHalfPixel(x);
             const v_float32 xi = v_cvt_f32(fp + vione);
             const v_float32 val = v_fma(dn - d, (xi - p) * vx_load(inv + x), d);
             const v_float32 old = vx_load(z + first);
             // lanes past the run store back what they read (the pixel loop writes them later)
-            const v_float32 mine = run == VL ? good : vlane < vx_setall_f32((float)run);
+            const v_float32 mine = vlane < vx_setall_f32((float)run);
             v_store(z + first, v_select(mine & (val > old), val, old));
             segLeft = true;
             x += run;
@@ -385,15 +383,8 @@ int textureRowSimd(const Params& p, const float* const* L, const float* const* R
                     vWm1f = vx_setall_f32((float)(W - 1)), vinv = vx_setall_f32(INVALID_DISPARITY);
     const v_int32 vWm1 = vx_setall_s32(W - 1), vizero = vx_setzero_s32(), vione = vx_setall_s32(1);
     const bool preferLeft = p.s <= 0.5f;
-    float laneIdx[v_float32::nlanes];
-    int laneIdxI[v_int32::nlanes];
-    for (int i = 0; i < VL; i++)
-    {
-        laneIdx[i] = (float)i;
-        laneIdxI[i] = i;
-    }
-    const v_float32 vlane = vx_load(laneIdx);
-    const v_int32 vlaneI = vx_load(laneIdxI);
+    const v_int32 vlaneI = laneIndices();
+    const v_float32 vlane = laneIndicesF();
     // the taps read beside a sample: [i - 1, i + 2] (cubic), [i, i + 1] (linear)
     const int tapsBefore = p.cubic ? 1 : 0, tapsAfter = p.cubic ? 2 : 1;
     v_float32 vg[3];
@@ -414,7 +405,7 @@ int textureRowSimd(const Params& p, const float* const* L, const float* const* R
         const v_int32 i0 = v_floor(p0), i1 = v_floor(p1);
         // Lanes whose samples lie on one or two runs of consecutive pixels (one surface, the
         // usual case), away from the borders: the table reads below are contiguous loads, the
-        // same values as the clamped gathers (warping_lanes.hpp).
+        // same values as the clamped gathers (LaneRows, warping_rows.hpp).
         const LaneRows rows0(i0, vlaneI, tapsBefore, W - VL - tapsAfter), rows1(i1, vlaneI, tapsBefore, W - VL - tapsAfter);
         auto at0 = [&](const float* tab, const v_int32& idx, int off) { return rows0.at(tab, idx, off); };
         auto at1 = [&](const float* tab, const v_int32& idx, int off) { return rows1.at(tab, idx, off); };

@@ -70,15 +70,8 @@ void inverseRow(const RowArgs& a, const float* D, uchar* hole)
     const v_float32 vs = vx_setall_f32(a.s), vs1 = vx_setall_f32(1.f - a.s), vl = vx_setall_f32(a.l);
     const v_float32 vzero = vx_setzero_f32();
     const v_int32 vWm1 = vx_setall_s32(a.W - 1), vizero = vx_setzero_s32(), vione = vx_setall_s32(1);
-    float laneIdx[v_float32::nlanes];
-    int laneIdxI[v_int32::nlanes];
-    for (int i = 0; i < VL; i++)
-    {
-        laneIdx[i] = (float)i;
-        laneIdxI[i] = i;
-    }
-    const v_float32 vlane = vx_load(laneIdx);
-    const v_int32 vlaneI = vx_load(laneIdxI);
+    const v_int32 vlaneI = laneIndices();
+    const v_float32 vlane = laneIndicesF();
     v_float32 vg[3];
     for (int c = 0; c < a.cn; c++)
         vg[c] = vx_setall_f32(a.g[c]);

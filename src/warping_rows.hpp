@@ -95,6 +95,22 @@ inline void storePlanes(const float* const* planes, int cn, int n, uchar* dst)
 }
 
 #if CV_SIMD
+//! 0, 1, ..., VL - 1: each lane's offset from the vector's first pixel (integer and float).
+inline v_int32 laneIndices()
+{
+    int idx[v_int32::nlanes];
+    for (int i = 0; i < v_int32::nlanes; i++)
+        idx[i] = i;
+    return vx_load(idx);
+}
+inline v_float32 laneIndicesF()
+{
+    float idx[v_float32::nlanes];
+    for (int i = 0; i < v_float32::nlanes; i++)
+        idx[i] = (float)i;
+    return vx_load(idx);
+}
+
 /** How the lanes of i (lane l reads table[i_l + off]) are read. Lane l's base is b_l = i_l - l.
 All lanes on one base (samples of one surface on consecutive pixels, the usual case): one load
 at base + off. On two neighbouring bases (a slanted surface, where the base steps by one inside
@@ -107,7 +123,7 @@ struct LaneRows
     int b1 = 0, b2 = 0;
     v_float32 second; // kind 2: the lanes on base b2 = b1 + 1
 
-    inline LaneRows(const v_int32& i, const v_int32& lane, int lo, int hi)
+    LaneRows(const v_int32& i, const v_int32& lane, int lo, int hi)
     {
         const v_int32 b = i - lane;
         const int mn = v_reduce_min(b), mx = v_reduce_max(b);
