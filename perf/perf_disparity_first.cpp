@@ -28,8 +28,8 @@ static void sceneD0D1(const ScenePair& sc, Mat& d0, Mat& d1)
 
 /** One more view: DisparityFirstWarper::warp (D0 and D1, or D0 alone) + HoleHandler::handle.
 D0_D1 with the settings of the DISPARITY_FIRST_WARPING chain (checked maps without unknown
-pixels: no fill pass; photometric holes at l = 40; holes from the view's background), D0 with
-the defaults of both classes. */
+pixels: no fill pass; photometric holes at l = 40; holes from the view's background; boundary
+smoothing), D0 with the defaults of both classes. */
 static std::vector<PerfCase> viewCases()
 {
     std::vector<PerfCase> cases;
@@ -52,6 +52,7 @@ static void viewBody(PerfRun& run, const PerfCase& c)
         w->setPhotometricHoles(true);
         w->setColorThreshold(40.0);
         hh->setFillMethod(HoleHandler::FILL_FROM_VIEW_BACKGROUND);
+        hh->setBoundarySmoothing(true);
     }
     Mat view, holes, vd;
     double tWarp = 0, tHoles = 0;

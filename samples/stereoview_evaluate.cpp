@@ -49,6 +49,9 @@ static const char* kUsage =
     "  --truncation T         TAD truncation of the main grid (default 32)\n"
     "  --median on|off        median refinement of the main grid (default on)\n"
     "  --subpixel on|off      sub-pixel disparities in every run (default: the module's default)\n"
+    "  --boundary-smoothing on|off  the hole handling's blur of depth boundaries in every run\n"
+    "                         (default: the synthesizer's, on) and in the true-disparity rows\n"
+    "                         (default off there: exact maps have nothing to hide)\n"
     "  --repeat N             runs per combination; ms_per_view is the MEDIAN of the N\n"
     "                         end-to-end times of ViewSynthesizer::synthesize (default 3)\n"
     "  --sweeps on|off        run the median and truncation sweeps (default on)\n"
@@ -174,6 +177,7 @@ std::string mdTable(const std::vector<Row>& rows)
 // --- one combination ------------------------------------------------------------------------
 //! --derivative w[,t']: the front end's derivative term (paper aggregators) in every mode (empty: the mode's default).
 std::vector<std::string> g_derivativeParams;
+int g_boundarySmoothing = -1; //!< --boundary-smoothing: -1 the synthesizer's default, else 0 / 1
 
 //! --sgm P1,P2[,gradientScale[,paths[,windowSize[,derivativeWeight[,derivativeTruncation]]]]]: parameters of the sgm aggregator (empty: its defaults).
 std::vector<std::string> g_sgmParams;
@@ -221,6 +225,8 @@ public:
             sv::ViewSynthesizer::create(makeAggregator(agg), mode, sd.numDisparities, truncation, median);
         if (subpixel_ >= 0)
             synth->setSubpixelRefinement(subpixel_ != 0);
+        if (g_boundarySmoothing >= 0)
+            synth->setBoundarySmoothing(g_boundarySmoothing != 0);
         if (!g_derivativeParams.empty())
         {
             synth->setDerivativeWeight(std::stod(g_derivativeParams[0]));
@@ -304,7 +310,11 @@ TruthRow runTrueDisparities(const SceneData& sd)
     cv::Mat d0 = sc.trueLeft.clone(), d1 = sc.trueRight.clone();
     d0.setTo(sv::INVALID_DISPARITY, sc.trueLeft <= 0);
     d1.setTo(sv::INVALID_DISPARITY, sc.trueRight <= 0);
+    // boundary smoothing hides the errors of estimated maps at depth edges and blurs the edges
+    // that exact maps place right (doc/evaluation.md, "Boundary smoothing"): off here unless asked
+    const bool smooth = g_boundarySmoothing == 1;
     cv::Ptr<sv::HoleHandler> holes = sv::HoleHandler::create();
+    holes->setBoundarySmoothing(smooth);
     auto score = [&](const cv::Mat& view, double& all, double& nonocc) {
         all = sv::computeNRMSE(view, sc.centre);
         nonocc = sd.nonoccCentre.empty() ? NaN : sv::computeNRMSE(view, sc.centre, sd.nonoccCentre);
@@ -319,6 +329,7 @@ TruthRow runTrueDisparities(const SceneData& sd)
     // disparity-first mode)
     cv::Ptr<sv::HoleHandler> unseen = sv::HoleHandler::create();
     unseen->setFillMethod(sv::HoleHandler::FILL_FROM_VIEW_BACKGROUND);
+    unseen->setBoundarySmoothing(smooth);
     cv::Ptr<sv::DisparityFirstWarper> dfw = sv::DisparityFirstWarper::create();
     dfw->warp(sc.left, sc.right, d0, 0.5, view, mask, vd);
     unseen->handle(sc.left, sc.right, 0.5, view, mask, vd);
@@ -661,7 +672,7 @@ int main(int argc, char** argv)
     return runSample("stereoview_evaluate", [&]() -> int {
         Args args(argc, argv, {"data", "out", "scenes", "aggregators", "modes", "num-disparities", "truncation", "median", "subpixel",
                                "repeat", "sweeps", "sweep-scenes", "sweep-modes", "truncations", "sweep-repeat", "sgm",
-                               "true-disparities", "derivative"});
+                               "true-disparities", "derivative", "boundary-smoothing"});
         if (args.help())
         {
             std::printf(kUsage, sceneLayoutsHelp().c_str());
@@ -678,6 +689,8 @@ int main(int argc, char** argv)
         const int truncation = (int)args.integer("truncation", 32, 1, 255);
         const bool median = args.onOff("median", true);
         const int subpixel = args.has("subpixel") ? (args.onOff("subpixel", false) ? 1 : 0) : -1;
+        if (args.has("boundary-smoothing"))
+            g_boundarySmoothing = args.onOff("boundary-smoothing", true) ? 1 : 0;
         const int repeat = (int)args.integer("repeat", 3, 1, 1000);
         const bool sweeps = args.onOff("sweeps", true);
         const bool trueDisparities = args.onOff("true-disparities", true);

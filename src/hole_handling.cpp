@@ -60,6 +60,11 @@ void scanHoleRows(const Mat& H, const Mat& D, const Mat& V, int y0, int y1, Hole
 {
     CV_CPU_DISPATCH(scanHoleRows, (H, D, V, y0, y1, info), CV_CPU_DISPATCH_MODES_ALL);
 }
+//! The widest compiled variant of smoothBoundaryRows this CPU runs.
+void smoothBoundaryRows(const Mat& src, const Mat& D, Mat& V, float gap, int y0, int y1)
+{
+    CV_CPU_DISPATCH(smoothBoundaryRows, (src, D, V, gap, y0, y1), CV_CPU_DISPATCH_MODES_ALL);
+}
 } // namespace
 
 // ---- OpenCL host code (kernels: src/opencl/hole_handling.cl) --------------------------------
@@ -68,12 +73,13 @@ namespace {
 //! This stage's device buffers, per thread (see deviceScratch()).
 struct HoleDeviceBuffers
 {
-    UMat rowMax, rowBad, borderWidth, disparityBefore;
+    UMat rowMax, rowBad, borderWidth, disparityBefore, viewBeforeSmoothing;
 };
 } // namespace
 
 bool handleHolesDevice(const UMat& left, const UMat& right, double s, UMat& view, const UMat& hole, UMat& vdisp,
-                       int borderWidth, double gap, bool validate, int* lastBorderWidth, int fillMethod)
+                       int borderWidth, double gap, bool validate, int* lastBorderWidth, int fillMethod,
+                       bool boundarySmoothing)
 {
     const Size size = left.size();
     const int rows = size.height, cols = size.width;
@@ -121,6 +127,16 @@ bool handleHolesDevice(const UMat& left, const UMat& right, double s, UMat& view
                  .run(rows, 0))
             return false;
     }
+    if (boundarySmoothing && s > 0.0 && s < 1.0)
+    {
+        UMat& src = buf.viewBeforeSmoothing;
+        view.copyTo(src);
+        Launch sm("hole_smooth_boundaries", ocl::stereoview::hole_handling_oclsrc, opts);
+        if (!sm.args(KA::ReadOnlyNoSize(src), KA::ReadOnlyNoSize(vdisp), KA::ReadWriteNoSize(view), rows, cols,
+                     (float)gap)
+                 .run(cols, rows))
+            return false;
+    }
     if (lastBorderWidth)
         *lastBorderWidth = bwOut.getMat(ACCESS_READ).at<int>(0);
     return true;
@@ -129,7 +145,7 @@ bool handleHolesDevice(const UMat& left, const UMat& right, double s, UMat& view
 //! HoleHandler::handle() in place on UMat view / viewDisparity.
 bool ocl_handleHoles(InputArray left, InputArray right, double s, InputOutputArray _view, InputArray _holeMask,
                      InputOutputArray _viewDisparity, int borderWidth, double gapThreshold, int* lastBorderWidth,
-                     int fillMethod)
+                     int fillMethod, bool boundarySmoothing)
 {
     if (!_view.isUMat() || !_viewDisparity.isUMat())
         return false;
@@ -138,7 +154,8 @@ bool ocl_handleHoles(InputArray left, InputArray right, double s, InputOutputArr
     UMat& D = _viewDisparity.getUMatRef();
     if (V.u == I0.u || V.u == I1.u)
         return false; // aliasing: the CPU path clones
-    return handleHolesDevice(I0, I1, s, V, H, D, borderWidth, gapThreshold, true, lastBorderWidth, fillMethod);
+    return handleHolesDevice(I0, I1, s, V, H, D, borderWidth, gapThreshold, true, lastBorderWidth, fillMethod,
+                             boundarySmoothing);
 }
 
 } // namespace detail
@@ -367,7 +384,7 @@ public:
                                          _viewDisparity.rows(), typeToString(_viewDisparity.type()).c_str()));
         CV_OCL_RUN(_view.isUMat() && _viewDisparity.isUMat(),
                    detail::ocl_handleHoles(left, right, s, _view, _holeMask, _viewDisparity, borderWidth_, gapThreshold_,
-                                           &lastBorderWidth_, fillMethod_))
+                                           &lastBorderWidth_, fillMethod_, boundarySmoothing_))
         if (_view.isUMat() || _viewDisparity.isUMat())
         {
             // CPU path: work on Mat copies and write them back.
@@ -390,13 +407,14 @@ public:
     STEREOVIEW_IMPL_PROPERTY(int, BorderWidth, borderWidth_)
     STEREOVIEW_IMPL_PROPERTY_CHECKED(double, GapThreshold, gapThreshold_, checkGapThreshold(value))
     STEREOVIEW_IMPL_PROPERTY_CHECKED(int, FillMethod, fillMethod_, checkFillMethod(value))
+    STEREOVIEW_IMPL_PROPERTY(bool, BoundarySmoothing, boundarySmoothing_)
     int getLastBorderWidth() const CV_OVERRIDE { return lastBorderWidth_; }
 
     void write(FileStorage& fs) const CV_OVERRIDE
     {
         writeFormat(fs);
         fs << "name" << getDefaultName() << "borderWidth" << borderWidth_ << "gapThreshold" << gapThreshold_
-           << "fillMethod" << fillMethod_;
+           << "fillMethod" << fillMethod_ << "boundarySmoothing" << boundarySmoothing_;
     }
     void read(const FileNode& fn) CV_OVERRIDE
     {
@@ -404,6 +422,7 @@ public:
         detail::readParam(fn, "borderWidth", *this, &HoleHandlerImpl::setBorderWidth);
         detail::readParam(fn, "gapThreshold", *this, &HoleHandlerImpl::setGapThreshold);
         detail::readParam(fn, "fillMethod", *this, &HoleHandlerImpl::setFillMethod);
+        detail::readParam(fn, "boundarySmoothing", *this, &HoleHandlerImpl::setBoundarySmoothing);
     }
     String getDefaultName() const CV_OVERRIDE { return "StereoView.HoleHandler"; }
 
@@ -474,20 +493,32 @@ private:
                     fillRow<T>(p, info[y].runs, I0.ptr<T>(y), I1.ptr<T>(y), V.ptr<T>(y), D.ptr<float>(y));
             }
         });
-        if (!fromView)
-            return;
-        // Pass 3: the rows with runs, from the view's background (reads confident pixels only).
-        const int R = viewFillRadius(maxD, W, rows);
-        parallel_for_(Range(0, rows), [&](const Range& r) {
-            for (int y = r.start; y < r.end; y++)
-                if (!info[y].runs.empty())
-                    fillFromViewRow<T>(conf, V, D, y, R, p.gap);
-        });
+        if (fromView)
+        {
+            // Pass 3: the rows with runs, from the view's background (reads confident pixels only).
+            const int R = viewFillRadius(maxD, W, rows);
+            parallel_for_(Range(0, rows), [&](const Range& r) {
+                for (int y = r.start; y < r.end; y++)
+                    if (!info[y].runs.empty())
+                        fillFromViewRow<T>(conf, V, D, y, R, p.gap);
+            });
+        }
+        if (boundarySmoothing_ && s > 0.0 && s < 1.0)
+        {
+            // Pass 4: depth boundaries of the filled view, from a copy of it (rows run in parallel).
+            thread_local Mat srcBuf;
+            V.copyTo(srcBuf);
+            const Mat& src = srcBuf;
+            parallel_for_(Range(0, rows), [&](const Range& r) {
+                detail::smoothBoundaryRows(src, D, V, p.gap, r.start, r.end);
+            });
+        }
     }
 
     int borderWidth_;
     double gapThreshold_;
     int fillMethod_ = FILL_FROM_CAMERAS;
+    bool boundarySmoothing_ = false;
     mutable int lastBorderWidth_;
 };
 

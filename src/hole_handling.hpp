@@ -13,16 +13,16 @@ namespace detail {
 /** Hole handling in place on the device: `view` and `viewDisparity` are filled where `hole`
 is set. `validate`: check the disparities first (false, and the CPU path raises the error, on
 a bad one); `lastBorderWidth` (optional) receives the Bw used; `fillMethod`: a
-HoleHandler::FillMethod. */
+HoleHandler::FillMethod; `boundarySmoothing`: HoleHandler::setBoundarySmoothing. */
 bool handleHolesDevice(const UMat& left, const UMat& right, double s, UMat& view, const UMat& hole,
                        UMat& viewDisparity, int borderWidth, double gapThreshold, bool validate, int* lastBorderWidth,
-                       int fillMethod);
+                       int fillMethod, bool boundarySmoothing);
 
 /** HoleHandler::handle() in place on UMat view / viewDisparity; `lastBorderWidth` (optional)
 receives the Bw used. False: the CPU path runs. */
 CV_EXPORTS bool ocl_handleHoles(InputArray left, InputArray right, double s, InputOutputArray view, InputArray holeMask,
                      InputOutputArray viewDisparity, int borderWidth, double gapThreshold, int* lastBorderWidth,
-                     int fillMethod = HoleHandler::FILL_FROM_CAMERAS);
+                     int fillMethod = HoleHandler::FILL_FROM_CAMERAS, bool boundarySmoothing = false);
 
 // ---- the CPU scan of the rows (hole_handling.simd.hpp) and its callers share these ----
 

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 
 
 namespace cv {
@@ -17,6 +18,15 @@ CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN
 their side statistics, its largest confident disparity and its first invalid disparity. H:
 hole mask (CV_8UC1), D: view disparity (CV_32FC1), V: view (CV_8U or CV_32F, 1 or 3 channels). */
 void scanHoleRows(const Mat& H, const Mat& D, const Mat& V, int y0, int y1, HoleRowInfo* info);
+
+/** HoleHandler::setBoundarySmoothing on the rows [y0, y1) of V. A depth step is a pair of
+horizontally or vertically adjacent pixels of D (the filled view disparity) that differ by more
+than `gap`; the step between (v, u) and (v, u+1) or (v+1, u) is recorded at (v, u). A pixel
+(y, x) with a step recorded in rows y-2..y+1, columns x-2..x+1 (clipped to the image: within
+two pixels of a step) gets the 3x3 binomial average ([1 2 1] x [1 2 1] / 16, replicated
+border) of `src`, the view before smoothing (same size and type as V); every other pixel is
+left as it is. */
+void smoothBoundaryRows(const Mat& src, const Mat& D, Mat& V, float gap, int y0, int y1);
 
 #ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
 namespace {
@@ -135,7 +145,138 @@ void scanRow(const uchar* H, const float* D, const T* V, int cn, int W, HoleRowI
 #endif
 }
 
+/** The disparity steps of row v: J[x] = max(|D(v, x+1) - D(v, x)|, |D(v+1, x) - D(v, x)|), a
+term outside the image 0. */
+inline void stepRow(const Mat& D, int v, float* J)
+{
+    const int rows = D.rows, W = D.cols;
+    const float* d = D.ptr<float>(v);
+    const float* dn = v + 1 < rows ? D.ptr<float>(v + 1) : d; // last row: no vertical term (0)
+    int x = 0;
+#if CV_SIMD
+    const int VL = v_float32::nlanes;
+    for (; x <= W - VL - 1; x += VL)
+    {
+        const v_float32 c = vx_load(d + x);
+        v_store(J + x, v_max(v_absdiff(vx_load(d + x + 1), c), v_absdiff(vx_load(dn + x), c)));
+    }
+#endif
+    for (; x < W; x++)
+        J[x] = std::max(x + 1 < W ? std::abs(d[x + 1] - d[x]) : 0.f, std::abs(dn[x] - d[x]));
+}
+
+//! Vertical [1 2 1] sums of one row of interleaved samples (n of them): integer for 8-bit.
+inline void verticalSums(const uchar* a, const uchar* b, const uchar* c, int n, int* out)
+{
+    int i = 0;
+#if CV_SIMD
+    const int VL = v_uint16::nlanes;
+    for (; i <= n - VL; i += VL)
+    {
+        const v_uint16 s = vx_load_expand(a + i) + (vx_load_expand(b + i) << 1) + vx_load_expand(c + i);
+        v_uint32 lo, hi;
+        v_expand(s, lo, hi);
+        v_store(out + i, v_reinterpret_as_s32(lo));
+        v_store(out + i + VL / 2, v_reinterpret_as_s32(hi));
+    }
+#endif
+    for (; i < n; i++)
+        out[i] = (int)a[i] + 2 * (int)b[i] + (int)c[i];
+}
+inline void verticalSums(const float* a, const float* b, const float* c, int n, float* out)
+{
+    int i = 0;
+#if CV_SIMD
+    const int VL = v_float32::nlanes;
+    const v_float32 two = vx_setall_f32(2.f);
+    for (; i <= n - VL; i += VL)
+        v_store(out + i, (vx_load(a + i) + two * vx_load(b + i)) + vx_load(c + i));
+#endif
+    for (; i < n; i++)
+        out[i] = (a[i] + 2.f * b[i]) + c[i];
+}
+inline uchar binomialOut(int l, int c, int r) { return (uchar)((l + 2 * c + r + 8) >> 4); }
+inline float binomialOut(float l, float c, float r) { return ((l + 2.f * c) + r) * 0.0625f; }
+
+template <typename T>
+void smoothBoundaryRowsT(const Mat& src, const Mat& D, Mat& V, float gap, int y0, int y1)
+{
+    typedef typename std::conditional<std::is_same<T, uchar>::value, int, float>::type Sum;
+    const int rows = D.rows, W = D.cols, cn = V.channels();
+    // ring of the step rows y-2..y+1 (row v in slot v & 3), the column maxima cj padded by
+    // 2 zeros on the left and 1 on the right, the marked columns, the vertical sums of a row
+    // padded by one replicated pixel on each side
+    AutoBuffer<float> jbuf(4 * W + W + 3);
+    float* ring = jbuf.data();
+    float* cj = ring + 4 * W + 2;
+    cj[-2] = cj[-1] = cj[W] = 0.f;
+    AutoBuffer<int> xs(W);
+    AutoBuffer<Sum> vbuf((W + 2) * cn);
+    Sum* vs = vbuf.data() + cn;
+    int next = std::max(y0 - 2, 0); // the next step row to compute
+    for (int y = y0; y < y1; y++)
+    {
+        const int va = std::max(y - 2, 0), vb = std::min(y + 1, rows - 1);
+        for (; next <= vb; next++)
+            stepRow(D, next, ring + (next & 3) * W);
+        int x = 0;
+        const int nr = vb - va + 1; // 2..4 rows (fewer only for images under 4 rows)
+        const float* J[4];
+        for (int k = 0; k < 4; k++)
+            J[k] = ring + ((va + std::min(k, nr - 1)) & 3) * W;
+#if CV_SIMD
+        const int VL = v_float32::nlanes;
+        for (; x <= W - VL; x += VL)
+            v_store(cj + x, v_max(v_max(vx_load(J[0] + x), vx_load(J[1] + x)), v_max(vx_load(J[2] + x), vx_load(J[3] + x))));
+#endif
+        for (; x < W; x++)
+            cj[x] = std::max(std::max(J[0][x], J[1][x]), std::max(J[2][x], J[3][x]));
+        // the marked pixels: a step in columns x-2..x+1
+        int n = 0;
+        x = 0;
+#if CV_SIMD
+        const v_float32 vgap = vx_setall_f32(gap);
+        for (; x <= W - VL; x += VL)
+        {
+            const v_float32 m = v_max(v_max(vx_load(cj + x - 2), vx_load(cj + x - 1)),
+                                      v_max(vx_load(cj + x), vx_load(cj + x + 1)));
+            int bits = v_signmask(m > vgap);
+            for (int i = 0; bits; i++, bits >>= 1)
+                if (bits & 1)
+                    xs[n++] = x + i;
+        }
+#endif
+        for (; x < W; x++)
+            if (std::max(std::max(cj[x - 2], cj[x - 1]), std::max(cj[x], cj[x + 1])) > gap)
+                xs[n++] = x;
+        if (n == 0)
+            continue;
+        // the binomial average at the marked pixels, from the vertical sums of the row
+        verticalSums(src.ptr<T>(std::max(y - 1, 0)), src.ptr<T>(y), src.ptr<T>(std::min(y + 1, rows - 1)), W * cn, vs);
+        for (int c = 0; c < cn; c++)
+        {
+            vs[c - cn] = vs[c];
+            vs[W * cn + c] = vs[(W - 1) * cn + c];
+        }
+        T* out = V.ptr<T>(y);
+        for (int k = 0; k < n; k++)
+        {
+            const int o = xs[k] * cn;
+            for (int c = 0; c < cn; c++)
+                out[o + c] = binomialOut(vs[o + c - cn], vs[o + c], vs[o + c + cn]);
+        }
+    }
+}
+
 } // namespace
+
+void smoothBoundaryRows(const Mat& src, const Mat& D, Mat& V, float gap, int y0, int y1)
+{
+    if (V.depth() == CV_8U)
+        smoothBoundaryRowsT<uchar>(src, D, V, gap, y0, y1);
+    else
+        smoothBoundaryRowsT<float>(src, D, V, gap, y0, y1);
+}
 
 void scanHoleRows(const Mat& H, const Mat& D, const Mat& V, int y0, int y1, HoleRowInfo* info)
 {

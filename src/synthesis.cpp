@@ -62,6 +62,9 @@ public:
         // (measured: doc/evaluation.md, issue 13)
         twoSided_->setPhotometricHoles(true);
         twoSided_->setColorThreshold(40.0);
+        // depth boundaries of every mode's view get the standard renderers' light blur
+        // (measured: doc/evaluation.md, "Boundary smoothing")
+        holes_->setBoundarySmoothing(true);
         // The estimated D0, D1 get the renderer's left-right check (rejected runs take the
         // background disparity; measured: doc/evaluation.md, issue 13) once per frame in
         // CpuPath::frontEnd(), not once per view inside the warper.
@@ -161,12 +164,14 @@ public:
     void setBorderWidth(int bw) CV_OVERRIDE { holes_->setBorderWidth(bw); }
     double getGapThreshold() const CV_OVERRIDE { return holes_->getGapThreshold(); }
     void setGapThreshold(double g) CV_OVERRIDE { holes_->setGapThreshold(g); }
+    bool getBoundarySmoothing() const CV_OVERRIDE { return holes_->getBoundarySmoothing(); }
+    void setBoundarySmoothing(bool enabled) CV_OVERRIDE { holes_->setBoundarySmoothing(enabled); }
 
     void write(FileStorage& fs) const CV_OVERRIDE
     {
         writeFrontEnd(fs);
         fs << "mode" << mode_ << "colorThreshold" << getColorThreshold() << "borderWidth" << getBorderWidth()
-           << "gapThreshold" << getGapThreshold();
+           << "gapThreshold" << getGapThreshold() << "boundarySmoothing" << getBoundarySmoothing();
     }
     void read(const FileNode& fn) CV_OVERRIDE
     {
@@ -176,6 +181,7 @@ public:
         setColorThreshold((double)fn["colorThreshold"]);
         setBorderWidth((int)fn["borderWidth"]);
         setGapThreshold((double)fn["gapThreshold"]);
+        readParam(fn, "boundarySmoothing", *this, &ViewSynthesizerImpl::setBoundarySmoothing);
     }
     String getDefaultName() const CV_OVERRIDE { return "StereoView.ViewSynthesizer"; }
 
@@ -373,7 +379,8 @@ private:
             if (i == 0 && holesBefore.needed())
                 buf.hole.copyTo(holesBefore);
             if (!handleHolesDevice(im.left, im.right, s, view, buf.hole, buf.viewDisparity, vs.getBorderWidth(),
-                                   vs.getGapThreshold(), false, nullptr, vs.holes_->getFillMethod()))
+                                   vs.getGapThreshold(), false, nullptr, vs.holes_->getFillMethod(),
+                                   vs.getBoundarySmoothing()))
                 return false;
             ocl::finish();
             st.holeHandling += elapsedMs(t);

@@ -3,6 +3,7 @@
 
 #include <opencv2/calib3d.hpp>
 #include <iostream>
+#include <type_traits>
 
 using namespace cv;
 using namespace cv::stereoview;
@@ -382,6 +383,113 @@ TEST(HoleHandling, WriteReadRoundTrip)
     EXPECT_EQ(back->getBorderWidth(), 37);
     EXPECT_EQ(back->getGapThreshold(), 3.5);
     EXPECT_EQ(back->getFillMethod(), HoleHandler::FILL_FROM_VIEW_BACKGROUND);
+    EXPECT_FALSE(back->getBoundarySmoothing());
+    hh->setBoundarySmoothing(true);
+    stereoview_test::readBack(*hh, *back);
+    EXPECT_TRUE(back->getBoundarySmoothing());
+}
+
+/** The definition of setBoundarySmoothing, written out: a step between adjacent pixels of D
+   larger than gap, recorded at the upper / left pixel; a pixel with a step in rows y-2..y+1,
+   columns x-2..x+1 gets the [1 2 1] x [1 2 1] / 16 average of src (replicated border), rounded
+   half up for 8-bit. */
+template <typename T>
+Mat boundarySmoothingRef(const Mat& src, const Mat& D, float gap)
+{
+    const int rows = D.rows, W = D.cols, cn = src.channels();
+    Mat step(D.size(), CV_8U, Scalar(0));
+    for (int y = 0; y < rows; y++)
+        for (int x = 0; x < W; x++)
+        {
+            const float d = D.at<float>(y, x);
+            if ((x + 1 < W && std::abs(D.at<float>(y, x + 1) - d) > gap) ||
+                (y + 1 < rows && std::abs(D.at<float>(y + 1, x) - d) > gap))
+                step.at<uchar>(y, x) = 1;
+        }
+    Mat out = src.clone();
+    for (int y = 0; y < rows; y++)
+        for (int x = 0; x < W; x++)
+        {
+            bool near = false;
+            for (int v = std::max(y - 2, 0); v <= std::min(y + 1, rows - 1); v++)
+                for (int u = std::max(x - 2, 0); u <= std::min(x + 1, W - 1); u++)
+                    near = near || step.at<uchar>(v, u) != 0;
+            if (!near)
+                continue;
+            for (int c = 0; c < cn; c++)
+            {
+                double sum = 0;
+                for (int j = -1; j <= 1; j++)
+                    for (int i = -1; i <= 1; i++)
+                    {
+                        const int yy = std::min(std::max(y + j, 0), rows - 1), xx = std::min(std::max(x + i, 0), W - 1);
+                        sum += (2 - std::abs(i)) * (2 - std::abs(j)) * (double)src.ptr<T>(yy)[xx * cn + c];
+                    }
+                out.ptr<T>(y)[x * cn + c] = std::is_same<T, uchar>::value ? (T)(((int)sum + 8) >> 4) : (T)(sum / 16);
+            }
+        }
+    return out;
+}
+
+/* A view without holes over a depth step (d = 10 | 20 at x = 100), a slanted surface (d rising
+   by 1.8 px per pixel, every step below gapThreshold 2) and a small raised square: with
+   setBoundarySmoothing only the pixels within two pixels of the steps change, exactly as the
+   definition says; the slanted surface and the rest stay bit-exact; s = 0 and 1 change nothing. */
+TEST(HoleHandling, BoundarySmoothingBlursOnlyWithinTwoPixelsOfADepthStep)
+{
+    const Size size(160, 48);
+    Mat D(size, CV_32F, Scalar(10.f));
+    D.colRange(100, 160).setTo(20.f);
+    for (int x = 0; x < 30; x++)
+        D.col(20 + x).setTo(5.f + 1.8f * x); // slanted: steps of 1.8 <= gap
+    D(Rect(60, 20, 6, 6)).setTo(14.f);       // a raised square: steps of 4 on four sides
+    for (int cn : { 3, 1 })
+        for (int depth : { CV_8U, CV_32F })
+        {
+            Mat I(size, CV_MAKETYPE(CV_8U, cn));
+            randu(I, 0, 256);
+            I.convertTo(I, depth);
+            const Mat holes(size, CV_8U, Scalar(0));
+            Ptr<HoleHandler> hh = HoleHandler::create();
+            EXPECT_FALSE(hh->getBoundarySmoothing()) << "the paper's hole handling by default";
+            hh->setBoundarySmoothing(true);
+            Mat view = I.clone(), vd = D.clone();
+            hh->handle(I, I, 0.5, view, holes, vd);
+            const Mat ref = depth == CV_8U ? boundarySmoothingRef<uchar>(I, D, 2.f) : boundarySmoothingRef<float>(I, D, 2.f);
+            EXPECT_EQ(norm(view, ref, NORM_INF), 0.0) << "cn " << cn << " depth " << depth;
+            EXPECT_EQ(std::memcmp(vd.data, D.data, D.total() * sizeof(float)), 0) << "the disparity is not changed";
+            // which pixels changed: the step at x = 100 blurs columns 98..101, the square
+            // rows/columns 58..67; nothing in the slanted part (columns 20..49) away from its ends
+            Mat changed;
+            compare(view.reshape(1, size.height), I.reshape(1, size.height), changed, CMP_NE);
+            int outside = 0, inside = 0;
+            for (int y = 0; y < size.height; y++)
+                for (int x = 0; x < size.width; x++)
+                {
+                    bool any = false;
+                    for (int c = 0; c < cn; c++)
+                        any = any || changed.at<uchar>(y, x * cn + c) != 0;
+                    const bool nearStep = (x >= 98 && x <= 101) || (x >= 58 && x <= 67 && y >= 18 && y <= 27);
+                    const bool slantEnds = x <= 21 || (x >= 47 && x <= 51); // d 10 -> 5 and 57.2 -> 10
+                    if (any && !nearStep && !slantEnds)
+                        outside++;
+                    if (any && nearStep)
+                        inside++;
+                }
+            EXPECT_EQ(outside, 0);
+            EXPECT_GT(inside, size.height * 4 * 3 / 4) << "random texture: most blurred pixels change";
+            // without it, and at the end views, the view is untouched (no holes)
+            for (double s : { 0.0, 1.0 })
+            {
+                Mat v2 = I.clone(), d2 = D.clone();
+                hh->handle(I, I, s, v2, holes, d2);
+                EXPECT_EQ(norm(v2, I, NORM_INF), 0.0) << "s = " << s;
+            }
+            hh->setBoundarySmoothing(false);
+            Mat v3 = I.clone(), d3 = D.clone();
+            hh->handle(I, I, 0.5, v3, holes, d3);
+            EXPECT_EQ(norm(v3, I, NORM_INF), 0.0);
+        }
 }
 
 /* FILL_FROM_VIEW_BACKGROUND on a hole that neither camera sees: background (d = 5, colour A)

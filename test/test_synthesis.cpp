@@ -118,9 +118,12 @@ TEST(Synthesis, PersistsEveryParameter)
     a->setBorderWidth(30);
     a->setGapThreshold(3.0);
     a->setSubpixelRefinement(true);
+    EXPECT_TRUE(a->getBoundarySmoothing()) << "on by default in every mode (doc/evaluation.md)";
+    a->setBoundarySmoothing(false);
     a->getAggregator()->setWindowSize(21);
     Ptr<ViewSynthesizer> b = ViewSynthesizer::create();
     stereoview_test::readBack(*a, *b);
+    EXPECT_FALSE(b->getBoundarySmoothing());
     EXPECT_EQ(b->getMode(), FORWARD_WARPING);
     EXPECT_EQ(b->getNumDisparities(), 48);
     EXPECT_EQ(b->getTruncation(), 64);
@@ -163,13 +166,14 @@ TEST(Synthesis, AcceptsStereoSGBMStyleRangeEstimate)
 }
 
 // Middlebury centre views (im2/im6 -> im4), NRMSE all, measured {forward, inverse} x
-// {sq, sh, bo, tr, aw}; thresholds = measured + 5 %.
+// {sq, sh, bo, tr, aw} with the synthesizer's defaults (boundary smoothing on, 2026-12-19);
+// thresholds = measured + 5 %.
 struct CentreScene { const char* name; int numDisparities; double nrmse[2][5]; };
 const CentreScene kCentre[] = {
-    { "teddy", 60, { { 2.3984, 2.5520, 2.2073, 1.9992, 1.5843 },
-                 { 1.4469, 1.6228, 1.5863, 1.4489, 1.4586 } } },
-    { "cones", 60, { { 3.1117, 3.4998, 3.2080, 3.2875, 2.9813 },
-                 { 2.1736, 2.4523, 2.2832, 2.3068, 2.4261 } } },
+    { "teddy", 60, { { 2.2542, 2.3959, 2.0648, 1.9078, 1.4823 },
+                 { 1.3332, 1.5371, 1.5059, 1.3760, 1.4114 } } },
+    { "cones", 60, { { 2.9002, 3.2396, 2.9685, 3.0271, 2.7554 },
+                 { 2.0540, 2.3558, 2.1566, 2.2078, 2.2785 } } },
 };
 
 class MiddleburySynthesis : public ::testing::TestWithParam<int> {};
@@ -190,7 +194,7 @@ TEST_P(MiddleburySynthesis, CentreViewNrmse)
                 ->synthesize(L, R, 0.5, view);
             const double e = computeNRMSE(view, C);
             std::printf("%s %s %s nrmse_all %.4f\n", sc.name, kModes[m].name, kAggregators[a], e);
-            if (m == 1) // paper 5.4: inverse beats forward for every aggregator (measured margin >= 0.13)
+            if (m == 1) // paper 5.4: inverse beats forward for every aggregator (measured margin >= 0.07, Teddy aw)
             {
                 EXPECT_LT(e, sc.nrmse[0][a]) << sc.name << " inverse vs forward " << kAggregators[a];
             }

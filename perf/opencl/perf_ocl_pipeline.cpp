@@ -29,7 +29,7 @@ bool ocl_inverseWarp(InputArray left, InputArray right, InputArray disparity, do
                      OutputArray view, OutputArray holeMask, OutputArray viewDisparity);
 bool ocl_handleHoles(InputArray left, InputArray right, double s, InputOutputArray view, InputArray holeMask,
                      InputOutputArray viewDisparity, int borderWidth, double gapThreshold, int* lastBorderWidth,
-                     int fillMethod);
+                     int fillMethod, bool boundarySmoothing);
 }}} // namespace cv::stereoview::detail
 
 namespace stereoview_perf {
@@ -280,7 +280,7 @@ static void holeHandlingBody(PerfRun& run, const PerfCase& c)
         view0.copyTo(view);
         vd0.copyTo(vd);
         svd::ocl_handleHoles(ds->left, ds->right, ds->sc->s, view, holes, vd, -1, 2.0, nullptr,
-                             HoleHandler::FILL_FROM_CAMERAS);
+                             HoleHandler::FILL_FROM_CAMERAS, false);
     }, 0);
 }
 STEREOVIEW_PERF(OCL_Stage_hole_handling, teddy, "Stage/hole_handling", oclModeCases(), holeHandlingBody)

@@ -309,3 +309,53 @@ __kernel void hole_fill_view(__global uchar* view, int view_step, int view_offse
         Do[x] = dsum / wsum;
     }
 }
+
+// HoleHandler::setBoundarySmoothing, after the fill (hole_handling.simd.hpp,
+// smoothBoundaryRows: the same arithmetic). One work-item per pixel: a pixel with a depth step
+// (adjacent pixels of the filled disparity differing by more than `gap`, recorded at the
+// upper / left pixel of the pair) in rows y-2..y+1, columns x-2..x+1 of the image gets the
+// 3x3 binomial average of `src`, the filled view before this pass (replicated border).
+__kernel void hole_smooth_boundaries(__global const uchar* src, int src_step, int src_offset,
+                                     __global const uchar* disp, int disp_step, int disp_offset,
+                                     __global uchar* view, int view_step, int view_offset,
+                                     int rows, int cols, float gap)
+{
+    const int x = get_global_id(0), y = get_global_id(1);
+    if (x >= cols || y >= rows)
+        return;
+    float m = 0.f;
+    for (int v = max(y - 2, 0); v <= min(y + 1, rows - 1); v++)
+    {
+        __global const float* D = (__global const float*)(disp + disp_offset + v * disp_step);
+        __global const float* D1 = (__global const float*)(disp + disp_offset + (v + 1) * disp_step);
+        for (int u = max(x - 2, 0); u <= min(x + 1, cols - 1); u++)
+        {
+            if (u + 1 < cols)
+                m = MAXV(m, fabs(D[u + 1] - D[u]));
+            if (v + 1 < rows)
+                m = MAXV(m, fabs(D1[u] - D[u]));
+        }
+    }
+    if (!(m > gap))
+        return;
+    const int xl = max(x - 1, 0) * CN, xc = x * CN, xr = min(x + 1, cols - 1) * CN;
+    __global const T* r0 = (__global const T*)(src + src_offset + max(y - 1, 0) * src_step);
+    __global const T* r1 = (__global const T*)(src + src_offset + y * src_step);
+    __global const T* r2 = (__global const T*)(src + src_offset + min(y + 1, rows - 1) * src_step);
+    __global T* out = (__global T*)(view + view_offset + y * view_step) + xc;
+    for (int c = 0; c < CN; c++)
+    {
+#ifdef T_UCHAR
+        const int l = (int)r0[xl + c] + 2 * (int)r1[xl + c] + (int)r2[xl + c];
+        const int m = (int)r0[xc + c] + 2 * (int)r1[xc + c] + (int)r2[xc + c];
+        const int r = (int)r0[xr + c] + 2 * (int)r1[xr + c] + (int)r2[xr + c];
+        out[c] = (uchar)((l + 2 * m + r + 8) >> 4);
+#else
+        // vertical sums first, then the horizontal one, as the CPU path adds them
+        const float l = (r0[xl + c] + 2.f * r1[xl + c]) + r2[xl + c];
+        const float m = (r0[xc + c] + 2.f * r1[xc + c]) + r2[xc + c];
+        const float r = (r0[xr + c] + 2.f * r1[xr + c]) + r2[xr + c];
+        out[c] = ((l + 2.f * m) + r) * 0.0625f;
+#endif
+    }
+}

@@ -81,10 +81,12 @@ TEST_P(OCL_SynthesizeViews, UMatMatchesMat)
     ASSERT_GT(frontEnd, 0);
     if (p.mode == FORWARD_WARPING)
     {
-        // One front end, then warping + hole handling per view.
+        // One front end, then warping + hole handling per view; the views at s = 0 and 1 (the
+        // cameras) skip the boundary smoothing kernel that the one at s = 0.5 runs.
+        ASSERT_TRUE(vs->getBoundarySmoothing());
         const int64_t perView = single - frontEnd;
         EXPECT_GT(perView, 0);
-        EXPECT_EQ(many, frontEnd + 4 * perView) << "the front end did not run exactly once";
+        EXPECT_EQ(many, frontEnd + 4 * perView - 2) << "the front end did not run exactly once";
         EXPECT_LT(many, 2 * single);
     }
     else

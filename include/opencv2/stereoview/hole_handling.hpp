@@ -63,7 +63,19 @@ Fill methods (setFillMethod()):
   with weights 1 / distance. A pixel with nothing found within R, and every hole at s = 0
   or 1 (the view is a camera, which sees all of it), is filled as #FILL_FROM_CAMERAS does.
   Measured with the true D0, D1 (doc/evaluation.md, issue 13): mean NRMSE all of the six 2005
-  scenes 1.38 with the cameras' fill, 1.11 with this one (nonocc unchanged: holes lie outside it). */
+  scenes 1.38 with the cameras' fill, 1.11 with this one (nonocc unchanged: holes lie outside it).
+
+Boundary smoothing (setBoundarySmoothing(), off by default; ViewSynthesizer turns it on): after
+the fill, a depth step is a pair of horizontally or vertically adjacent pixels whose filled
+viewDisparity values differ by more than gapThreshold. Every view pixel within two pixels of a
+step (a 4x4 neighbourhood of the step's upper / left pixel) is replaced by the 3x3 binomial
+average ([1 2 1] x [1 2 1] / 16, replicated border) of the filled view, as standard
+depth-image-based renderers blur the depth edges that estimated disparities cannot place to
+the pixel. Other pixels, and every pixel at s = 0 or 1 (the view is a camera), are left
+unchanged. Measured (doc/evaluation.md, "Boundary smoothing"): on estimated disparities the
+mean NRMSE all of the ten shared scenes is lower for every aggregator and mode; with exact
+disparities it costs on `nonocc` (mean of the six 2005 scenes, true D0, D1: 0.555 -> 0.61), so
+it stays off here, and is for maps that are estimated. */
 class CV_EXPORTS_W HoleHandler : public Algorithm
 {
 public:
@@ -94,6 +106,9 @@ public:
     //! #FILL_FROM_CAMERAS (default) or #FILL_FROM_VIEW_BACKGROUND (see the class description).
     CV_WRAP virtual int getFillMethod() const = 0;
     CV_WRAP virtual void setFillMethod(int fillMethod) = 0;
+    //! Smooth the view at depth boundaries after the fill (default false; see the class description).
+    CV_WRAP virtual bool getBoundarySmoothing() const = 0;
+    CV_WRAP virtual void setBoundarySmoothing(bool enabled) = 0;
 
     CV_WRAP static Ptr<HoleHandler> create(int borderWidth = -1, double gapThreshold = 2.0);
 };

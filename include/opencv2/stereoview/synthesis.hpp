@@ -96,6 +96,11 @@ public:
     CV_WRAP virtual void setBorderWidth(int borderWidth) = 0;
     CV_WRAP virtual double getGapThreshold() const = 0;
     CV_WRAP virtual void setGapThreshold(double gapThreshold) = 0;
+    /** HoleHandler::setBoundarySmoothing of the chain's hole handling: the view's depth boundaries
+    get a 3x3 binomial blur after the fill. Default true in every mode (measured:
+    doc/evaluation.md, "Boundary smoothing"); false gives the paper's back end. */
+    CV_WRAP virtual bool getBoundarySmoothing() const = 0;
+    CV_WRAP virtual void setBoundarySmoothing(bool enabled) = 0;
 
     /** @param aggregator empty = truncated windows at the paper's defaults.
     @param mode #WarpingMode. @param numDisparities 0 = estimate per image pair. */
