@@ -122,6 +122,22 @@ class StereoviewTest(unittest.TestCase):
             hh.setFillMethod(7)
         self.assertIn('fillMethod', str(ctx.exception))
 
+    def test_boundary_smoothing(self):
+        # a view without holes over a depth step at column 10: only columns 8..11 change
+        self.assertTrue(cv.stereoview.ViewSynthesizer_create().getBoundarySmoothing())
+        hh = cv.stereoview.HoleHandler_create()
+        self.assertFalse(hh.getBoundarySmoothing())
+        hh.setBoundarySmoothing(True)
+        rng = np.random.default_rng(7)
+        view = rng.integers(0, 256, (24, 32, 3), dtype=np.uint8)
+        d = np.full((24, 32), 8, np.float32)
+        d[:, 10:] = 16
+        holes = np.zeros((24, 32), np.uint8)
+        out, _ = hh.handle(view, view, 0.5, view.copy(), holes, d.copy())
+        changed = np.any(out != view, axis=2)
+        self.assertGreater(np.count_nonzero(changed[:, 8:12]), 24)
+        self.assertEqual(np.count_nonzero(changed[:, :8]) + np.count_nonzero(changed[:, 12:]), 0)
+
     def test_semi_global_derivative_cost(self):
         sgm = cv.stereoview.SemiGlobalAggregator_create()
         self.assertEqual(sgm.getDerivativeWeight(), 0.5)

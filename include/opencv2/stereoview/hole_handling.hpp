@@ -74,7 +74,7 @@ depth-image-based renderers blur the depth edges that estimated disparities cann
 the pixel. Other pixels, and every pixel at s = 0 or 1 (the view is a camera), are left
 unchanged. Measured (doc/evaluation.md, "Boundary smoothing"): on estimated disparities the
 mean NRMSE all of the ten shared scenes is lower for every aggregator and mode; with exact
-disparities it costs on `nonocc` (mean of the six 2005 scenes, true D0, D1: 0.555 -> 0.61), so
+disparities it costs on `nonocc` (mean of the six 2005 scenes, true D0, D1: 0.555 -> 0.622), so
 it stays off here, and is for maps that are estimated. */
 class CV_EXPORTS_W HoleHandler : public Algorithm
 {

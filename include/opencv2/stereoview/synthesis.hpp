@@ -113,10 +113,10 @@ public:
 @param aggregator short name (getCostAggregatorNames(): "sq", "sh", "bo", "tr", "aw", "sgm").
 @param mode #WarpingMode.
 The defaults are the best pictures of the module's evaluation (doc/evaluation.md, "Quality
-against time"): the semi-global front end with inverse warping, integer disparities. Mean
-NRMSE all over the six Middlebury 2005 scenes 2.85 against 3.98 for the paper's best (tr,
-inverse) and 3.32 for OpenCV's StereoSGBM with a standard renderer; over the paper's four
-scenes 1.28 against 1.50. It costs about 1.4x tr's time on Teddy (60 disparities) and 4.6x
+against time"): the semi-global front end with inverse warping, integer disparities, boundary
+smoothing. Mean NRMSE all over the six Middlebury 2005 scenes 2.40 against 3.80 for the paper's
+best (tr, inverse) and 3.32 for OpenCV's StereoSGBM with a standard renderer; over the paper's
+four scenes 1.26 against 1.43 (doc/evaluation.md, "Boundary smoothing"). It costs about 1.4x tr's time on Teddy (60 disparities) and 4.6x
 on the 2005 scenes (128), and one 16-bit W x H x S volume (sgm's docs). For speed pass "sq"
 (the fastest) or "tr"; DISPARITY_FIRST_WARPING renders many views of one pair for the price
 of two front ends. ViewSynthesizer::create() keeps the paper's tr when given no aggregator. */
