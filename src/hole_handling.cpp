@@ -286,55 +286,63 @@ enum ViewFillConfidence : uchar
 };
 
 template <typename T>
-void fillFromViewRow(const Mat& conf, Mat& V, Mat& D, int y, int R, float gap)
+void fillFromViewRow(const Mat& conf, Mat& V, Mat& D, int y, int R, float gap, const std::vector<detail::HoleRun>& runs)
 {
     static const int dx[8] = { 1, -1, 0, 0, 1, 1, -1, -1 }, dy[8] = { 0, 0, 1, -1, 1, -1, 1, -1 };
     const int W = V.cols, rows = V.rows, cn = V.channels();
     const uchar* c = conf.ptr<uchar>(y);
     T* Vy = V.ptr<T>(y);
     float* Dy = D.ptr<float>(y);
-    for (int x = 0; x < W; x++)
+    // the non-confident pixels of the row are its runs
+    for (const detail::HoleRun& run : runs)
     {
-        if (c[x] != HOLE_UNSEEN)
-            continue;
-        float hd[8], hw[8];
-        const T* hc[8];
-        int n = 0;
-        float dmin = FLT_MAX;
-        for (int k = 0; k < 8; k++)
+        for (int x = run.a; x < run.b; x++)
         {
-            int X = x, Y = y;
-            for (int t = 1; t <= R; t++)
+            if (c[x] != HOLE_UNSEEN)
+                continue;
+            float hd[8], hw[8];
+            const T* hc[8];
+            int n = 0;
+            float dmin = FLT_MAX;
+            for (int k = 0; k < 8; k++)
             {
-                X += dx[k];
-                Y += dy[k];
-                if ((unsigned)X >= (unsigned)W || (unsigned)Y >= (unsigned)rows)
-                    break;
-                if (conf.ptr<uchar>(Y)[X] == CONFIDENT)
+                int X = x, Y = y;
+                // along the row the first confident pixel is the run's end (the run is maximal)
+                const int t0 = k == 0 ? run.b - x : (k == 1 ? x - run.a + 1 : 1);
+                if (k < 2)
+                    X += dx[k] * (t0 - 1);
+                for (int t = t0; t <= R; t++)
                 {
-                    hd[n] = D.ptr<float>(Y)[X];
-                    hw[n] = 1.f / (k < 4 ? (float)t : (float)t * 1.41421356f);
-                    hc[n] = V.ptr<T>(Y) + X * cn;
-                    dmin = std::min(dmin, hd[n]);
-                    n++;
-                    break;
+                    X += dx[k];
+                    Y += dy[k];
+                    if ((unsigned)X >= (unsigned)W || (unsigned)Y >= (unsigned)rows)
+                        break;
+                    if (conf.ptr<uchar>(Y)[X] == CONFIDENT)
+                    {
+                        hd[n] = D.ptr<float>(Y)[X];
+                        hw[n] = 1.f / (k < 4 ? (float)t : (float)t * 1.41421356f);
+                        hc[n] = V.ptr<T>(Y) + X * cn;
+                        dmin = std::min(dmin, hd[n]);
+                        n++;
+                        break;
+                    }
                 }
             }
+            if (n == 0)
+                continue; // fillRow's value stays
+            float acc[3] = { 0.f, 0.f, 0.f }, wsum = 0.f, dsum = 0.f;
+            for (int i = 0; i < n; i++)
+                if (hd[i] <= dmin + gap)
+                {
+                    for (int ch = 0; ch < cn; ch++)
+                        acc[ch] += hw[i] * (float)hc[i][ch];
+                    wsum += hw[i];
+                    dsum += hw[i] * hd[i];
+                }
+            for (int ch = 0; ch < cn; ch++)
+                Vy[x * cn + ch] = saturate_cast<T>(acc[ch] / wsum);
+            Dy[x] = dsum / wsum;
         }
-        if (n == 0)
-            continue; // fillRow's value stays
-        float acc[3] = { 0.f, 0.f, 0.f }, wsum = 0.f, dsum = 0.f;
-        for (int i = 0; i < n; i++)
-            if (hd[i] <= dmin + gap)
-            {
-                for (int ch = 0; ch < cn; ch++)
-                    acc[ch] += hw[i] * (float)hc[i][ch];
-                wsum += hw[i];
-                dsum += hw[i] * hd[i];
-            }
-        for (int ch = 0; ch < cn; ch++)
-            Vy[x * cn + ch] = saturate_cast<T>(acc[ch] / wsum);
-        Dy[x] = dsum / wsum;
     }
 }
 
@@ -500,7 +508,7 @@ private:
             parallel_for_(Range(0, rows), [&](const Range& r) {
                 for (int y = r.start; y < r.end; y++)
                     if (!info[y].runs.empty())
-                        fillFromViewRow<T>(conf, V, D, y, R, p.gap);
+                        fillFromViewRow<T>(conf, V, D, y, R, p.gap, info[y].runs);
             });
         }
         if (boundarySmoothing_ && s > 0.0 && s < 1.0)

@@ -240,10 +240,8 @@ void smoothBoundaryRowsT(const Mat& src, const Mat& D, Mat& V, float gap, int y0
         {
             const v_float32 m = v_max(v_max(vx_load(cj + x - 2), vx_load(cj + x - 1)),
                                       v_max(vx_load(cj + x), vx_load(cj + x + 1)));
-            int bits = v_signmask(m > vgap);
-            for (int i = 0; bits; i++, bits >>= 1)
-                if (bits & 1)
-                    xs[n++] = x + i;
+            for (unsigned bits = (unsigned)v_signmask(m > vgap); bits; bits &= bits - 1)
+                xs[n++] = x + (int)trailingZeros32(bits);
         }
 #endif
         for (; x < W; x++)
