@@ -230,20 +230,52 @@ void aggregateImpl(const AwWeights& wt, const Mat* cost, int costRow0, int y0, i
     for (int x0 = 0; x0 < Wp; x0 += T)
     {
         const int len = std::min(T, Wp - x0);
-        // Horizontal pass of image row yy into its ring row: out-of-image taps read the padded
-        // row's zeros (and have weight 0), so every tap runs the same vector loop.
+        // Horizontal pass of image row yy into its ring row. Outputs whose taps all lie inside
+        // the image, [jA, jB) in blocks, read the cost rows in place; the others read a copy of
+        // their part of the row padded with zeros (out-of-image taps have weight 0), so every
+        // tap runs the same vector loop. Each output's operations are the same either way.
+        const int jA = std::min(len, (std::max(0, r - x0) + kBlock - 1) / kBlock * kBlock);
+        const int jB = std::max(jA, std::min(len, (W - r - x0) / kBlock * kBlock));
         auto horizontal = [&](int yy) {
-            const int a = std::max(0, x0 - r), b = std::min(W, x0 + len + r);
+            const float* nH = wt.nH.ptr<float>(yy) + x0;
+            const ushort* qH = wt.qH.ptr<ushort>(yy) + r + x0;
+            float* ringRow[P];
+            const float* row[P];
             for (int p = 0; p < P; p++)
             {
-                float* c = cp[p];
-                const float* row = cost[p].ptr<float>(yy - costRow0);
-                std::fill(c, c + (a - (x0 - r)), 0.f);
-                std::copy(row + a, row + b, c + (a - (x0 - r)));
-                std::fill(c + (b - (x0 - r)), c + len + 2 * r, 0.f);
-                dst[p] = ring[p] + (size_t)(yy % K) * rstep;
+                ringRow[p] = ring[p] + (size_t)(yy % K) * rstep;
+                row[p] = cost[p].ptr<float>(yy - costRow0);
             }
-            horizontalRow<P>(dst, wt.nH.ptr<float>(yy) + x0, cp, wt.qH.ptr<ushort>(yy) + r + x0, segH, r, len);
+            // outputs [j0, j1) from a zero-padded copy of image columns [x0 + j0 - r, x0 + j1 + r)
+            auto padded = [&](int j0, int j1) {
+                const int lo = x0 + j0 - r, hi = x0 + j1 + r;
+                const int a = std::max(0, lo), b = std::min(W, hi);
+                const float* c[P];
+                for (int p = 0; p < P; p++)
+                {
+                    float* buf = cp[p];
+                    std::fill(buf, buf + (a - lo), 0.f);
+                    std::copy(row[p] + a, row[p] + b, buf + (a - lo));
+                    std::fill(buf + (b - lo), buf + (hi - lo), 0.f);
+                    c[p] = buf;
+                    dst[p] = ringRow[p] + j0;
+                }
+                horizontalRow<P>(dst, nH + j0, c, qH + j0, segH, r, j1 - j0);
+            };
+            if (jA > 0)
+                padded(0, jA);
+            if (jB > jA)
+            {
+                const float* c[P];
+                for (int p = 0; p < P; p++)
+                {
+                    c[p] = row[p] + x0 + jA - r;
+                    dst[p] = ringRow[p] + jA;
+                }
+                horizontalRow<P>(dst, nH + jA, c, qH + jA, segH, r, jB - jA);
+            }
+            if (len > jB)
+                padded(jB, len);
         };
         int next = std::max(costRow0, y0 - r); // the next image row to aggregate horizontally
         const bool full = x0 + len <= W;
