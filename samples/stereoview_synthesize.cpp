@@ -40,11 +40,13 @@ static const char* kUsage =
     "Chain\n"
     "  --aggregator A       sq | sh | bo | tr | aw | sgm (default sgm, as synthesize())\n"
     "  --mode M             forward | splat | inverse (default inverse); forward: D0 and D1\n"
-    "                       once, DisparityFirstWarper from both cameras (CPU only); splat:\n"
+    "                       once, DisparityFirstWarper from both cameras; splat:\n"
     "                       the paper's forward path (D0 splat, ForwardWarper)\n"
     "  --num-disparities N  range 0..N-1, 1 <= N < width; 0 = estimate (default 0)\n"
     "  --truncation T       TAD truncation t, 1..255 (default 32)\n"
     "  --median on|off      3x3 median refinement of the disparity (default on)\n"
+    "  --boundary-smoothing on|off  blur the view within two pixels of a depth step after the\n"
+    "                       hole handling (default on; off = the paper's back end)\n"
     "  --repeat N           run N times, report the run with the median total time (default 1)\n"
     "Output\n"
     "  --out VIEW           the view (default centre_view.png for s = 0.5, view.png otherwise,\n"
@@ -128,7 +130,7 @@ int main(int argc, char** argv)
     return runSample("stereoview_synthesize", [&]() -> int {
         Args args(argc, argv, {"left", "right", "data", "truth", "s", "views", "aggregator", "mode", "num-disparities",
                                "truncation", "median", "repeat", "device", "out", "disparity-out", "scale",
-                               "holes-out"});
+                               "holes-out", "boundary-smoothing"});
         if (args.help())
         {
             std::printf(kUsage, sceneLayoutsHelp().c_str());
@@ -149,6 +151,7 @@ int main(int argc, char** argv)
         const int numDisparities = (int)args.integer("num-disparities", 0, 0, 1 << 20);
         const int truncation = (int)args.integer("truncation", 32, 1, 255);
         const bool median = args.onOff("median", true);
+        const bool smoothing = args.onOff("boundary-smoothing", true);
         const int repeat = (int)args.integer("repeat", 1, 1, 1000);
         const bool onDevice = args.choice("device", "cpu", {"cpu", "opencl"}) == "opencl";
         const double scale = args.real("scale", 4.0, 1e-6, 65535.0);
@@ -212,11 +215,13 @@ int main(int argc, char** argv)
                                         numDisparities, left.cols));
 
         std::printf("size       %dx%d, %d channel(s)\n", left.cols, left.rows, left.channels());
-        std::printf("chain      aggregator %s (window %d), mode %s, truncation %d, median %s\n", aggName.c_str(),
-                    sv::createCostAggregator(aggName)->getWindowSize(), modeName(mode), truncation, median ? "on" : "off");
+        std::printf("chain      aggregator %s (window %d), mode %s, truncation %d, median %s, boundary smoothing %s\n",
+                    aggName.c_str(), sv::createCostAggregator(aggName)->getWindowSize(), modeName(mode), truncation,
+                    median ? "on" : "off", smoothing ? "on" : "off");
 
         cv::Ptr<sv::ViewSynthesizer> synth =
             sv::ViewSynthesizer::create(sv::createCostAggregator(aggName), mode, numDisparities, truncation, median);
+        synth->setBoundarySmoothing(smoothing);
         cv::UMat uLeft, uRight;
         if (onDevice)
         {
@@ -227,8 +232,6 @@ int main(int argc, char** argv)
                          "OPENCV_OPENCL_DEVICE=:CPU: so that OpenCV takes PoCL)");
             const cv::ocl::Device& dev = cv::ocl::Device::getDefault();
             std::printf("device     OpenCL: %s (%s)\n", dev.name().c_str(), dev.version().c_str());
-            if (mode == sv::DISPARITY_FIRST_WARPING)
-                std::printf("note       --mode forward has no OpenCL path yet: the chain runs on the CPU\n");
             left.copyTo(uLeft);
             right.copyTo(uRight);
             // first call builds the kernels (cached afterwards): not part of the reported times

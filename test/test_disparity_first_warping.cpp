@@ -558,7 +558,7 @@ TEST(DisparityFirstWarping, SynthesizerModeRendersManyViews)
     const double ea = computeNRMSE(a, C), eb = computeNRMSE(b, C);
     std::printf("layered scene centre view, tr: disparity-first %.4f, splat %.4f\n", ea, eb);
     EXPECT_LT(ea, eb);
-    // UMat in and out: the CPU path (no OpenCL path for this mode yet), same picture
+    // UMat in and out (the device chain when OpenCL is in use): the same picture
     UMat uL, uR, uv;
     in.I0.copyTo(uL);
     in.I1.copyTo(uR);

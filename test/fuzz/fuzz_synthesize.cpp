@@ -231,6 +231,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
             warper->warp(left, right, D, s, view, holes, vd);
             requireFinite(view, "warped view");
             Ptr<HoleHandler> hh = HoleHandler::create((aggSel >> 2) % 8 * 7 - 1, 2.0);
+            hh->setBoundarySmoothing((aggSel & 1) != 0);
             hh->handle(left, right, s, view, w == 0 ? mask : holes, vd);
             requireFinite(view, "hole-filled view");
             requireFinite(vd, "hole-filled disparity");
