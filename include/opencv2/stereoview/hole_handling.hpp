@@ -45,7 +45,7 @@ camera cannot see span at most (1-s)*dmax, the right-border pixels that the left
 cannot see at most s*dmax.
 Only hole pixels are written: after one read-only scan of the mask and disparity rows (runs,
 validation, Bw) the cost grows with the number of holes, and a view without holes is left
-bit-exactly unchanged.
+bit-exactly unchanged (unless boundary smoothing is on, see below).
 
 Fill methods (setFillMethod()):
 - #FILL_FROM_CAMERAS (default, the paper's): the above; every hole takes its colour from a
