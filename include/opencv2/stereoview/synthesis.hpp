@@ -49,7 +49,9 @@ struct CV_EXPORTS_W_SIMPLE StageTimes
 /** @brief The whole functional chain: front end + warping + hole handling, one object.
 
 Holds the aggregator, the mode and every parameter; reuse one instance across frames (its
-buffers and per-image data are kept).
+buffers and per-image data are kept). In every mode the hole handling ends with boundary
+smoothing (HoleHandler::setBoundarySmoothing: the view is blurred within two pixels of a depth
+step; setBoundarySmoothing(false) gives the paper's back end).
 
 Threads and determinism:
 - An instance must not be used from two threads at once (synthesize() writes its timings,
