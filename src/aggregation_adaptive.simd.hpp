@@ -246,36 +246,34 @@ void aggregateImpl(const AwWeights& wt, const Mat* cost, int costRow0, int y0, i
                 ringRow[p] = ring[p] + (size_t)(yy % K) * rstep;
                 row[p] = cost[p].ptr<float>(yy - costRow0);
             }
-            // outputs [j0, j1) from a zero-padded copy of image columns [x0 + j0 - r, x0 + j1 + r)
-            auto padded = [&](int j0, int j1) {
+            // outputs [j0, j1) from c[p], plane p's image columns from x0 + j0 - r on: the cost
+            // row itself inside [jA, jB), else a zero-padded copy of that part of the row
+            auto outputs = [&](int j0, int j1) {
+                const float* c[P];
                 const int lo = x0 + j0 - r, hi = x0 + j1 + r;
                 const int a = std::max(0, lo), b = std::min(W, hi);
-                const float* c[P];
                 for (int p = 0; p < P; p++)
                 {
-                    float* buf = cp[p];
-                    std::fill(buf, buf + (a - lo), 0.f);
-                    std::copy(row[p] + a, row[p] + b, buf + (a - lo));
-                    std::fill(buf + (b - lo), buf + (hi - lo), 0.f);
-                    c[p] = buf;
+                    if (j0 >= jA && j1 <= jB)
+                        c[p] = row[p] + lo;
+                    else
+                    {
+                        float* buf = cp[p];
+                        std::fill(buf, buf + (a - lo), 0.f);
+                        std::copy(row[p] + a, row[p] + b, buf + (a - lo));
+                        std::fill(buf + (b - lo), buf + (hi - lo), 0.f);
+                        c[p] = buf;
+                    }
                     dst[p] = ringRow[p] + j0;
                 }
                 horizontalRow<P>(dst, nH + j0, c, qH + j0, segH, r, j1 - j0);
             };
             if (jA > 0)
-                padded(0, jA);
+                outputs(0, jA);
             if (jB > jA)
-            {
-                const float* c[P];
-                for (int p = 0; p < P; p++)
-                {
-                    c[p] = row[p] + x0 + jA - r;
-                    dst[p] = ringRow[p] + jA;
-                }
-                horizontalRow<P>(dst, nH + jA, c, qH + jA, segH, r, jB - jA);
-            }
+                outputs(jA, jB);
             if (len > jB)
-                padded(jB, len);
+                outputs(jB, len);
         };
         int next = std::max(costRow0, y0 - r); // the next image row to aggregate horizontally
         const bool full = x0 + len <= W;

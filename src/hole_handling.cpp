@@ -309,8 +309,7 @@ void fillFromViewRow(const Mat& conf, Mat& V, Mat& D, int y, int R, float gap, c
                 int X = x, Y = y;
                 // along the row the first confident pixel is the run's end (the run is maximal)
                 const int t0 = k == 0 ? run.b - x : (k == 1 ? x - run.a + 1 : 1);
-                if (k < 2)
-                    X += dx[k] * (t0 - 1);
+                X += dx[k] * (t0 - 1);
                 for (int t = t0; t <= R; t++)
                 {
                     X += dx[k];
@@ -516,7 +515,7 @@ private:
             // Pass 4: depth boundaries of the filled view, from a copy of it (rows run in parallel).
             thread_local Mat srcBuf;
             V.copyTo(srcBuf);
-            const Mat& src = srcBuf;
+            const Mat& src = srcBuf; // this thread's buffer: the workers would name their own
             parallel_for_(Range(0, rows), [&](const Range& r) {
                 detail::smoothBoundaryRows(src, D, V, p.gap, r.start, r.end);
             });
