@@ -175,18 +175,16 @@ struct FillParams
     const float* g;
 };
 
-template <typename T>
-void fillRow(const FillParams& p, const std::vector<detail::HoleRun>& runs, const T* I0, const T* I1, T* V, float* D)
+//! The decisions fillRow() takes once per run (the colour match is per pixel).
+struct RunFill
 {
-    const int W = p.W, cn = p.cn;
-    const float s = p.s, s1 = 1.f - p.s;
-    float col[3];
-    for (const detail::HoleRun& r : runs)
+    enum Mode { OCCLUSION, MATCH, ONE_SIDED } centreMode;
+    float centreD = 0.f;
+    bool centreLeft = true;
+    float padLeftBand, padRightBand, len;
+
+    RunFill(const FillParams& p, const detail::HoleRun& r)
     {
-        // Centre decision for the whole run (the colour match is per pixel).
-        enum { OCCLUSION, MATCH, ONE_SIDED } centreMode;
-        float centreD = 0.f;
-        bool centreLeft = true;
         if (r.hasL && r.hasR)
         {
             if (std::abs(r.dL - r.dR) > p.gap)
@@ -202,78 +200,100 @@ void fillRow(const FillParams& p, const std::vector<detail::HoleRun>& runs, cons
         {
             centreMode = ONE_SIDED;
             centreD = r.hasL ? r.dL : (r.hasR ? r.dR : 0.f);
-            centreLeft = !r.hasL && (r.hasR || s <= 0.5f); // touches the left border: left image
+            centreLeft = !r.hasL && (r.hasR || p.s <= 0.5f); // touches the left border: left image
         }
-        const float padLeftBand = r.hasR ? r.nR : (r.hasL ? r.nL : 0.f);
-        const float padRightBand = r.hasL ? r.nL : (r.hasR ? r.nR : 0.f);
-        const float len = (float)(r.b - r.a + 1);
+        padLeftBand = r.hasR ? r.nR : (r.hasL ? r.nL : 0.f);
+        padRightBand = r.hasL ? r.nL : (r.hasR ? r.nR : 0.f);
+        len = (float)(r.b - r.a + 1);
+    }
+};
 
-        for (int x = r.a; x < r.b; x++)
-        {
-            float d;
-            bool fromLeft;
-            const float xf = (float)x;
-            if (x < p.leftBand)
+//! The paper's fill of pixel x of run r (setup rf): colour V[x], disparity D[x].
+template <typename T>
+inline void fillPixel(const FillParams& p, const detail::HoleRun& r, const RunFill& rf, int x, const T* I0,
+                      const T* I1, T* V, float* D)
+{
+    const int W = p.W, cn = p.cn;
+    const float s = p.s, s1 = 1.f - p.s;
+    float col[3];
+    float d;
+    bool fromLeft;
+    const float xf = (float)x;
+    if (x < p.leftBand)
+    {
+        d = rf.padLeftBand;
+        fromLeft = true;
+    }
+    else if (x >= p.rightBandStart)
+    {
+        d = rf.padRightBand;
+        fromLeft = false;
+    }
+    else if (rf.centreMode != RunFill::MATCH)
+    {
+        d = rf.centreD;
+        fromLeft = rf.centreLeft;
+    }
+    else
+    {
+        const float wl = (float)(r.b - x) / rf.len, wr = (float)(x - r.a + 1) / rf.len;
+        float ref[3];
+        for (int c = 0; c < cn; c++)
+            ref[c] = wl * r.cL[c] + wr * r.cR[c];
+        const float cand[2] = { r.dL, r.dR };
+        float best = FLT_MAX;
+        d = r.dL;
+        fromLeft = true;
+        for (int k = 0; k < 2; k++)
+            for (int src = p.srcBegin; src < p.srcEnd; src++)
             {
-                d = padLeftBand;
-                fromLeft = true;
-            }
-            else if (x >= p.rightBandStart)
-            {
-                d = padRightBand;
-                fromLeft = false;
-            }
-            else if (centreMode != MATCH)
-            {
-                d = centreD;
-                fromLeft = centreLeft;
-            }
-            else
-            {
-                const float wl = (float)(r.b - x) / len, wr = (float)(x - r.a + 1) / len;
-                float ref[3];
+                const float dk = cand[k];
+                if (src == 0)
+                    detail::sampleLinear(I0, W, cn, xf + s * dk, col);
+                else
+                    detail::sampleLinear(I1, W, cn, xf - s1 * dk, col);
+                float dist = 0.f;
                 for (int c = 0; c < cn; c++)
-                    ref[c] = wl * r.cL[c] + wr * r.cR[c];
-                const float cand[2] = { r.dL, r.dR };
-                float best = FLT_MAX;
-                d = r.dL;
-                fromLeft = true;
-                for (int k = 0; k < 2; k++)
-                    for (int src = p.srcBegin; src < p.srcEnd; src++)
-                    {
-                        const float dk = cand[k];
-                        if (src == 0)
-                            detail::sampleLinear(I0, W, cn, xf + s * dk, col);
-                        else
-                            detail::sampleLinear(I1, W, cn, xf - s1 * dk, col);
-                        float dist = 0.f;
-                        for (int c = 0; c < cn; c++)
-                            dist += p.g[c] * std::abs(col[c] - ref[c]);
-                        if (dist < best)
-                        {
-                            best = dist;
-                            d = dk;
-                            fromLeft = src == 0;
-                        }
-                    }
+                    dist += p.g[c] * std::abs(col[c] - ref[c]);
+                if (dist < best)
+                {
+                    best = dist;
+                    d = dk;
+                    fromLeft = src == 0;
+                }
             }
-            if (p.srcEnd - p.srcBegin == 1)
-                fromLeft = p.srcBegin == 0; // s = 0 or 1: the view is one of the cameras
-            if (fromLeft)
-                detail::sampleLinear(I0, W, cn, xf + s * d, col);
-            else
-                detail::sampleLinear(I1, W, cn, xf - s1 * d, col);
-            for (int c = 0; c < cn; c++)
-                V[x * cn + c] = saturate_cast<T>(col[c]);
-            D[x] = d;
-        }
+    }
+    if (p.srcEnd - p.srcBegin == 1)
+        fromLeft = p.srcBegin == 0; // s = 0 or 1: the view is one of the cameras
+    if (fromLeft)
+        detail::sampleLinear(I0, W, cn, xf + s * d, col);
+    else
+        detail::sampleLinear(I1, W, cn, xf - s1 * d, col);
+    for (int c = 0; c < cn; c++)
+        V[x * cn + c] = saturate_cast<T>(col[c]);
+    D[x] = d;
+}
+
+/* The paper's fill of the runs of a row. `skip` (optional, a confidence row of
+   FILL_FROM_VIEW_BACKGROUND): pixels coded `skipCode` there are left to the caller. */
+template <typename T>
+void fillRow(const FillParams& p, const std::vector<detail::HoleRun>& runs, const T* I0, const T* I1, T* V, float* D,
+             const uchar* skip = 0, uchar skipCode = 0)
+{
+    for (const detail::HoleRun& r : runs)
+    {
+        const RunFill rf(p, r);
+        for (int x = r.a; x < r.b; x++)
+            if (!skip || skip[x] != skipCode)
+                fillPixel(p, r, rf, x, I0, I1, V, D);
     }
 }
 
-/* FILL_FROM_VIEW_BACKGROUND on row y (after fillRow, which it overrides where it finds
-   something): each non-confident pixel without a disparity looks along the 8 directions for
-   the nearest confident pixel within R; the hits within `gap` of the smallest hit disparity
-   (the background) give the colour and disparity, weighted 1 / distance. `conf` is the
+/* FILL_FROM_VIEW_BACKGROUND on row y (fillRow has filled the other non-confident pixels):
+   each non-confident pixel without a disparity looks along the 8 directions for the nearest
+   confident pixel within R; the hits within `gap` of the smallest hit disparity (the
+   background) give the colour and disparity, weighted 1 / distance; with no hit, fillPixel()
+   (the paper's fill from the cameras) gives them. `conf` is the
    confidence before the fill; only confident pixels are read and only non-confident ones
    written, so rows run in parallel. The device form is hole_fill_view in
    src/opencl/hole_handling.cl (same order of operations). */
@@ -286,8 +306,10 @@ enum ViewFillConfidence : uchar
 };
 
 template <typename T>
-void fillFromViewRow(const Mat& conf, Mat& V, Mat& D, int y, int R, float gap, const std::vector<detail::HoleRun>& runs)
+void fillFromViewRow(const FillParams& p, const T* I0, const T* I1, const Mat& conf, Mat& V, Mat& D, int y, int R,
+                     const std::vector<detail::HoleRun>& runs)
 {
+    const float gap = p.gap;
     static const int dx[8] = { 1, -1, 0, 0, 1, 1, -1, -1 }, dy[8] = { 0, 0, 1, -1, 1, -1, 1, -1 };
     const int W = V.cols, rows = V.rows, cn = V.channels();
     const uchar* c = conf.ptr<uchar>(y);
@@ -296,6 +318,7 @@ void fillFromViewRow(const Mat& conf, Mat& V, Mat& D, int y, int R, float gap, c
     // the non-confident pixels of the row are its runs
     for (const detail::HoleRun& run : runs)
     {
+        const RunFill rf(p, run); // for the pixels nothing confident is in reach of
         for (int x = run.a; x < run.b; x++)
         {
             if (c[x] != HOLE_UNSEEN)
@@ -328,7 +351,11 @@ void fillFromViewRow(const Mat& conf, Mat& V, Mat& D, int y, int R, float gap, c
                 }
             }
             if (n == 0)
-                continue; // fillRow's value stays
+            {
+                // nothing confident in reach: the paper's fill from the cameras
+                fillPixel(p, run, rf, x, I0, I1, Vy, Dy);
+                continue;
+            }
             float acc[3] = { 0.f, 0.f, 0.f }, wsum = 0.f, dsum = 0.f;
             for (int i = 0; i < n; i++)
                 if (hd[i] <= dmin + gap)
@@ -439,9 +466,31 @@ private:
     {
         const int rows = V.rows, W = V.cols, cn = V.channels();
         std::vector<detail::HoleRowInfo> info(rows);
-        // Pass 1 (read only): validation, runs with their side statistics, largest disparity.
+        // FILL_FROM_VIEW_BACKGROUND (not at s = 0, 1) keeps the confidence of the rows,
+        // kept per thread between calls, as the warpers' buffers (no allocation per view)
+        const bool fromView = fillMethod_ == FILL_FROM_VIEW_BACKGROUND && s > 0.0 && s < 1.0;
+        thread_local Mat confBuf;
+        Mat conf;
+        if (fromView)
+        {
+            confBuf.create(V.size(), CV_8UC1);
+            conf = confBuf;
+        }
+        // Pass 1 (reads the inputs only): validation, runs with their side statistics, largest
+        // disparity; the confidence rows of FILL_FROM_VIEW_BACKGROUND (the runs are the
+        // non-confident pixels).
         parallel_for_(Range(0, rows), [&](const Range& r) {
             detail::scanHoleRows(H, D, V, r.start, r.end, info.data());
+            if (fromView)
+                for (int y = r.start; y < r.end; y++)
+                {
+                    const float* d = D.ptr<float>(y);
+                    uchar* c = conf.ptr<uchar>(y);
+                    std::memset(c, CONFIDENT, W);
+                    for (const detail::HoleRun& run : info[y].runs)
+                        for (int x = run.a; x < run.b; x++)
+                            c[x] = d[x] < 0.f ? HOLE_UNSEEN : HOLE_WITH_DISPARITY;
+                }
         });
         float maxD = -1.f;
         for (int y = 0; y < rows; y++)
@@ -472,44 +521,26 @@ private:
         p.srcBegin = s == 1.0 ? 1 : 0;
         p.srcEnd = s == 0.0 ? 1 : 2;
 
-        // Pass 2: fill only the runs (cost proportional to the number of holes).
-        // FILL_FROM_VIEW_BACKGROUND (not at s = 0, 1) keeps the confidence of the rows first.
-        const bool fromView = fillMethod_ == FILL_FROM_VIEW_BACKGROUND && s > 0.0 && s < 1.0;
-        // kept per thread between calls, as the warpers' buffers (no allocation per view)
-        thread_local Mat confBuf;
-        Mat conf;
-        if (fromView)
-        {
-            confBuf.create(V.size(), CV_8UC1);
-            conf = confBuf;
-        }
+        // Pass 2: fill only the runs (cost proportional to the number of holes). With
+        // FILL_FROM_VIEW_BACKGROUND the pixels no camera sees take the view's background, the
+        // paper's fill only where no confident pixel is in reach; both read confident pixels
+        // only and write non-confident ones, so the rows run in parallel.
+        const int R = fromView ? viewFillRadius(maxD, W, rows) : 0;
         parallel_for_(Range(0, rows), [&](const Range& r) {
             for (int y = r.start; y < r.end; y++)
             {
+                if (info[y].runs.empty())
+                    continue;
+                const T *i0 = I0.ptr<T>(y), *i1 = I1.ptr<T>(y);
                 if (fromView)
                 {
-                    // the runs are the non-confident pixels
-                    const float* d = D.ptr<float>(y);
-                    uchar* c = conf.ptr<uchar>(y);
-                    std::memset(c, CONFIDENT, W);
-                    for (const detail::HoleRun& run : info[y].runs)
-                        for (int x = run.a; x < run.b; x++)
-                            c[x] = d[x] < 0.f ? HOLE_UNSEEN : HOLE_WITH_DISPARITY;
+                    fillRow<T>(p, info[y].runs, i0, i1, V.ptr<T>(y), D.ptr<float>(y), conf.ptr<uchar>(y), HOLE_UNSEEN);
+                    fillFromViewRow<T>(p, i0, i1, conf, V, D, y, R, info[y].runs);
                 }
-                if (!info[y].runs.empty())
-                    fillRow<T>(p, info[y].runs, I0.ptr<T>(y), I1.ptr<T>(y), V.ptr<T>(y), D.ptr<float>(y));
+                else
+                    fillRow<T>(p, info[y].runs, i0, i1, V.ptr<T>(y), D.ptr<float>(y));
             }
         });
-        if (fromView)
-        {
-            // Pass 3: the rows with runs, from the view's background (reads confident pixels only).
-            const int R = viewFillRadius(maxD, W, rows);
-            parallel_for_(Range(0, rows), [&](const Range& r) {
-                for (int y = r.start; y < r.end; y++)
-                    if (!info[y].runs.empty())
-                        fillFromViewRow<T>(conf, V, D, y, R, p.gap, info[y].runs);
-            });
-        }
         if (boundarySmoothing_ && s > 0.0 && s < 1.0)
         {
             // Pass 4: depth boundaries of the filled view, from a copy of it (rows run in parallel).

@@ -165,23 +165,17 @@ inline void stepRow(const Mat& D, int v, float* J)
         J[x] = std::max(x + 1 < W ? std::abs(d[x + 1] - d[x]) : 0.f, std::abs(dn[x] - d[x]));
 }
 
-//! Vertical [1 2 1] sums of one row of interleaved samples (n of them): integer for 8-bit.
-inline void verticalSums(const uchar* a, const uchar* b, const uchar* c, int n, int* out)
+//! Vertical [1 2 1] sums of one row of interleaved samples (n of them): 16-bit for 8-bit (<= 1020).
+inline void verticalSums(const uchar* a, const uchar* b, const uchar* c, int n, ushort* out)
 {
     int i = 0;
 #if CV_SIMD
     const int VL = v_uint16::nlanes;
     for (; i <= n - VL; i += VL)
-    {
-        const v_uint16 s = vx_load_expand(a + i) + (vx_load_expand(b + i) << 1) + vx_load_expand(c + i);
-        v_uint32 lo, hi;
-        v_expand(s, lo, hi);
-        v_store(out + i, v_reinterpret_as_s32(lo));
-        v_store(out + i + VL / 2, v_reinterpret_as_s32(hi));
-    }
+        v_store(out + i, vx_load_expand(a + i) + (vx_load_expand(b + i) << 1) + vx_load_expand(c + i));
 #endif
     for (; i < n; i++)
-        out[i] = (int)a[i] + 2 * (int)b[i] + (int)c[i];
+        out[i] = (ushort)(a[i] + 2 * b[i] + c[i]);
 }
 inline void verticalSums(const float* a, const float* b, const float* c, int n, float* out)
 {
@@ -198,20 +192,70 @@ inline void verticalSums(const float* a, const float* b, const float* c, int n, 
 inline uchar binomialOut(int l, int c, int r) { return (uchar)((l + 2 * c + r + 8) >> 4); }
 inline float binomialOut(float l, float c, float r) { return ((l + 2.f * c) + r) * 0.0625f; }
 
+/* out[i] = the horizontal [1 2 1] of the vertical sums vs (neighbours at +-cn, vs padded by cn
+   on each side) where mask[i] is non-zero, out[i] unchanged elsewhere; n elements. */
+inline void selectBinomial(const ushort* vs, const uchar* mask, int cn, int n, uchar* out)
+{
+    int i = 0;
+#if CV_SIMD
+    const int VL = v_uint8::nlanes, VH = v_uint16::nlanes;
+    const v_uint16 eight = vx_setall_u16(8);
+    const v_uint8 zero = vx_setzero_u8();
+    for (; i <= n - VL; i += VL)
+    {
+        const v_uint8 m = vx_load(mask + i);
+        if (!v_check_any(v_reinterpret_as_s8(m)))
+            continue;
+        v_uint16 h[2];
+        for (int k = 0; k < 2; k++)
+        {
+            const ushort* q = vs + i + k * VH;
+            h[k] = (vx_load(q - cn) + (vx_load(q) << 1) + vx_load(q + cn) + eight) >> 4;
+        }
+        v_store(out + i, v_select(m != zero, v_pack(h[0], h[1]), vx_load(out + i)));
+    }
+#endif
+    for (; i < n; i++)
+        if (mask[i])
+            out[i] = binomialOut((int)vs[i - cn], (int)vs[i], (int)vs[i + cn]);
+}
+inline void selectBinomial(const float* vs, const uchar* mask, int cn, int n, float* out)
+{
+    int i = 0;
+#if CV_SIMD
+    const int VL = v_float32::nlanes;
+    const v_float32 two = vx_setall_f32(2.f), sixteenth = vx_setall_f32(0.0625f);
+    const v_uint32 zero = vx_setzero_u32();
+    for (; i <= n - VL; i += VL)
+    {
+        const v_uint32 m = vx_load_expand_q(mask + i) != zero;
+        if (!v_check_any(v_reinterpret_as_s32(m)))
+            continue;
+        const v_float32 h = ((vx_load(vs + i - cn) + two * vx_load(vs + i)) + vx_load(vs + i + cn)) * sixteenth;
+        v_store(out + i, v_select(v_reinterpret_as_f32(m), h, vx_load(out + i)));
+    }
+#endif
+    for (; i < n; i++)
+        if (mask[i])
+            out[i] = binomialOut(vs[i - cn], vs[i], vs[i + cn]);
+}
+
 template <typename T>
 void smoothBoundaryRowsT(const Mat& src, const Mat& D, Mat& V, float gap, int y0, int y1)
 {
-    typedef typename std::conditional<std::is_same<T, uchar>::value, int, float>::type Sum;
-    const int rows = D.rows, W = D.cols, cn = V.channels();
+    typedef typename std::conditional<std::is_same<T, uchar>::value, ushort, float>::type Sum;
+    const int rows = D.rows, W = D.cols, cn = V.channels(), n = W * cn;
     // ring of the step rows y-2..y+1 (row v in slot v & 3), the column maxima cj padded by
-    // 2 zeros on the left and 1 on the right, the marked columns, the vertical sums of a row
-    // padded by one replicated pixel on each side
+    // 2 zeros on the left and 1 on the right, the marks of the pixels (0 / 255) and of their
+    // samples (cn > 1), the vertical sums of a row padded by one replicated pixel on each side
     AutoBuffer<float> jbuf(4 * W + W + 3);
     float* ring = jbuf.data();
     float* cj = ring + 4 * W + 2;
     cj[-2] = cj[-1] = cj[W] = 0.f;
-    AutoBuffer<int> xs(W);
-    AutoBuffer<Sum> vbuf((W + 2) * cn);
+    AutoBuffer<uchar> mbuf(W + (cn > 1 ? n : 0));
+    uchar* mark = mbuf.data();
+    uchar* markc = cn > 1 ? mark + W : mark;
+    AutoBuffer<Sum> vbuf(n + 2 * cn);
     Sum* vs = vbuf.data() + cn;
     int next = std::max(y0 - 2, 0); // the next step row to compute
     for (int y = y0; y < y1; y++)
@@ -232,37 +276,60 @@ void smoothBoundaryRowsT(const Mat& src, const Mat& D, Mat& V, float gap, int y0
         for (; x < W; x++)
             cj[x] = std::max(std::max(J[0][x], J[1][x]), std::max(J[2][x], J[3][x]));
         // the marked pixels: a step in columns x-2..x+1
-        int n = 0;
+        bool any = false;
         x = 0;
 #if CV_SIMD
+        const int VB = v_uint8::nlanes;
         const v_float32 vgap = vx_setall_f32(gap);
-        for (; x <= W - VL; x += VL)
+        v_uint8 acc = vx_setzero_u8();
+        for (; x <= W - VB; x += VB)
         {
-            const v_float32 m = v_max(v_max(vx_load(cj + x - 2), vx_load(cj + x - 1)),
-                                      v_max(vx_load(cj + x), vx_load(cj + x + 1)));
-            for (unsigned bits = (unsigned)v_signmask(m > vgap); bits; bits &= bits - 1)
-                xs[n++] = x + (int)trailingZeros32(bits);
+            v_uint32 m[4];
+            for (int k = 0; k < 4; k++)
+            {
+                const float* c = cj + x + k * VL;
+                m[k] = v_reinterpret_as_u32(v_max(v_max(vx_load(c - 2), vx_load(c - 1)), v_max(vx_load(c), vx_load(c + 1))) > vgap);
+            }
+            const v_uint8 mb = v_pack(v_pack(m[0], m[1]), v_pack(m[2], m[3]));
+            v_store(mark + x, mb);
+            acc = acc | mb;
         }
+        any = v_check_any(v_reinterpret_as_s8(acc));
 #endif
         for (; x < W; x++)
-            if (std::max(std::max(cj[x - 2], cj[x - 1]), std::max(cj[x], cj[x + 1])) > gap)
-                xs[n++] = x;
-        if (n == 0)
+        {
+            const bool m = std::max(std::max(cj[x - 2], cj[x - 1]), std::max(cj[x], cj[x + 1])) > gap;
+            mark[x] = m ? 255 : 0;
+            any = any || m;
+        }
+        if (!any)
             continue;
+        if (cn == 3)
+        {
+            // the pixel marks for each of its samples
+            x = 0;
+#if CV_SIMD
+            for (; x <= W - VB; x += VB)
+            {
+                const v_uint8 mb = vx_load(mark + x);
+                v_store_interleave(markc + 3 * x, mb, mb, mb);
+            }
+#endif
+            for (; x < W; x++)
+                markc[3 * x] = markc[3 * x + 1] = markc[3 * x + 2] = mark[x];
+        }
+        else if (cn != 1)
+            for (x = 0; x < W; x++)
+                for (int c = 0; c < cn; c++)
+                    markc[x * cn + c] = mark[x];
         // the binomial average at the marked pixels, from the vertical sums of the row
-        verticalSums(src.ptr<T>(std::max(y - 1, 0)), src.ptr<T>(y), src.ptr<T>(std::min(y + 1, rows - 1)), W * cn, vs);
+        verticalSums(src.ptr<T>(std::max(y - 1, 0)), src.ptr<T>(y), src.ptr<T>(std::min(y + 1, rows - 1)), n, vs);
         for (int c = 0; c < cn; c++)
         {
             vs[c - cn] = vs[c];
-            vs[W * cn + c] = vs[(W - 1) * cn + c];
+            vs[n + c] = vs[n - cn + c];
         }
-        T* out = V.ptr<T>(y);
-        for (int k = 0; k < n; k++)
-        {
-            const int o = xs[k] * cn;
-            for (int c = 0; c < cn; c++)
-                out[o + c] = binomialOut(vs[o + c - cn], vs[o + c], vs[o + c + cn]);
-        }
+        selectBinomial(vs, markc, cn, n, V.ptr<T>(y));
     }
 }
 
