@@ -61,9 +61,9 @@ void scanHoleRows(const Mat& H, const Mat& D, const Mat& V, int y0, int y1, Hole
     CV_CPU_DISPATCH(scanHoleRows, (H, D, V, y0, y1, info), CV_CPU_DISPATCH_MODES_ALL);
 }
 //! The widest compiled variant of smoothBoundaryRows this CPU runs.
-void smoothBoundaryRows(const Mat& src, const Mat& D, Mat& V, float gap, int y0, int y1)
+void smoothBoundaryRows(const Mat& D, Mat& V, float gap, int y0, int y1, const uchar* above, const uchar* below)
 {
-    CV_CPU_DISPATCH(smoothBoundaryRows, (src, D, V, gap, y0, y1), CV_CPU_DISPATCH_MODES_ALL);
+    CV_CPU_DISPATCH(smoothBoundaryRows, (D, V, gap, y0, y1, above, below), CV_CPU_DISPATCH_MODES_ALL);
 }
 } // namespace
 
@@ -543,13 +543,26 @@ private:
         });
         if (boundarySmoothing_ && s > 0.0 && s < 1.0)
         {
-            // Pass 4: depth boundaries of the filled view, from a copy of it (rows run in parallel).
-            thread_local Mat srcBuf;
-            V.copyTo(srcBuf);
-            const Mat& src = srcBuf; // this thread's buffer: the workers would name their own
-            parallel_for_(Range(0, rows), [&](const Range& r) {
-                detail::smoothBoundaryRows(src, D, V, p.gap, r.start, r.end);
-            });
+            // Pass 4: depth boundaries of the filled view, in place, in stripes of rows that run
+            // in parallel; the rows next to each stripe are copied first (their stripes change them).
+            const int stripes = std::min(rows, 16);
+            const size_t rowBytes = (size_t)W * V.elemSize();
+            thread_local std::vector<uchar> edgeBuf;
+            edgeBuf.resize(rowBytes * 2 * stripes);
+            uchar* edges = edgeBuf.data(); // stripe k: the row above at 2k, the row below at 2k+1
+            for (int k = 0; k < stripes; k++)
+            {
+                const int y0 = k * rows / stripes, y1 = (k + 1) * rows / stripes;
+                if (y0 > 0)
+                    std::memcpy(edges + rowBytes * 2 * k, V.ptr(y0 - 1), rowBytes);
+                if (y1 < rows)
+                    std::memcpy(edges + rowBytes * (2 * k + 1), V.ptr(y1), rowBytes);
+            }
+            parallel_for_(Range(0, stripes), [&](const Range& r) {
+                for (int k = r.start; k < r.end; k++)
+                    detail::smoothBoundaryRows(D, V, p.gap, k * rows / stripes, (k + 1) * rows / stripes,
+                                               edges + rowBytes * 2 * k, edges + rowBytes * (2 * k + 1));
+            }, stripes);
         }
     }
 

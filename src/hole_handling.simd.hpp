@@ -19,14 +19,16 @@ their side statistics, its largest confident disparity and its first invalid dis
 hole mask (CV_8UC1), D: view disparity (CV_32FC1), V: view (CV_8U or CV_32F, 1 or 3 channels). */
 void scanHoleRows(const Mat& H, const Mat& D, const Mat& V, int y0, int y1, HoleRowInfo* info);
 
-/** HoleHandler::setBoundarySmoothing on the rows [y0, y1) of V. A depth step is a pair of
-horizontally or vertically adjacent pixels of D (the filled view disparity) that differ by more
-than `gap`; the step between (v, u) and (v, u+1) or (v+1, u) is recorded at (v, u). A pixel
-(y, x) with a step recorded in rows y-2..y+1, columns x-2..x+1 (clipped to the image: within
-two pixels of a step) gets the 3x3 binomial average ([1 2 1] x [1 2 1] / 16, replicated
-border) of `src`, the view before smoothing (same size and type as V); every other pixel is
-left as it is. */
-void smoothBoundaryRows(const Mat& src, const Mat& D, Mat& V, float gap, int y0, int y1);
+/** HoleHandler::setBoundarySmoothing on the rows [y0, y1) of V, in place. A depth step is a
+pair of horizontally or vertically adjacent pixels of D (the filled view disparity) that differ
+by more than `gap`; the step between (v, u) and (v, u+1) or (v+1, u) is recorded at (v, u). A
+pixel (y, x) with a step recorded in rows y-2..y+1, columns x-2..x+1 (clipped to the image:
+within two pixels of a step) gets the 3x3 binomial average ([1 2 1] x [1 2 1] / 16, replicated
+border) of the view before smoothing; every other pixel is left as it is. `above` and `below`:
+copies of the rows y0-1 and y1 of the view before smoothing (ignored where outside the image),
+which other callers on neighbouring rows may be changing; the rows in [y0, y1) are read from V
+before they are written. */
+void smoothBoundaryRows(const Mat& D, Mat& V, float gap, int y0, int y1, const uchar* above, const uchar* below);
 
 #ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
 namespace {
@@ -55,20 +57,6 @@ void sideStats(const uchar* H, const float* D, const T* V, int cn, int W, int fi
         colour[c] = sc[c] / sw;
 }
 
-//! True when one of the n (4, 8 or 16) mask bytes at p is non-zero (unaligned-safe).
-inline bool anyNonZero(const uchar* p, int n)
-{
-    uint64_t a = 0, b = 0;
-    if (n <= 8)
-        std::memcpy(&a, p, n);
-    else
-    {
-        std::memcpy(&a, p, 8);
-        std::memcpy(&b, p + 8, n - 8);
-    }
-    return (a | b) != 0;
-}
-
 template <typename T>
 void scanRow(const uchar* H, const float* D, const T* V, int cn, int W, HoleRowInfo& info)
 {
@@ -79,19 +67,33 @@ void scanRow(const uchar* H, const float* D, const T* V, int cn, int W, HoleRowI
     int x = 0;
 #if CV_SIMD
     const int VL = v_float32::nlanes;
-    const v_float32 vzero = vx_setzero_f32(), vW = vx_setall_f32(Wf);
-    v_float32 vmax = vx_setall_f32(-1.f);
+    const v_float32 vzero = vx_setzero_f32(), vW = vx_setall_f32(Wf), vminus1 = vx_setall_f32(-1.f);
+    const v_uint32 uzero = vx_setzero_u32();
+    v_float32 vmax = vminus1;
+    float lane[v_float32::nlanes];
+    for (int i = 0; i < VL; i++)
+        lane[i] = (float)i;
+    const v_float32 vlane = vx_load(lane);
 #endif
     while (x < W)
     {
 #if CV_SIMD
-        // fast skip over confident pixels (valid disparity, no hole), VL at a time
+        // fast skip over confident pixels (valid disparity, no hole), VL at a time; at the
+        // first vector with another pixel, straight to that pixel
         for (; x <= W - VL; x += VL)
         {
             const v_float32 d = vx_load(D + x);
-            if (anyNonZero(H + x, VL) || !v_check_all((d >= vzero) & (d < vW)))
-                break;
-            vmax = v_max(vmax, d);
+            const v_float32 ok = (d >= vzero) & (d < vW) & v_reinterpret_as_f32(vx_load_expand_q(H + x) == uzero);
+            const int other = ~v_signmask(ok) & ((1 << VL) - 1);
+            if (other == 0)
+            {
+                vmax = v_max(vmax, d);
+                continue;
+            }
+            const int k = (int)trailingZeros32((unsigned)other);
+            vmax = v_max(vmax, v_select(vlane < vx_setall_f32((float)k), d, vminus1));
+            x += k;
+            break;
         }
 #endif
         // confident stretch
@@ -241,7 +243,7 @@ inline void selectBinomial(const float* vs, const uchar* mask, int cn, int n, fl
 }
 
 template <typename T>
-void smoothBoundaryRowsT(const Mat& src, const Mat& D, Mat& V, float gap, int y0, int y1)
+void smoothBoundaryRowsT(const Mat& D, Mat& V, float gap, int y0, int y1, const T* above, const T* below)
 {
     typedef typename std::conditional<std::is_same<T, uchar>::value, ushort, float>::type Sum;
     const int rows = D.rows, W = D.cols, cn = V.channels(), n = W * cn;
@@ -257,6 +259,10 @@ void smoothBoundaryRowsT(const Mat& src, const Mat& D, Mat& V, float gap, int y0
     uchar* markc = cn > 1 ? mark + W : mark;
     AutoBuffer<Sum> vbuf(n + 2 * cn);
     Sum* vs = vbuf.data() + cn;
+    // the row above the current one as it was before smoothing: V's row where it was not
+    // changed, else a copy of it taken before the change
+    AutoBuffer<T> rowCopy(n);
+    const T* prev = y0 > 0 ? above : V.ptr<T>(y0);
     int next = std::max(y0 - 2, 0); // the next step row to compute
     for (int y = y0; y < y1; y++)
     {
@@ -302,8 +308,12 @@ void smoothBoundaryRowsT(const Mat& src, const Mat& D, Mat& V, float gap, int y0
             mark[x] = m ? 255 : 0;
             any = any || m;
         }
+        T* out = V.ptr<T>(y);
         if (!any)
+        {
+            prev = out;
             continue;
+        }
         if (cn == 3)
         {
             // the pixel marks for each of its samples
@@ -323,24 +333,30 @@ void smoothBoundaryRowsT(const Mat& src, const Mat& D, Mat& V, float gap, int y0
                 for (int c = 0; c < cn; c++)
                     markc[x * cn + c] = mark[x];
         // the binomial average at the marked pixels, from the vertical sums of the row
-        verticalSums(src.ptr<T>(std::max(y - 1, 0)), src.ptr<T>(y), src.ptr<T>(std::min(y + 1, rows - 1)), n, vs);
+        const T* next = y + 1 >= rows ? out : (y + 1 < y1 ? V.ptr<T>(y + 1) : below);
+        verticalSums(y > 0 ? prev : out, out, next, n, vs);
         for (int c = 0; c < cn; c++)
         {
             vs[c - cn] = vs[c];
             vs[n + c] = vs[n - cn + c];
         }
-        selectBinomial(vs, markc, cn, n, V.ptr<T>(y));
+        if (y + 1 < y1)
+        {
+            std::memcpy(rowCopy.data(), out, (size_t)n * sizeof(T)); // the next row's row above
+            prev = rowCopy.data();
+        }
+        selectBinomial(vs, markc, cn, n, out);
     }
 }
 
 } // namespace
 
-void smoothBoundaryRows(const Mat& src, const Mat& D, Mat& V, float gap, int y0, int y1)
+void smoothBoundaryRows(const Mat& D, Mat& V, float gap, int y0, int y1, const uchar* above, const uchar* below)
 {
     if (V.depth() == CV_8U)
-        smoothBoundaryRowsT<uchar>(src, D, V, gap, y0, y1);
+        smoothBoundaryRowsT<uchar>(D, V, gap, y0, y1, above, below);
     else
-        smoothBoundaryRowsT<float>(src, D, V, gap, y0, y1);
+        smoothBoundaryRowsT<float>(D, V, gap, y0, y1, (const float*)above, (const float*)below);
 }
 
 void scanHoleRows(const Mat& H, const Mat& D, const Mat& V, int y0, int y1, HoleRowInfo* info)

@@ -492,6 +492,34 @@ TEST(HoleHandling, BoundarySmoothingBlursOnlyWithinTwoPixelsOfADepthStep)
         }
 }
 
+/* The definition on random maps (disparity levels 0..3 apart by 0 or 3 px: steps everywhere)
+   of sizes from one row up, 1 and 3 channels, 8U and 32F: the rows run in stripes that change
+   the view in place, so the rows next to each stripe and the image borders must see the view
+   before smoothing. */
+TEST(HoleHandling, BoundarySmoothingMatchesItsDefinitionOnRandomMapsOfAnySize)
+{
+    RNG rng(20261220);
+    for (const Size size : { Size(40, 1), Size(33, 2), Size(17, 3), Size(50, 5), Size(71, 17), Size(64, 40) })
+        for (int cn : { 1, 3 })
+            for (int depth : { CV_8U, CV_32F })
+            {
+                Mat D(size, CV_32F);
+                for (int y = 0; y < size.height; y++)
+                    for (int x = 0; x < size.width; x++)
+                        D.at<float>(y, x) = 3.f * (float)rng.uniform(0, 4) * (rng.uniform(0, 3) == 0 ? 1.f : 0.f);
+                Mat I(size, CV_MAKETYPE(CV_8U, cn));
+                rng.fill(I, RNG::UNIFORM, 0, 256);
+                I.convertTo(I, depth);
+                Ptr<HoleHandler> hh = HoleHandler::create();
+                hh->setBoundarySmoothing(true);
+                Mat view = I.clone(), vd = D.clone();
+                hh->handle(I, I, 0.5, view, Mat(size, CV_8U, Scalar(0)), vd);
+                const Mat ref = depth == CV_8U ? boundarySmoothingRef<uchar>(I, D, 2.f) : boundarySmoothingRef<float>(I, D, 2.f);
+                EXPECT_EQ(norm(view, ref, NORM_INF), 0.0) << size << " cn " << cn << " depth " << depth;
+                EXPECT_GT(norm(view, I, NORM_L1), 0.0) << size << ": steps everywhere, the view changes";
+            }
+}
+
 /* FILL_FROM_VIEW_BACKGROUND on a hole that neither camera sees: background (d = 5, colour A)
    above, below and left of it, a foreground column (d = 20, colour B) right of it; both
    cameras hold only colour C, so any camera lookup is wrong. The view's fill takes A and
