@@ -170,7 +170,46 @@ void toLuma(InputArray image, Mat& luma)
     transform(f, luma, Matx13f(kLumaB, kLumaG, kLumaR));
 }
 
-void toDisparity32F(InputArray disparity, Mat& out, const char* name, Size expectedSize, float maxDisparity)
+namespace {
+//! The value check (and the range check) of a CV_32FC1 disparity map, one pass.
+void checkDisparity32F(const Mat& d, const char* name, float maxDisparity)
+{
+    float maxVal = -FLT_MAX;
+#if CV_SIMD
+    const int VL = v_float32::nlanes;
+    const v_float32 vzero = vx_setzero_f32(), vbig = vx_setall_f32(FLT_MAX), vinv = vx_setall_f32(INVALID_DISPARITY);
+#endif
+    for (int y = 0; y < d.rows; y++)
+    {
+        const float* p = d.ptr<float>(y);
+        int x = 0;
+#if CV_SIMD
+        v_float32 vmax = vx_setall_f32(-FLT_MAX), vbad = vx_setzero_f32();
+        for (; x <= d.cols - VL; x += VL)
+        {
+            const v_float32 v = vx_load(p + x);
+            vbad = vbad | ~(((v >= vzero) & (v <= vbig)) | (v == vinv)); // NaN, +-inf, < 0 but -1
+            vmax = v_max(vmax, v);
+        }
+        maxVal = std::max(maxVal, v_reduce_max(vmax));
+        if (v_check_any(vbad))
+            x = 0; // the scalar loop finds the pixel for the message
+#endif
+        for (; x < d.cols; x++)
+        {
+            const float v = p[x];
+            if ((!(v >= 0.f) && v != INVALID_DISPARITY) || std::isinf(v))
+                CV_Error_(Error::StsBadArg, ("stereoview: %s(%d, %d) = %g; disparities must be finite and >= 0, or %g (invalid)",
+                                             name, x, y, v, INVALID_DISPARITY));
+            maxVal = std::max(maxVal, v);
+        }
+    }
+    if (maxDisparity > 0 && maxVal >= maxDisparity)
+        CV_Error_(Error::StsOutOfRange, ("stereoview: %s holds %g, beyond the disparity range 0..%g", name,
+                                         (double)maxVal, (double)maxDisparity));
+}
+
+void checkDisparityHeader(InputArray disparity, const char* name, Size expectedSize)
 {
     if (disparity.empty())
         CV_Error_(Error::StsBadArg, ("stereoview: %s is empty", name));
@@ -181,8 +220,14 @@ void toDisparity32F(InputArray disparity, Mat& out, const char* name, Size expec
     if (!expectedSize.empty() && disparity.size() != expectedSize)
         CV_Error_(Error::StsUnmatchedSizes, ("stereoview: %s is %dx%d but the images are %dx%d", name,
                                              disparity.cols(), disparity.rows(), expectedSize.width, expectedSize.height));
+}
+} // namespace
+
+void toDisparity32F(InputArray disparity, Mat& out, const char* name, Size expectedSize, float maxDisparity)
+{
+    checkDisparityHeader(disparity, name, expectedSize);
     Mat d = disparity.getMat();
-    if (type == CV_16SC1)
+    if (d.type() == CV_16SC1)
     {
         out.create(d.size(), CV_32F);
         for (int y = 0; y < d.rows; y++)
@@ -192,54 +237,31 @@ void toDisparity32F(InputArray disparity, Mat& out, const char* name, Size expec
             for (int x = 0; x < d.cols; x++)
                 dst[x] = src[x] < 0 ? INVALID_DISPARITY : src[x] * (1.f / 16);
         }
-    }
-    else
-    {
-        d.copyTo(out);
-        // One pass: the value check and the maximum (a renderer converts D0 and D1 per view).
-        float maxVal = -FLT_MAX;
-#if CV_SIMD
-        const int VL = v_float32::nlanes;
-        const v_float32 vzero = vx_setzero_f32(), vbig = vx_setall_f32(FLT_MAX), vinv = vx_setall_f32(INVALID_DISPARITY);
-#endif
-        for (int y = 0; y < out.rows; y++)
+        if (maxDisparity > 0)
         {
-            const float* p = out.ptr<float>(y);
-            int x = 0;
-#if CV_SIMD
-            v_float32 vmax = vx_setall_f32(-FLT_MAX), vbad = vx_setzero_f32();
-            for (; x <= out.cols - VL; x += VL)
-            {
-                const v_float32 v = vx_load(p + x);
-                vbad = vbad | ~(((v >= vzero) & (v <= vbig)) | (v == vinv)); // NaN, +-inf, < 0 but -1
-                vmax = v_max(vmax, v);
-            }
-            maxVal = std::max(maxVal, v_reduce_max(vmax));
-            if (v_check_any(vbad))
-                x = 0; // the scalar loop finds the pixel for the message
-#endif
-            for (; x < out.cols; x++)
-            {
-                const float v = p[x];
-                if ((!(v >= 0.f) && v != INVALID_DISPARITY) || std::isinf(v))
-                    CV_Error_(Error::StsBadArg, ("stereoview: %s(%d, %d) = %g; disparities must be finite and >= 0, or %g (invalid)",
-                                                 name, x, y, v, INVALID_DISPARITY));
-                maxVal = std::max(maxVal, v);
-            }
+            double maxVal = 0;
+            minMaxLoc(out, nullptr, &maxVal);
+            if (maxVal >= maxDisparity)
+                CV_Error_(Error::StsOutOfRange, ("stereoview: %s holds %g, beyond the disparity range 0..%g", name,
+                                                 maxVal, (double)maxDisparity));
         }
-        if (maxDisparity > 0 && maxVal >= maxDisparity)
-            CV_Error_(Error::StsOutOfRange, ("stereoview: %s holds %g, beyond the disparity range 0..%g", name,
-                                             (double)maxVal, (double)maxDisparity));
         return;
     }
-    if (maxDisparity > 0)
+    d.copyTo(out);
+    checkDisparity32F(out, name, maxDisparity);
+}
+
+Mat readDisparity32F(InputArray disparity, Mat& buf, const char* name, Size expectedSize, float maxDisparity)
+{
+    checkDisparityHeader(disparity, name, expectedSize);
+    if (disparity.type() != CV_32FC1)
     {
-        double maxVal = 0;
-        minMaxLoc(out, nullptr, &maxVal);
-        if (maxVal >= maxDisparity)
-            CV_Error_(Error::StsOutOfRange, ("stereoview: %s holds %g, beyond the disparity range 0..%g", name,
-                                             maxVal, (double)maxDisparity));
+        toDisparity32F(disparity, buf, name, expectedSize, maxDisparity);
+        return buf;
     }
+    Mat d = disparity.getMat();
+    checkDisparity32F(d, name, maxDisparity);
+    return d;
 }
 
 namespace {

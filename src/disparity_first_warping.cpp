@@ -237,11 +237,25 @@ public:
         // float copies kept per thread between calls: a fresh 0.7 MiB map per call and view cost
         // ~1.5 ms of page faults at Teddy size on the 2-core VM
         // (disparityFirstWarpCpu reads them on other threads: it gets the headers D0, D1, not these)
+        // Maps that neither the fill nor the check changes are read where they are (one pass
+        // fewer per view when a renderer passes checked maps, as ViewSynthesizer does).
         thread_local Mat bufD0, bufD1;
-        detail::toDisparity32F(leftDisparity, bufD0, "leftDisparity (D0)", size, (float)W);
-        if (haveD1)
+        const bool changed = fillInvalid_ || (haveD1 && crossCheck_);
+        Mat D0, D1;
+        if (changed)
+        {
+            detail::toDisparity32F(leftDisparity, bufD0, "leftDisparity (D0)", size, (float)W);
+            D0 = bufD0;
+        }
+        else
+            D0 = detail::readDisparity32F(leftDisparity, bufD0, "leftDisparity (D0)", size, (float)W);
+        if (haveD1 && changed)
+        {
             detail::toDisparity32F(rightDisparity, bufD1, "rightDisparity (D1)", size, (float)W);
-        Mat D0 = bufD0, D1 = haveD1 ? bufD1 : Mat();
+            D1 = bufD1;
+        }
+        else if (haveD1)
+            D1 = detail::readDisparity32F(rightDisparity, bufD1, "rightDisparity (D1)", size, (float)W);
         if (fillInvalid_)
         {
             detail::fillInvalidDisparities(D0);
@@ -262,6 +276,10 @@ public:
         {
             _viewDisparity.create(size, CV_32FC1);
             Ds = _viewDisparity.getMat();
+            // an output that is a map read in place: each row reads its own row of the maps
+            // before writing, but nothing should depend on that
+            if (Ds.data == D0.data) D0 = D0.clone();
+            if (!D1.empty() && Ds.data == D1.data) D1 = D1.clone();
         }
 
         detail::disparityFirstWarpCpu(I0, I1, D0, D1, s, (float)colorThreshold_, (float)gapThreshold_,

@@ -435,6 +435,40 @@ TEST(DisparityFirstWarping, StereoSGBMInput)
     EXPECT_LT(e, 1.0);
 }
 
+/* Maps that neither the fill nor the left-right check changes are read in place: the caller's
+   D0 and D1 stay as they were, and a viewDisparity output that is the very same Mat as D0 or
+   D1 gives the view of separate outputs. */
+TEST(DisparityFirstWarping, MapsReadInPlaceStayUnchangedAndMayBeTheOutput)
+{
+    const Scene sc = stereoview_test::frontoParallelScene(3, Size(128, 64), 6, 20);
+    const Rendered in = renderInputs(sc);
+    Ptr<DisparityFirstWarper> w = DisparityFirstWarper::create();
+    w->setFillInvalid(false);
+    Mat d0 = in.D0.clone(), d1 = in.D1.clone();
+    d0(Rect(10, 10, 5, 3)).setTo(INVALID_DISPARITY); // unknown pixels stay unknown (no fill)
+    const Mat d0Before = d0.clone(), d1Before = d1.clone();
+    Mat v, h, ds;
+    w->warp(in.I0, in.I1, d0, d1, 0.4, v, h, ds);
+    EXPECT_EQ(std::memcmp(d0.data, d0Before.data, d0.total() * sizeof(float)), 0);
+    EXPECT_EQ(std::memcmp(d1.data, d1Before.data, d1.total() * sizeof(float)), 0);
+    // the fill and the check work on copies
+    Ptr<DisparityFirstWarper> filling = DisparityFirstWarper::create();
+    filling->setCrossCheck(true);
+    Mat vf, hf;
+    filling->warp(in.I0, in.I1, d0, d1, 0.4, vf, hf);
+    EXPECT_EQ(std::memcmp(d0.data, d0Before.data, d0.total() * sizeof(float)), 0);
+    EXPECT_EQ(std::memcmp(d1.data, d1Before.data, d1.total() * sizeof(float)), 0);
+    for (int which = 0; which < 2; which++)
+    {
+        Mat a0 = d0Before.clone(), a1 = d1Before.clone(), va, ha;
+        Mat& out = which == 0 ? a0 : a1;
+        w->warp(in.I0, in.I1, a0, a1, 0.4, va, ha, out);
+        EXPECT_EQ(norm(va, v, NORM_INF), 0.0) << (which == 0 ? "viewDisparity = D0" : "viewDisparity = D1");
+        EXPECT_EQ(norm(ha, h, NORM_INF), 0.0);
+        EXPECT_EQ(std::memcmp(out.data, ds.data, ds.total() * sizeof(float)), 0);
+    }
+}
+
 TEST(DisparityFirstWarping, BadInputIsRejected)
 {
     const Scene sc = stereoview_test::frontoParallelScene(1, Size(64, 32), 4, 8);
