@@ -60,6 +60,10 @@ public:
     shift), -1 otherwise: the plane sweep then runs its fused box sweep (at any s),
     bit-identical to the band chain. */
     virtual int boxRadius() const { return -1; }
+    /** Output rows per band of an image of `rows` rows (the plane sweep's and aggregate()'s
+    layout); a function of the image and the aggregator's settings only, never of the thread
+    count. Default: bandHeight(rows, supportRadius()). */
+    virtual int bandRows(int rows) const;
 };
 
 /** The pixels of the guide image a guided aggregator made its per-frame data from (a private
@@ -265,6 +269,14 @@ struct AwWeights
     int r = -1;     //!< the radius they were made for (-1: none yet)
     Size size;      //!< the guide's size
     int Wp = 0;     //!< the width padded to a multiple of 16 pixels
+    /** The image row of row 0 of every Mat below: the weights of a band of rows (the band
+    form, AdaptiveWeightsAggregator::setWeightMemoryLimit) hold rows row0 .. row0 + rows - 1,
+    of which only those a band's passes read are made; 0 for a whole image. */
+    int row0 = 0;
+    const ushort* qHRow(int y) const { return qH.ptr<ushort>(y - row0); }
+    const ushort* qVRow(int y) const { return qV.ptr<ushort>(y - row0); }
+    const float* nHRow(int y) const { return nH.ptr<float>(y - row0); }
+    const float* nVRow(int y) const { return nV.ptr<float>(y - row0); }
     /** Row y: r segments of Wp + r ushorts; element r + x of segment u - 1 is q of the pair
     (x, y), (x + u, y), for x in [-r, Wp); 0 where either pixel lies outside the image. */
     Mat qH;

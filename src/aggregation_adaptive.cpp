@@ -27,6 +27,7 @@
 #include "aggregation.hpp"
 #include "matching_cost.hpp" // toPixels(): the guide on the device
 
+#include <atomic>
 #include <mutex>
 
 #include "aggregation_adaptive.simd.hpp"
@@ -46,10 +47,31 @@ inline float proximityTerm(int u, double gammaProximity)
 
 // ---- the CPU weights and passes: src/aggregation_adaptive.simd.hpp --------------------------
 
-void adaptiveSupportWeights(const ImagePlanes& guide, int r, float invGs, const float* proximity, AwWeights& wt)
+void adaptiveSupportWeights(const ImagePlanes& guide, int guideRow0, int H, int r, float invGs, const float* proximity,
+                            int a, int b, int vEnd, int c, int d, bool parallel, AwWeights& wt)
 {
-    CV_CPU_DISPATCH(adaptiveSupportWeights, (guide, r, invGs, proximity, wt), CV_CPU_DISPATCH_MODES_ALL);
+    CV_CPU_DISPATCH(adaptiveSupportWeights, (guide, guideRow0, H, r, invGs, proximity, a, b, vEnd, c, d, parallel, wt),
+                    CV_CPU_DISPATCH_MODES_ALL);
 }
+
+//! Bytes of the whole-image CPU weights (AwWeights) of a W x H guide for radius r.
+size_t wholeWeightBytes(Size size, int r)
+{
+    const size_t Wp = (size_t)(size.width + 15) / 16 * 16;
+    return (size_t)size.height * ((size_t)r * (Wp + r) * 2 + (size_t)r * Wp * 2 + Wp * 2 * sizeof(float));
+}
+
+//! The weights of one band of rows, per worker thread (the band form of the CPU weights).
+struct BandWeights
+{
+    uint64 generation = 0; // of the aggregator's guide state they were made for (0: none)
+    int y0 = -1, y1 = -1;  // the band's output rows
+    AwWeights wt;
+    ImagePlanes guide;     // the guide rows they were made from
+};
+
+//! Generations of guide state, unique across aggregator instances (a band cache names one).
+std::atomic<uint64> g_awGeneration(0);
 
 void adaptiveWeightsPasses(const AwWeights& wt, const Mat* cost, int count, int costRow0, int y0, int y1, Mat* out,
                            BandScratch& scratch)
@@ -169,6 +191,15 @@ public:
         AggregatorBase::setWindowSize(windowSize);
         updateWeights();
     }
+    double getWeightMemoryLimit() const CV_OVERRIDE { return memLimit_; }
+    void setWeightMemoryLimit(double mebibytes) CV_OVERRIDE
+    {
+        if (!(mebibytes >= 0.0) || !std::isfinite(mebibytes))
+            CV_Error_(Error::StsOutOfRange,
+                      ("stereoview: AdaptiveWeightsAggregator weightMemoryLimit = %g MiB must be finite and >= 0", mebibytes));
+        memLimit_ = mebibytes;
+        updateWeights();
+    }
 
     bool usesGuideImage() const CV_OVERRIDE { return true; }
     void setGuideImage(InputArray image) CV_OVERRIDE
@@ -222,6 +253,19 @@ public:
     }
 
     int supportRadius() const CV_OVERRIDE { return radius(); }
+    /** In the band form, bands of about 64 rows (a count that is a multiple of 4 and at least
+    the default one): each worker holds the weights of one band (2r + 8 bytes per pixel and
+    direction, for the band and its 2r margin rows), its cost and output planes. The passes
+    give the same floats whatever the layout (no running sums: every output is its own
+    weighted sum of whole cost rows). */
+    int bandRows(int rows) const CV_OVERRIDE
+    {
+        const int R = radius(), h = bandHeight(rows, R);
+        if (!bandWeights_)
+            return h;
+        const int n = std::max((rows + h - 1) / h, rows / 64 / 4 * 4);
+        return std::min(rows, std::max((rows + n - 1) / n, 2 * R + 16));
+    }
     void aggregateBand(const Mat& cost, int costRow0, int y0, int y1, Mat& out,
                        BandScratch& scratch) const CV_OVERRIDE;
     int planesPerPass() const CV_OVERRIDE { return 8; }
@@ -244,12 +288,13 @@ public:
 protected:
     void writeParams(FileStorage& fs) const CV_OVERRIDE
     {
-        fs << "gammaColor" << gs_ << "gammaProximity" << gp_;
+        fs << "gammaColor" << gs_ << "gammaProximity" << gp_ << "weightMemoryLimit" << memLimit_;
     }
     void readParams(const FileNode& fn) CV_OVERRIDE
     {
         readParam(fn, "gammaColor", *this, &AdaptiveWeightsAggregatorImpl::setGammaColor);
         readParam(fn, "gammaProximity", *this, &AdaptiveWeightsAggregatorImpl::setGammaProximity);
+        readParam(fn, "weightMemoryLimit", *this, &AdaptiveWeightsAggregatorImpl::setWeightMemoryLimit);
     }
 
 private:
@@ -259,12 +304,36 @@ private:
             CV_Error_(Error::StsOutOfRange,
                       ("stereoview: AdaptiveWeightsAggregator %s = %g must be finite and > 0", name, v));
     }
-    //! Both passes of `count` planes of one band geometry (adaptiveWeightsPasses()).
+    /** Both passes of `count` planes of one band geometry (adaptiveWeightsPasses()): with the
+    whole-image weights, or in the band form with this thread's weights of the band, made at its
+    first plane (the sweep runs all planes of a band on one thread, one after the other). */
     void aggregatePlanes(const Mat* cost, int count, int costRow0, int y0, int y1, Mat* out,
                          BandScratch& scratch) const
     {
-        CV_Assert(weights_.r == radius());
-        adaptiveWeightsPasses(weights_, cost, count, costRow0, y0, y1, out, scratch);
+        if (!bandWeights_)
+        {
+            CV_Assert(weights_.r == radius());
+            adaptiveWeightsPasses(weights_, cost, count, costRow0, y0, y1, out, scratch);
+            return;
+        }
+        thread_local BandWeights band;
+        if (band.generation != generation_ || band.y0 != y0 || band.y1 != y1)
+        {
+            // The rows the band's passes read: horizontal y0 - r .. y1 + r - 1, vertical taps
+            // y0 - r .. y1 - 1, vertical factors y0 .. y1 - 1; the guide rows of all of them.
+            const int H = guideSize_.height, r = radius(), K = 2 * r + 1;
+            const int a = std::max(0, y0 - r), b = std::min(H, y1 + r);
+            toPlanes(hostGuide_.rowRange(a, b), band.guide);
+            std::vector<float> proximity(K);
+            for (int k = 0; k < K; k++)
+                proximity[k] = proximityTerm(k - r, gp_);
+            adaptiveSupportWeights(band.guide, a, H, r, (float)(1.0 / gs_), proximity.data(), a, b, y1, y0, y1, false,
+                                   band.wt);
+            band.generation = generation_;
+            band.y0 = y0;
+            band.y1 = y1;
+        }
+        adaptiveWeightsPasses(band.wt, cost, count, costRow0, y0, y1, out, scratch);
     }
     //! After a parameter change: the weights of the current guide are stale (CPU ones of a
     //! Mat guide are recomputed now, the others at their next use).
@@ -341,6 +410,10 @@ private:
     mutable UMat dwH_, dwV_;              // device weights, [y*K + k][x]; this instance's own buffers
     GuideKey guideKey_;                   // the pixels of the last Mat guide
     mutable AwWeights weights_; // the CPU weights (16-bit, symmetric halves: see AwWeights)
+    double memLimit_ = 64.0;    // MiB for whole-image CPU weights; above it the band form
+    mutable bool bandWeights_ = false; // the band form: weights per band and call, from hostGuide_
+    mutable Mat hostGuide_;     // the guide on the host (band form)
+    mutable uint64 generation_ = 0; // of the guide state the CPU weights belong to (band caches)
 };
 
 void AdaptiveWeightsAggregatorImpl::updateWeights()
@@ -358,16 +431,32 @@ void AdaptiveWeightsAggregatorImpl::computeCpuWeights() const
     const bool fromDevice = guideOnDevice_;
     if (!hasGuide_ || (fromDevice ? devGuide_.empty() : guideKey_.image().empty()))
         return;
+    const int r = radius(), K = 2 * r + 1;
+    generation_ = ++g_awGeneration;
+    if ((double)wholeWeightBytes(guideSize_, r) > memLimit_ * 1048576.0)
+    {
+        // The band form: no whole-image weights; each band makes its own from the guide.
+        weights_ = AwWeights();
+        if (fromDevice)
+            devGuide_.copyTo(hostGuide_);
+        else
+            hostGuide_ = guideKey_.image();
+        bandWeights_ = true;
+        cpuWeightsValid_ = true;
+        return;
+    }
+    bandWeights_ = false;
+    hostGuide_.release();
     ImagePlanes guide;
     if (fromDevice)
         toPlanes(devGuide_, guide);
     else
         toPlanes(guideKey_.image(), guide);
-    const int r = radius(), K = 2 * r + 1;
     std::vector<float> proximity(K);
     for (int k = 0; k < K; k++)
         proximity[k] = proximityTerm(k - r, gp_);
-    adaptiveSupportWeights(guide, r, (float)(1.0 / gs_), proximity.data(), weights_);
+    const int H = guide.rows();
+    adaptiveSupportWeights(guide, 0, H, r, (float)(1.0 / gs_), proximity.data(), 0, H, H, 0, H, true, weights_);
     cpuWeightsValid_ = true;
 }
 

@@ -5,14 +5,22 @@
 #include "aggregation.hpp"
 #include "matching_cost.hpp" // fmaAsSimd()
 
+#include <functional>
+
 namespace cv {
 namespace stereoview {
 namespace detail {
 CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN
 
-/** The CPU weights of `guide` for radius r (AwWeights, created here). `invGs` = 1 / gammaColor,
-`proximity[k]` the proximity term |u|/gp of tap k (u = k - r). Rows in parallel. */
-void adaptiveSupportWeights(const ImagePlanes& guide, int r, float invGs, const float* proximity, AwWeights& wt);
+/** The CPU weights for radius r (AwWeights, created here) of an image of H rows whose rows
+guideRow0 .. guideRow0 + guide.rows() - 1 are `guide`. `invGs` = 1 / gammaColor, `proximity[k]`
+the proximity term |u|/gp of tap k (u = k - r). Made: the horizontal taps and factors of the
+rows [a, b), the vertical taps of [a, min(b, vEnd)), the vertical factors of [c, d) (c >= a,
+d <= vEnd, and the rows c - r .. d - 1 within [a, b) or outside the image); wt.row0 = a. The
+guide must hold the rows [a, min(H, vEnd + r)). A whole image: 0, H, H, 0, H. Rows in parallel
+when `parallel`; each weight is the same whatever the range. */
+void adaptiveSupportWeights(const ImagePlanes& guide, int guideRow0, int H, int r, float invGs, const float* proximity,
+                            int a, int b, int vEnd, int c, int d, bool parallel, AwWeights& wt);
 
 /** The horizontal then the vertical pass of `count` cost planes with the same band geometry
 (BandAggregation::aggregateBand()) with the weights `wt`; the planes run in groups of 8, 4, 2
@@ -237,8 +245,8 @@ void aggregateImpl(const AwWeights& wt, const Mat* cost, int costRow0, int y0, i
         const int jA = std::min(len, (std::max(0, r - x0) + kBlock - 1) / kBlock * kBlock);
         const int jB = std::max(jA, std::min(len, (W - r - x0) / kBlock * kBlock));
         auto horizontal = [&](int yy) {
-            const float* nH = wt.nH.ptr<float>(yy) + x0;
-            const ushort* qH = wt.qH.ptr<ushort>(yy) + r + x0;
+            const float* nH = wt.nHRow(yy) + x0;
+            const ushort* qH = wt.qHRow(yy) + r + x0;
             float* ringRow[P];
             const float* row[P];
             for (int p = 0; p < P; p++)
@@ -287,10 +295,10 @@ void aggregateImpl(const AwWeights& wt, const Mat* cost, int costRow0, int y0, i
             {
                 // The next row's weights: its own vertical taps and the next horizontal row.
                 for (int v = 1; v <= std::min(r, H - 2 - y); v++)
-                    prefetchBytes(wt.qV.ptr<ushort>(y + 1) + (size_t)(v - 1) * Wp + x0, (size_t)len * 2);
+                    prefetchBytes(wt.qVRow(y + 1) + (size_t)(v - 1) * Wp + x0, (size_t)len * 2);
                 if (next < H)
                     for (int u = 1; u <= r; u++)
-                        prefetchBytes(wt.qH.ptr<ushort>(next) + (size_t)(u - 1) * segH + x0, (size_t)(len + r) * 2);
+                        prefetchBytes(wt.qHRow(next) + (size_t)(u - 1) * segH + x0, (size_t)(len + r) * 2);
             }
             for (int p = 0; p < P; p++)
                 dst[p] = full ? out[p].ptr<float>(y - y0) + x0 : tailBuf.ptr<float>(p);
@@ -299,16 +307,16 @@ void aggregateImpl(const AwWeights& wt, const Mat* cost, int costRow0, int y0, i
             {
                 if (v <= vmax)
                 {
-                    w[t] = wt.qV.ptr<ushort>(y) + (size_t)(v - 1) * Wp + x0; // (y, y + v)
+                    w[t] = wt.qVRow(y) + (size_t)(v - 1) * Wp + x0; // (y, y + v)
                     off[t++] = (size_t)((y + v) % K) * rstep;
                 }
                 if (v <= vmin)
                 {
-                    w[t] = wt.qV.ptr<ushort>(y - v) + (size_t)(v - 1) * Wp + x0; // (y - v, y)
+                    w[t] = wt.qVRow(y - v) + (size_t)(v - 1) * Wp + x0; // (y - v, y)
                     off[t++] = (size_t)((y - v) % K) * rstep;
                 }
             }
-            verticalRow<P>(dst, wt.nV.ptr<float>(y) + x0, ring, (size_t)(y % K) * rstep, t, w.data(), off.data(),
+            verticalRow<P>(dst, wt.nVRow(y) + x0, ring, (size_t)(y % K) * rstep, t, w.data(), off.data(),
                            len);
             if (!full)
                 for (int p = 0; p < P; p++)
@@ -319,22 +327,33 @@ void aggregateImpl(const AwWeights& wt, const Mat* cost, int costRow0, int y0, i
 
 } // namespace
 
-void adaptiveSupportWeights(const ImagePlanes& guide, int r, float invGs, const float* proximity, AwWeights& wt)
+void adaptiveSupportWeights(const ImagePlanes& guide, int guideRow0, int H, int r, float invGs, const float* proximity,
+                            int a, int b, int vEnd, int c, int d, bool parallel, AwWeights& wt)
 {
-    const int H = guide.rows(), W = guide.cols(), cn = guide.channels();
+    const int W = guide.cols(), cn = guide.channels();
     const int Wp = paddedWidth(W);
     const size_t segH = (size_t)Wp + r;
+    const int n = std::max(1, b - a);
+    CV_Assert(0 <= a && a <= c && c <= d && d <= vEnd && b <= H && guideRow0 <= a && (a == 0 || c - r >= a) &&
+              guideRow0 + guide.rows() >= std::min(H, std::max(b, std::min(b, vEnd) + r)));
     wt.r = r;
     wt.size = Size(W, H);
     wt.Wp = Wp;
-    wt.qH.create(H, std::max(1, (int)(r * segH)), CV_16U);
-    wt.qV.create(H, std::max(1, r * Wp), CV_16U);
-    wt.nH.create(H, Wp, CV_32F);
-    wt.nV.create(H, Wp, CV_32F);
+    wt.row0 = a;
+    wt.qH.create(n, std::max(1, (int)(r * segH)), CV_16U);
+    wt.qV.create(n, std::max(1, r * Wp), CV_16U);
+    wt.nH.create(n, Wp, CV_32F);
+    wt.nV.create(n, Wp, CV_32F);
+    auto rowsOf = [&](int y0, int y1, const std::function<void(const Range&)>& body) {
+        if (parallel)
+            parallel_for_(Range(y0, y1), body);
+        else if (y1 > y0)
+            body(Range(y0, y1));
+    };
 
     // 1. The taps towards +x and +y of each row, and the horizontal factors (they need only
     // the row's own taps). Rows are independent: once per frame, in parallel.
-    parallel_for_(Range(0, H), [&](const Range& range) {
+    rowsOf(a, b, [&](const Range& range) {
         std::vector<int> sum(W);
         // q = round(65535 exp(-sqrt(d2)/gs - t/gp)) on [0, xb) into dst, d2 the squared colour
         // distance of guide(x, y) and guide(x + dx, yb): one pass per tap.
@@ -344,8 +363,8 @@ void adaptiveSupportWeights(const ImagePlanes& guide, int r, float invGs, const 
             const float* pb[3];
             for (int c = 0; c < cn; c++)
             {
-                p[c] = guide.planes[c].ptr<float>(y);
-                pb[c] = guide.planes[c].ptr<float>(yb) + dx;
+                p[c] = guide.planes[c].ptr<float>(y - guideRow0);
+                pb[c] = guide.planes[c].ptr<float>(yb - guideRow0) + dx;
             }
             int x = 0;
 #if CV_SIMD
@@ -378,7 +397,7 @@ void adaptiveSupportWeights(const ImagePlanes& guide, int r, float invGs, const 
         };
         for (int y = range.start; y < range.end; y++)
         {
-            ushort* qh = wt.qH.ptr<ushort>(y);
+            ushort* qh = wt.qH.ptr<ushort>(y - a);
             for (int u = 1; u <= r; u++)
             {
                 // Segment u - 1: element r + x is the pair (x, x + u), valid for 0 <= x < W - u.
@@ -395,11 +414,13 @@ void adaptiveSupportWeights(const ImagePlanes& guide, int r, float invGs, const 
                 for (int x = 0; x < W; x++)
                     sum[x] += seg[x] + seg[x - u];
             }
-            float* nh = wt.nH.ptr<float>(y);
+            float* nh = wt.nH.ptr<float>(y - a);
             for (int x = 0; x < W; x++)
                 nh[x] = 1.f / (float)sum[x];
             std::fill(nh + W, nh + Wp, 0.f); // padding pixels: no output
-            ushort* qv = wt.qV.ptr<ushort>(y);
+            if (y >= vEnd)
+                continue; // no band pass reads these vertical taps
+            ushort* qv = wt.qV.ptr<ushort>(y - a);
             for (int v = 1; v <= r; v++)
             {
                 ushort* seg = qv + (size_t)(v - 1) * Wp;
@@ -411,7 +432,7 @@ void adaptiveSupportWeights(const ImagePlanes& guide, int r, float invGs, const 
     });
 
     // 2. The vertical factors: row y's taps (y, y + v) and row y - v's (y - v, y).
-    parallel_for_(Range(0, H), [&](const Range& range) {
+    rowsOf(c, d, [&](const Range& range) {
         std::vector<int> sum(W);
         for (int y = range.start; y < range.end; y++)
         {
@@ -420,18 +441,18 @@ void adaptiveSupportWeights(const ImagePlanes& guide, int r, float invGs, const 
             {
                 if (y + v < H)
                 {
-                    const ushort* seg = wt.qV.ptr<ushort>(y) + (size_t)(v - 1) * Wp;
+                    const ushort* seg = wt.qVRow(y) + (size_t)(v - 1) * Wp;
                     for (int x = 0; x < W; x++)
                         sum[x] += seg[x];
                 }
                 if (y - v >= 0)
                 {
-                    const ushort* seg = wt.qV.ptr<ushort>(y - v) + (size_t)(v - 1) * Wp;
+                    const ushort* seg = wt.qVRow(y - v) + (size_t)(v - 1) * Wp;
                     for (int x = 0; x < W; x++)
                         sum[x] += seg[x];
                 }
             }
-            float* nv = wt.nV.ptr<float>(y);
+            float* nv = wt.nV.ptr<float>(y - a);
             for (int x = 0; x < W; x++)
                 nv[x] = 1.f / (float)sum[x];
             std::fill(nv + W, nv + Wp, 0.f);

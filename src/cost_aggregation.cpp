@@ -67,6 +67,11 @@ int bandHeight(int rows, int radius)
     return std::max(1, std::min(h, rows));
 }
 
+int BandAggregation::bandRows(int rows) const
+{
+    return bandHeight(rows, supportRadius());
+}
+
 bool GuideKey::matchOrStore(const Mat& image)
 {
     if (!last_.empty() && last_.size() == image.size() && last_.type() == image.type())
@@ -97,7 +102,7 @@ void aggregatePlane(const BandAggregation& agg, InputArray _cost, OutputArray _a
     Mat aggregated = _aggregated.getMat();
     if (aggregated.data == cost.data)
         cost = cost.clone();
-    const int H = cost.rows, R = agg.supportRadius(), bh = bandHeight(H, R);
+    const int H = cost.rows, R = agg.supportRadius(), bh = agg.bandRows(H);
     const int nbands = (H + bh - 1) / bh;
     parallel_for_(Range(0, nbands), [&](const Range& r) {
         BandScratch scratch;

@@ -78,11 +78,11 @@ public:
         // checked on the device for the device path (see ForwardWarper::warp)
         CV_OCL_RUN(_view.isUMat() && disparity.size() == size,
                    detail::ocl_inverseWarp(left, right, disparity, s, colorThreshold_, _view, _holeMask, _viewDisparity))
-        // kept per thread between calls (page faults, see ForwardWarper); the rows run on other
-        // threads (inverseWarpCpu) and get the header D, not bufD
+        // read in place (CV_32F; a CV_16S map is converted into bufD, kept per thread between
+        // calls: page faults, see ForwardWarper); the rows run on other threads
+        // (inverseWarpCpu) and get the header D, not bufD
         thread_local Mat bufD;
-        detail::toDisparity32F(disparity, bufD, "disparity (Ds, on the view lattice)", size, (float)size.width);
-        Mat D = bufD;
+        Mat D = detail::readDisparity32F(disparity, bufD, "disparity (Ds, on the view lattice)", size, (float)size.width);
         Mat I0 = left.getMat(), I1 = right.getMat();
 
         _view.create(size, type);

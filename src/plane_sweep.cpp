@@ -228,11 +228,20 @@ struct SubpixelState
 
 } // namespace
 
-void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double s, int S, const CostSettings& costSettings,
-                      const CostAggregator& aggregator, bool subpixel, Mat& disparity, FrontEndTimes* times)
+void sweepDisparities(const Mat& leftImage, const Mat& rightImage, ImagePlanes& left, ImagePlanes& right, double s,
+                      int S, const CostSettings& costSettings, const CostAggregator& aggregator, bool subpixel,
+                      Mat& disparity, FrontEndTimes* times)
 {
     CV_INSTRUMENT_REGION();
-    const int H = left.rows(), W = left.cols();
+    const int H = leftImage.rows, W = leftImage.cols;
+    // Padded by S + 1 replicated columns: every cost row (offsets up to S - 1 pixels, and the
+    // interpolation partner) is one vector loop, no clamped border part (tadCostRow).
+    const int pad = S + 1;
+    // The float planes of the whole pair, for the paths that read them whole.
+    auto wholePlanes = [&]() {
+        toPlanes(leftImage, left, pad);
+        toPlanes(rightImage, right, pad);
+    };
     disparity.create(H, W, CV_32F);
     const BandAggregation* band = bandAggregation(&aggregator);
     const int truncation = costSettings.truncation;
@@ -244,6 +253,7 @@ void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double 
     {
         // The whole range at once (SGM), cost included: reported as aggregation time.
         const int64 tv = getTickCount();
+        wholePlanes();
         volume->estimateWinners(left, right, s, S, truncation, subpixel, disparity);
         if (times)
             times->aggregation += (getTickCount() - tv) * tick;
@@ -253,6 +263,7 @@ void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double 
     if (!band)
     {
         // An aggregator from outside the module: whole planes through its public aggregate().
+        wholePlanes();
         Mat cost(H, W, CV_32F), agg, best(H, W, CV_32F, Scalar(FLT_MAX));
         SubpixelState sub;
         if (subpixel)
@@ -294,6 +305,8 @@ void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double 
         // one fused sweep, at any s.
         const int64 tf = getTickCount();
         const int boxR = band->boxRadius();
+        if (boxR >= 0)
+            wholePlanes();
         if (boxR >= 0 && fusedBoxSweepDispatch(boxR, left, right, s, S, costSettings, subpixel, disparity))
         {
             if (times) // one fused pass: cost, aggregation and selection cannot be told apart
@@ -301,7 +314,7 @@ void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double 
             return;
         }
     }
-    const int R = band->supportRadius(), bh = bandHeight(H, R);
+    const int R = band->supportRadius(), bh = band->bandRows(H);
     const int nbands = (H + bh - 1) / bh;
     std::atomic<int64> tCost(0), tAgg(0), tSel(0);
     const int64 t0 = getTickCount();
@@ -325,6 +338,9 @@ void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double 
         thread_local Mat costAll[kMaxPlanesPerPass], aggAll[kMaxPlanesPerPass], bestAll;
         thread_local SubpixelState sub;
         thread_local ImagePlanes dl, dr; // the band's derivative rows (derivative term only)
+        // The band's rows of both images as float planes (row c0 at 0): per band, not the whole
+        // pair (1920x1080 colour, S = 128: 54 MiB whole, 9 MiB per worker in bands of AW).
+        thread_local ImagePlanes bl, br;
         const int maxRows = bh + 2 * R;
         for (int p = 0; p < G; p++)
             if (costAll[p].rows < maxRows || costAll[p].cols != W)
@@ -350,11 +366,15 @@ void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double 
             bestDisp.setTo(0);
             if (subpixel)
                 sub.reset(y1 - y0, W);
-            if (derivative)
             {
                 const int64 a = getTickCount();
-                lumaDerivativeRows(left, c0, c1, dl);
-                lumaDerivativeRows(right, c0, c1, dr);
+                toPlanes(leftImage.rowRange(c0, c1), bl, pad);
+                toPlanes(rightImage.rowRange(c0, c1), br, pad);
+                if (derivative)
+                {
+                    lumaDerivativeRows(bl, 0, c1 - c0, dl);
+                    lumaDerivativeRows(br, 0, c1 - c0, dr);
+                }
                 cCost += getTickCount() - a;
             }
             for (int g0 = 0; g0 < S; g0 += G)
@@ -365,7 +385,7 @@ void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double 
                     for (int p = 0; p < ng; p++)
                     {
                         float* c = costBuf[p].ptr<float>(y - c0);
-                        tadCostRow(left, right, y, g0 + p, s, truncation, c);
+                        tadCostRow(bl, br, y - c0, g0 + p, s, truncation, c);
                         if (derivative)
                             derivativeCostRow(dl, dr, y - c0, g0 + p, s, dw, dt, c);
                     }
@@ -431,15 +451,13 @@ void estimateFrontEnd(InputArray left, InputArray right, double s, int S, const 
         aggregator.setGuideImage(guide == GUIDE_FROM_RIGHT ? right : left);
     if (times)
         times->aggregation = (getTickCount() - t) * tick;
-    // Float planes and the raw map are kept per thread between calls: re-allocating ~10 MiB
-    // per frame cost ~3 ms of page faults at Teddy size on this VM.
-    // Padded by S + 1 replicated columns: every cost row (offsets up to S - 1 pixels, and the
-    // interpolation partner) is one vector loop, no clamped border part (tadCostRow).
+    // Float planes (of the paths that read the whole pair) and the raw map are kept per thread
+    // between calls: re-allocating ~10 MiB per frame cost ~3 ms of page faults at Teddy size on
+    // this VM.
     thread_local ImagePlanes L, R;
-    toPlanes(left, L, S + 1);
-    toPlanes(right, R, S + 1);
     thread_local Mat raw;
-    sweepDisparities(L, R, s, S, cost, aggregator, subpixel, median ? raw : disparity, times);
+    sweepDisparities(left.getMat(), right.getMat(), L, R, s, S, cost, aggregator, subpixel, median ? raw : disparity,
+                     times);
     if (median)
     {
         t = getTickCount();

@@ -22,10 +22,12 @@ struct FrontEndTimes
 derivative TAD by `cost`; sgm has its own cost settings and takes only the truncation),
 aggregation, WTA update. Memory: a few band buffers per worker, independent of S. `aggregator` must have its
 guide set (when it uses one). Writes the raw WTA disparity (CV_32F), refined to sub-pixel
-values (subpixelFitRow()) when `subpixel` is set. */
-void sweepDisparities(const ImagePlanes& left, const ImagePlanes& right, double s, int numDisparities,
-                      const CostSettings& cost, const CostAggregator& aggregator, bool subpixel, Mat& disparity,
-                      FrontEndTimes* times);
+values (subpixelFitRow()) when `subpixel` is set. The images are read as float planes: per
+band of rows in the band sweep, whole (into `left`, `right`, which keep their storage) in the
+other paths (sgm, the fused square-window sweep, foreign aggregators). */
+void sweepDisparities(const Mat& leftImage, const Mat& rightImage, ImagePlanes& left, ImagePlanes& right, double s,
+                      int numDisparities, const CostSettings& cost, const CostAggregator& aggregator, bool subpixel,
+                      Mat& disparity, FrontEndTimes* times);
 
 //! Where a guided aggregator's guide image comes from (estimateFrontEnd()).
 enum FrontEndGuide

@@ -298,13 +298,82 @@ TEST(AdaptiveWeights, GuideRequiredAndSizeChecked)
     EXPECT_NO_THROW(agg->aggregate(cost, out));
 }
 
+/* The band form of the CPU weights (setWeightMemoryLimit(0): every band makes its own) gives
+the floats of the whole-image weights: aggregate() and the front end, grey and colour guides,
+8-bit and float, radii 1 to 16, images of fewer rows than a band and of many bands, a guide
+changed in place between calls, and a switch of the form on one aggregator. */
+TEST(AdaptiveWeights, BandFormGivesTheWholeImageFloats)
+{
+    struct Case
+    {
+        cv::Size size;
+        int type, window;
+    };
+    const Case cases[] = { { cv::Size(37, 5), CV_8UC3, 3 },   { cv::Size(64, 40), CV_8UC1, 9 },
+                           { cv::Size(90, 300), CV_8UC3, 33 }, { cv::Size(70, 260), CV_32FC3, 7 },
+                           { cv::Size(41, 130), CV_32FC1, 33 } };
+    for (const Case& c : cases)
+    {
+        Mat guide = randomGuide(c.size, c.type, 41);
+        const Mat cost = uniformCost(c.size, 42);
+        Ptr<AdaptiveWeightsAggregator> whole = AdaptiveWeightsAggregator::create(c.window),
+                                       band = AdaptiveWeightsAggregator::create(c.window);
+        EXPECT_DOUBLE_EQ(whole->getWeightMemoryLimit(), 64.0);
+        band->setWeightMemoryLimit(0.0);
+        whole->setGuideImage(guide);
+        band->setGuideImage(guide);
+        Mat a, b;
+        whole->aggregate(cost, a);
+        band->aggregate(cost, b);
+        EXPECT_EQ(maxAbsDiff(a, b), 0.0) << c.size << " window " << c.window;
+        EXPECT_LE(maxAbsDiff(b, referenceAW(cost, guide, c.window, 17.6, 40.0)), kTol) << c.size;
+        // the next frame in the same buffer: new band weights
+        randomGuide(c.size, c.type, 43).copyTo(guide);
+        whole->setGuideImage(guide);
+        band->setGuideImage(guide);
+        whole->aggregate(cost, a);
+        band->aggregate(cost, b);
+        EXPECT_EQ(maxAbsDiff(a, b), 0.0) << c.size << " second frame";
+        // switching the form of one aggregator
+        band->setWeightMemoryLimit(1e6);
+        band->aggregate(cost, b);
+        EXPECT_EQ(maxAbsDiff(a, b), 0.0) << c.size << " back to whole-image weights";
+        // a UMat guide (kept on the device while OpenCL is in use), aggregated on the CPU
+        Ptr<AdaptiveWeightsAggregator> fromDevice = AdaptiveWeightsAggregator::create(c.window);
+        fromDevice->setWeightMemoryLimit(0.0);
+        fromDevice->setGuideImage(guide.getUMat(cv::ACCESS_READ));
+        fromDevice->aggregate(cost, b);
+        EXPECT_EQ(maxAbsDiff(a, b), 0.0) << c.size << " UMat guide";
+    }
+    // the front end: the sweep's bands (their own layout in the band form) and sub-pixel
+    const stereoview_test::Scene sc = stereoview_test::frontoParallelScene(3, cv::Size(64, 520), 4, 14); // 6 bands, 8 in the band form
+    Mat I0, I1, D;
+    sc.render(0.0, I0, D);
+    sc.render(1.0, I1, D);
+    for (bool subpixel : { false, true })
+    {
+        Ptr<AdaptiveWeightsAggregator> band = AdaptiveWeightsAggregator::create(17);
+        band->setWeightMemoryLimit(0.0);
+        Ptr<DisparityEstimator> ew = DisparityEstimator::create(AdaptiveWeightsAggregator::create(17), 16),
+                                eb = DisparityEstimator::create(band, 16);
+        ew->setSubpixelRefinement(subpixel);
+        eb->setSubpixelRefinement(subpixel);
+        Mat dw, db;
+        ew->compute(I0, I1, dw, 0.5);
+        eb->compute(I0, I1, db, 0.5);
+        EXPECT_EQ(maxAbsDiff(dw, db), 0.0) << "subpixel " << subpixel;
+    }
+}
+
 TEST(AdaptiveWeights, WriteReadRoundTrip)
 {
     Ptr<AdaptiveWeightsAggregator> agg = AdaptiveWeightsAggregator::create(21, 12.5, 30.0);
+    agg->setWeightMemoryLimit(12.5);
     auto back = stereoview_test::roundTrip(*agg);
     EXPECT_EQ(back->getWindowSize(), 21);
     EXPECT_DOUBLE_EQ(back->getGammaColor(), 12.5);
     EXPECT_DOUBLE_EQ(back->getGammaProximity(), 30.0);
+    EXPECT_DOUBLE_EQ(back->getWeightMemoryLimit(), 12.5);
 }
 
 TEST(AdaptiveWeights, Defaults)
@@ -313,6 +382,7 @@ TEST(AdaptiveWeights, Defaults)
     EXPECT_EQ(agg->getWindowSize(), 33);
     EXPECT_DOUBLE_EQ(agg->getGammaColor(), 17.6);
     EXPECT_DOUBLE_EQ(agg->getGammaProximity(), 40.0);
+    EXPECT_DOUBLE_EQ(agg->getWeightMemoryLimit(), 64.0);
 }
 
 TEST(AdaptiveWeights, BadParametersThrow)
@@ -326,6 +396,19 @@ TEST(AdaptiveWeights, BadParametersThrow)
     EXPECT_THROW(AdaptiveWeightsAggregator::create(33, 17.6, 0.0), cv::Exception);
     EXPECT_THROW(AdaptiveWeightsAggregator::create(33, 17.6, inf), cv::Exception);
     Ptr<AdaptiveWeightsAggregator> agg = AdaptiveWeightsAggregator::create();
+    for (double bad : { -1.0, nan, inf })
+    {
+        try
+        {
+            agg->setWeightMemoryLimit(bad);
+            ADD_FAILURE() << "weightMemoryLimit " << bad << ": expected an exception";
+        }
+        catch (const cv::Exception& e)
+        {
+            EXPECT_NE(std::string(e.what()).find("weightMemoryLimit"), std::string::npos) << e.what();
+        }
+    }
+    EXPECT_DOUBLE_EQ(agg->getWeightMemoryLimit(), 64.0) << "a rejected value changes nothing";
     try
     {
         agg->setGammaProximity(-1.0);

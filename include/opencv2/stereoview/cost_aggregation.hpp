@@ -163,6 +163,16 @@ public:
     CV_WRAP virtual void setGammaColor(double gammaColor) = 0;
     CV_WRAP virtual double getGammaProximity() const = 0;
     CV_WRAP virtual void setGammaProximity(double gammaProximity) = 0;
+    /** Memory for the CPU weights of a whole guide image, in MiB (finite, >= 0; default 64).
+    Weights that fit are made once in setGuideImage() and kept for every plane, view and call on
+    that frame. Larger ones (a 1920x1080 guide with the default window: 143 MiB) take the band
+    form: the plane sweep's bands (and aggregate()'s) make the weights of their own rows, once
+    per band and call, on the thread that runs the band (about 21 MiB per worker thread at
+    1920x1080), for the price of making them again in every call (measured in
+    doc/performance.md). 0: always the band form. The results are the same to the bit either
+    way. The device weights (OpenCL) are not affected. */
+    CV_WRAP virtual double getWeightMemoryLimit() const = 0;
+    CV_WRAP virtual void setWeightMemoryLimit(double mebibytes) = 0;
     CV_WRAP static Ptr<AdaptiveWeightsAggregator> create(int windowSize = 33, double gammaColor = 17.6,
                                                          double gammaProximity = 40.0);
 };
