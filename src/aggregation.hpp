@@ -105,8 +105,9 @@ public:
     /** Cost, aggregation and WTA (ties to the smaller d) of disparities 0..S-1 at view position
     s; `rawDisparity` CV_32F of the image size, refined to sub-pixel values (subpixelOffset())
     when `subpixel` is set. The guide is the one given to setGuideImage() (the front end gives
-    it I0); throws when it is missing or of another size. */
-    virtual void estimateWinners(const ImagePlanes& left, const ImagePlanes& right, double s, int S,
+    it I0); throws when it is missing or of another size. `left`, `right`: the images, read as
+    float planes with `pad` replicated columns (ImagePlanes::pad) per block of rows. */
+    virtual void estimateWinners(const Mat& left, const Mat& right, int pad, double s, int S,
                                  int truncation, bool subpixel, Mat& rawDisparity) const = 0;
     /** The same on the device from the pair `im` (to_pixels() planes), into `rawDisparity`
     (CV_32F UMat of the image size). False: no device form for these inputs, or a kernel did

@@ -18,6 +18,8 @@
 // aggregation_semiglobal.simd.hpp), so from the 8-bit cost on the result depends neither on the
 // thread count nor on the variant (the float cost before it follows the variant's v_fma).
 #include "aggregation_semiglobal.hpp"
+
+#include <atomic>
 #include "matching_cost.hpp" // tadCostRow
 
 #include <mutex>
@@ -226,14 +228,17 @@ public:
         readParam(fn, "derivativeTruncation", *this, &SemiGlobalAggregatorImpl::setDerivativeTruncation);
     }
 
-    void estimateWinners(const ImagePlanes& left, const ImagePlanes& right, double s, int S, int truncation,
+    void estimateWinners(const Mat& left, const Mat& right, int pad, double s, int S, int truncation,
                          bool subpixel, Mat& rawDisparity) const CV_OVERRIDE
     {
         CV_INSTRUMENT_REGION();
+        static std::atomic<uint64> calls(0);
         const SgmParams p = params(left.size(), S);
         SgmCostInputs in = costInputs(s, S, truncation);
         in.left = &left;
         in.right = &right;
+        in.pad = pad;
+        in.call = ++calls;
         TadCostSource source(in);
         // The volume is kept between calls: a fresh 506 MiB volume (1080p, S = 128) cost about
         // 1.5 s of page faults per call on this VM. A second caller of the same instance at the

@@ -29,8 +29,10 @@ of the colour planes, blended with the TAD of the luma derivative, made per bloc
 lumaDerivativeRows(), when its weight is > 0), then an optional box of radius R. */
 struct SgmCostInputs
 {
-    const ImagePlanes* left = nullptr;
-    const ImagePlanes* right = nullptr;
+    const Mat* left = nullptr;  //!< the images (8U or 32F, 1 or 3 channels)
+    const Mat* right = nullptr;
+    int pad = 0;                //!< replicated columns of their float planes (ImagePlanes::pad)
+    uint64 call = 0;            //!< unique per call: names the block rows a worker converted
     double s = 0.0;
     int S = 1, R = 0;
     CostSettings cost;

@@ -358,11 +358,9 @@ void sgmPathAggregation(const SgmCostSource& source, const Mat& guide, const Sgm
 
 void sgmCostBlock(const SgmCostInputs& in, int B, int k, int part, Mat& buffer)
 {
-    const ImagePlanes& left = *in.left;
-    const ImagePlanes& right = *in.right;
     const double s = in.s;
     const int S = in.S, truncation = in.cost.truncation, R = in.R;
-    const int H = left.rows(), W = left.cols();
+    const int H = in.left->rows, W = in.left->cols;
     const int Sp = sgmPaddedRange(S), G = 16;
     const int y0 = k * B, y1 = std::min(H, y0 + B);
     const int c0 = std::max(0, y0 - R), c1 = std::min(H, y1 + R);
@@ -379,21 +377,37 @@ void sgmCostBlock(const SgmCostInputs& in, int B, int k, int part, Mat& buffer)
         fagg.create(G * B, W, CV_32F);
     const float* rowsOf[16][64];
     CV_Assert(B <= 64);
-    // the luma derivative of the block's rows [c0, c1) (row y at y - c0), once per part
+    // The block's rows [c0, c1) of both images as float planes and their luma derivatives (row
+    // y at y - c0), made by the first part of the block this worker runs in this call: the
+    // whole pair's planes are never held (1920x1080 colour, S = 128: 54 MiB).
     const bool derivative = in.cost.derivativeWeight > 0.f;
-    thread_local ImagePlanes dLeft, dRight;
-    if (derivative)
+    struct BlockRows
     {
-        lumaDerivativeRows(left, c0, c1, dLeft);
-        lumaDerivativeRows(right, c0, c1, dRight);
+        uint64 call = 0;
+        int k = -1;
+        ImagePlanes left, right, dLeft, dRight;
+    };
+    thread_local BlockRows block;
+    if (block.call != in.call || block.k != k)
+    {
+        toPlanes(in.left->rowRange(c0, c1), block.left, in.pad);
+        toPlanes(in.right->rowRange(c0, c1), block.right, in.pad);
+        if (derivative)
+        {
+            lumaDerivativeRows(block.left, 0, c1 - c0, block.dLeft);
+            lumaDerivativeRows(block.right, 0, c1 - c0, block.dRight);
+        }
+        block.call = in.call;
+        block.k = k;
     }
+    const ImagePlanes &left = block.left, &right = block.right, &dLeft = block.dLeft, &dRight = block.dRight;
     for (int j = 0; j < nd; j++)
     {
         Mat fc = R > 0 ? fcost.rowRange(0, c1 - c0) : fcost.rowRange(j * B, j * B + (c1 - c0));
         for (int y = c0; y < c1; y++)
         {
             float* c = fc.ptr<float>(y - c0);
-            tadCostRow(left, right, y, d0 + j, s, truncation, c);
+            tadCostRow(left, right, y - c0, d0 + j, s, truncation, c);
             if (derivative)
                 derivativeCostRow(dLeft, dRight, y - c0, d0 + j, s, in.cost.derivativeWeight,
                                   in.cost.derivativeTruncation, c);

@@ -253,8 +253,7 @@ void sweepDisparities(const Mat& leftImage, const Mat& rightImage, ImagePlanes& 
     {
         // The whole range at once (SGM), cost included: reported as aggregation time.
         const int64 tv = getTickCount();
-        wholePlanes();
-        volume->estimateWinners(left, right, s, S, truncation, subpixel, disparity);
+        volume->estimateWinners(leftImage, rightImage, pad, s, S, truncation, subpixel, disparity);
         if (times)
             times->aggregation += (getTickCount() - tv) * tick;
         return;
