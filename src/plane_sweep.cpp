@@ -188,10 +188,10 @@ bool ocl_estimateFrontEnd(InputArray left, InputArray right, double s, int S, co
 // ---- the fused box sweep (SQ): src/plane_sweep_fused.simd.hpp ------------------------------
 
 //! The widest compiled variant of fusedBoxSweep this CPU runs (see plane_sweep_fused.simd.hpp).
-static bool fusedBoxSweepDispatch(int R, const ImagePlanes& left, const ImagePlanes& right, double s, int S,
+static bool fusedBoxSweepDispatch(int R, const Mat& left, const Mat& right, int pad, double s, int S,
                                   const CostSettings& cost, bool subpixel, Mat& disparity)
 {
-    CV_CPU_DISPATCH(fusedBoxSweep, (R, left, right, s, S, cost, subpixel, disparity), CV_CPU_DISPATCH_MODES_ALL);
+    CV_CPU_DISPATCH(fusedBoxSweep, (R, left, right, pad, s, S, cost, subpixel, disparity), CV_CPU_DISPATCH_MODES_ALL);
 }
 
 // ---- the band chain ---------------------------------------------------------------------------
@@ -304,9 +304,7 @@ void sweepDisparities(const Mat& leftImage, const Mat& rightImage, ImagePlanes& 
         // one fused sweep, at any s.
         const int64 tf = getTickCount();
         const int boxR = band->boxRadius();
-        if (boxR >= 0)
-            wholePlanes();
-        if (boxR >= 0 && fusedBoxSweepDispatch(boxR, left, right, s, S, costSettings, subpixel, disparity))
+        if (boxR >= 0 && fusedBoxSweepDispatch(boxR, leftImage, rightImage, pad, s, S, costSettings, subpixel, disparity))
         {
             if (times) // one fused pass: cost, aggregation and selection cannot be told apart
                 times->aggregation += (getTickCount() - tf) * tick;

@@ -16,7 +16,7 @@ CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN
 
 /** The fused SQ sweep (see below); false when it does not apply (width) or this variant has
 no universal intrinsics, and the band chain runs instead. */
-bool fusedBoxSweep(int R, const ImagePlanes& left, const ImagePlanes& right, double s, int S,
+bool fusedBoxSweep(int R, const Mat& leftImage, const Mat& rightImage, int pad, double s, int S,
                    const CostSettings& cost, bool subpixel, Mat& disparity);
 
 #ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
@@ -95,7 +95,7 @@ Cost rows: at s in {0, 0.5, 1}, where every sample lies on a half-pixel lattice,
 lattice rows built once per band; at any other s, 16 rows of tadCostRow itself (vectorised
 over x) transposed into the lane layout, so that the views at s = k/9 of a multi-view display
 take the fused sweep too. */
-bool fusedBoxSweep(int R, const ImagePlanes& left, const ImagePlanes& right, double s, int S,
+bool fusedBoxSweep(int R, const Mat& leftImage, const Mat& rightImage, int pad, double s, int S,
                    const CostSettings& costSettings, bool subpixel, Mat& disparity)
 {
     const int truncation = costSettings.truncation;
@@ -109,7 +109,7 @@ bool fusedBoxSweep(int R, const ImagePlanes& left, const ImagePlanes& right, dou
     else if (s == 1.0) { q = 1; la = 1; rb = 0; }
     else if (s == 0.5) { q = 2; la = 1; rb = 1; }
     const bool lattice = q > 0; // else: transposed tadCostRow rows
-    const int H = left.rows(), W = left.cols(), cn = left.channels();
+    const int H = leftImage.rows, W = leftImage.cols, cn = leftImage.channels();
     if (W < 2 * R + 2)
         return false;
     disparity.create(H, W, CV_32F);
@@ -129,6 +129,7 @@ bool fusedBoxSweep(int R, const ImagePlanes& left, const ImagePlanes& right, dou
         thread_local std::vector<float> subBelow, subAbove, subPrev; // sub-pixel state (wtaUpdateRowSubpixel)
         thread_local std::vector<float> latD;  // the derivative's lattice rows: [row][image][LW]
         thread_local ImagePlanes dl, dr;       // the band's derivative rows (lumaDerivativeRows)
+        thread_local ImagePlanes left, right;  // the band's rows of the images (row c0 at 0)
         tmp.resize((size_t)LW);
         if (!lattice)
             planes.resize((size_t)K * W);
@@ -141,18 +142,20 @@ bool fusedBoxSweep(int R, const ImagePlanes& left, const ImagePlanes& right, dou
         {
             const int y0 = band * bh, y1 = std::min(H, y0 + bh);
             const int c0 = std::max(0, y0 - R), c1 = std::min(H, y1 + R), nr = c1 - c0;
+            toPlanes(leftImage.rowRange(c0, c1), left, pad);
+            toPlanes(rightImage.rowRange(c0, c1), right, pad);
             // lattice rows of the band: [row][image][channel][LW]
             lat.resize((size_t)nr * 2 * cn * LW);
             for (int r = 0; r < nr && lattice; r++)
                 for (int c = 0; c < cn; c++)
                 {
-                    buildLatticeRow(left.planes[c].ptr<float>(c0 + r), W, q, P, false, &lat[((size_t)(r * 2 + 0) * cn + c) * LW], tmp.data());
-                    buildLatticeRow(right.planes[c].ptr<float>(c0 + r), W, q, P, true, &lat[((size_t)(r * 2 + 1) * cn + c) * LW], tmp.data());
+                    buildLatticeRow(left.planes[c].ptr<float>(r), W, q, P, false, &lat[((size_t)(r * 2 + 0) * cn + c) * LW], tmp.data());
+                    buildLatticeRow(right.planes[c].ptr<float>(r), W, q, P, true, &lat[((size_t)(r * 2 + 1) * cn + c) * LW], tmp.data());
                 }
             if (derivative)
             {
-                lumaDerivativeRows(left, c0, c1, dl);
-                lumaDerivativeRows(right, c0, c1, dr);
+                lumaDerivativeRows(left, 0, nr, dl);
+                lumaDerivativeRows(right, 0, nr, dr);
                 latD.resize((size_t)nr * 2 * LW);
                 for (int r = 0; r < nr && lattice; r++)
                 {
@@ -190,7 +193,7 @@ bool fusedBoxSweep(int R, const ImagePlanes& left, const ImagePlanes& right, dou
                     for (int k = 0; k < K; k++)
                         if (k < nvalid)
                         {
-                            tadCostRow(left, right, r, d0 + k, s, truncation, &planes[(size_t)k * W]);
+                            tadCostRow(left, right, r - c0, d0 + k, s, truncation, &planes[(size_t)k * W]);
                             if (derivative)
                                 derivativeCostRow(dl, dr, r - c0, d0 + k, s, dw, dt, &planes[(size_t)k * W]);
                         }
@@ -403,7 +406,7 @@ bool fusedBoxSweep(int R, const ImagePlanes& left, const ImagePlanes& right, dou
     return true;
 }
 #else
-bool fusedBoxSweep(int, const ImagePlanes&, const ImagePlanes&, double, int, const CostSettings&, bool, Mat&)
+bool fusedBoxSweep(int, const Mat&, const Mat&, int, double, int, const CostSettings&, bool, Mat&)
 {
     return false;
 }
