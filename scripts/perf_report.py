@@ -20,7 +20,7 @@ import subprocess
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-AGGS = ["sq", "sh", "bo", "tr", "aw"]
+AGGS = ["sq", "sh", "bo", "tr", "aw", "sgm"]
 MODES = ["forward", "inverse"]
 SCENES = [("teddy", "Teddy 450x375, S = 60"), ("conesH", "conesH 900x750, S = 120"),
           ("synth1080", "synthetic 1920x1080, S = 128")]
@@ -209,28 +209,52 @@ def main():
         L.append(table(["scene", "stage", "ms", "calls/s", "holes"], stage_rows) + "\n")
 
     # --- goals ---
-    bm, sg3 = val(res, "Peer/StereoBM/teddy"), val(res, "Peer/SGBM_3WAY/teddy")
+    # The speed and memory goals of the open issues (12: sgm, 13: disparity-first views, 14: real
+    # time), each from this one run; ratios against the peers of the same run.
     goals = []
 
-    def goal(text, measured, limit, how):
+    def goal(issue, text, measured, limit, unit="ms"):
         if measured is None or limit is None:
-            goals.append([text, "–", "–", "not measured"])
+            goals.append([issue, text, "–", "–", "not measured"])
             return
         ok = measured <= limit
-        goals.append([text, fmt(measured), fmt(limit),
-                      ("**met**" if ok else "**missed**") + f" ({how}: {measured / limit:.2f}× the limit)"])
+        goals.append([issue, text, fmt(measured), fmt(limit),
+                      ("**met**" if ok else "**missed**") + f" ({measured / limit:.2f}× the limit)"])
 
-    goal("SQ disparity alone ≤ StereoBM", val(res, "Disparity/teddy/sq"), bm, "ms")
-    goal("SQ + inverse warping ≤ 2× StereoBM", val(res, "Synthesize/teddy/sq/inverse"), None if bm is None else 2 * bm, "ms")
-    goal("TR disparity ≤ SGBM_3WAY", val(res, "Disparity/teddy/tr"), sg3, "ms")
-    goal("TR + inverse warping ≤ SGBM_3WAY", val(res, "Synthesize/teddy/tr/inverse"), sg3, "ms")
-    goal("AW disparity ≤ 2× SGBM_3WAY", val(res, "Disparity/teddy/aw"), None if sg3 is None else 2 * sg3, "ms")
-    goal("AW + inverse warping ≤ 2× SGBM_3WAY", val(res, "Synthesize/teddy/aw/inverse"), None if sg3 is None else 2 * sg3, "ms")
+    def scaled(v, k):
+        return None if v is None else k * v
+
+    bm, sg3 = val(res, "Peer/StereoBM/teddy"), val(res, "Peer/SGBM_3WAY/teddy")
+    bmH, sg3H = val(res, "Peer/StereoBM/synth1080"), val(res, "Peer/SGBM_3WAY/synth1080")
     for a in AGGS:
         for m in MODES:
-            goal(f"{a} {m} ≥ 50 fps (≤ 20 ms)", val(res, f"Synthesize/teddy/{a}/{m}"), 20.0, "ms")
-    L.append("## Goals of the performance issue (Teddy, this run)\n")
-    L.append(table(["goal", "measured ms", "limit ms", "result"], goals) + "\n")
+            goal("14", f"Teddy {a} {m} ≤ 20 ms (50 fps)", val(res, f"Synthesize/teddy/{a}/{m}"), 20.0)
+    goal("14", "Teddy sq inverse ≤ 1.5× StereoBM", val(res, "Synthesize/teddy/sq/inverse"), scaled(bm, 1.5))
+    goal("14", "Teddy tr inverse ≤ 0.75× SGBM_3WAY", val(res, "Synthesize/teddy/tr/inverse"), scaled(sg3, 0.75))
+    goal("14", "Teddy aw inverse ≤ 1.0× SGBM_3WAY", val(res, "Synthesize/teddy/aw/inverse"), sg3)
+    for a in AGGS:
+        for m in MODES:
+            goal("14", f"1080p {a} {m} ≤ 1.0× SGBM_3WAY", val(res, f"Synthesize/synth1080/{a}/{m}"), sg3H)
+    for m in MODES:
+        goal("14", f"1080p sq {m} ≤ 1.5× StereoBM", val(res, f"Synthesize/synth1080/sq/{m}"), scaled(bmH, 1.5))
+    for a in ["sq", "tr"]:
+        goal("14", f"Teddy {a}: 8 inverse views (s = k/9) ≤ 8.5× one view", val(res, f"Growth/Views/{a}/inverse/8"),
+             scaled(val(res, f"Growth/Views/{a}/inverse/1"), 8.5))
+    goal("14", "1080p aw inverse: peak memory ≤ 150 MiB", val(res, "Synthesize/synth1080/aw/inverse", "peak_MiB"), 150.0, "MiB")
+    goal("12", "Teddy sgm inverse (whole chain) ≤ SGBM_3WAY (disparity alone)", val(res, "Synthesize/teddy/sgm/inverse"), sg3)
+    goal("12", "1080p sgm inverse (whole chain) ≤ SGBM_3WAY (disparity alone)", val(res, "Synthesize/synth1080/sgm/inverse"), sg3H)
+    goal("12", "1080p sgm inverse: peak memory ≤ 600 MiB", val(res, "Synthesize/synth1080/sgm/inverse", "peak_MiB"), 600.0, "MiB")
+    goal("13", "Teddy: one more view from D0, D1 (warp + holes) ≤ 1.5 ms", val(res, "DisparityFirst/view/teddy/D0_D1"), 1.5)
+    for a in ["sq", "tr"]:
+        goal("13", f"Teddy {a}: 8 disparity-first views ≤ 1.5× one view", val(res, f"DisparityFirst/views/teddy/{a}/forward/8"),
+             scaled(val(res, f"DisparityFirst/views/teddy/{a}/forward/1"), 1.5))
+    L.append("## Goals of the open issues (this run)\n")
+    L.append("Speed and memory goals of issues 12 (semi-global aggregation), 13 (disparity-first views) and 14 "
+             "(real time), each measured in this one run (ms unless the goal names MiB; 1080p = the synthetic "
+             "1920×1080 pair at S = 128). The dispatch goals of issue 14 (SSE4.2 ≤ 2× AVX2, AVX-512 faster "
+             "than AVX2) need runs under `OPENCV_CPU_DISABLE` and are in `perf/profile_notes.md`. A shared, noisy "
+             "host moves single figures by up to 50 %: goals within that of their limit flip between runs.\n")
+    L.append(table(["issue", "goal", "measured", "limit", "result"], goals) + "\n")
 
     # --- growth ---
     L.append("## Growth\n")

@@ -165,6 +165,18 @@ class StereoviewTest(unittest.TestCase):
                                                      cv.stereoview.DISPARITY_FIRST_WARPING, 16)
         self.assertEqual(synth.getDerivativeWeight(), 0.5)
 
+    def test_adaptive_weights_band_form(self):
+        whole = cv.stereoview.AdaptiveWeightsAggregator_create(9)
+        self.assertEqual(whole.getWeightMemoryLimit(), 64.0)
+        band = cv.stereoview.AdaptiveWeightsAggregator_create(9)
+        band.setWeightMemoryLimit(0.0)  # the weights of every band made per call
+        d_whole = cv.stereoview.DisparityEstimator_create(whole, 16).compute(self.small_left, self.small_right, s=0.5)
+        d_band = cv.stereoview.DisparityEstimator_create(band, 16).compute(self.small_left, self.small_right, s=0.5)
+        self.assertTrue(np.array_equal(d_whole, d_band))
+        with self.assertRaises(cv.error) as ctx:
+            band.setWeightMemoryLimit(-1.0)
+        self.assertIn('weightMemoryLimit', str(ctx.exception))
+
     def test_bad_argument_raises_cv_error(self):
         with self.assertRaises(cv.error) as ctx:
             cv.stereoview.synthesize(self.small_left, self.small_right, s=1.5)

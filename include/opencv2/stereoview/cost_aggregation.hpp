@@ -148,7 +148,8 @@ The weights depend only on the guide image and are computed once in setGuideImag
 guide). The CPU path keeps them in 16-bit fixed point, round(65535 w), and keeps one of the two
 equal weights of a pixel pair, with one float normalisation factor per pixel and direction:
 2 (windowSize - 1) + 8 bytes per pixel, 143 MiB at 1920x1080 with the default window
-(522 MiB as floats of every tap). The device path rounds its float weights the same way. aggregate() throws when no guide image was set or
+(522 MiB as floats of every tap); weights larger than setWeightMemoryLimit() (64 MiB by
+default) are made per band of rows instead, in every call. The device path rounds its float weights the same way. aggregate() throws when no guide image was set or
 when its size differs from the cost's. `gammaColor`, `gammaProximity`: finite, > 0.
 
 OpenCL: aggregate() with a `UMat` output and a `CV_32FC1` cost runs on the device when
@@ -202,7 +203,9 @@ P2 adapts to the guide image (the left view I0, luma rounded to 8 bits) along th
 P1, P2 are in units of the 0..255 cost.
 
 Memory: one 16-bit W x H x S' volume (S rounded up to a multiple of 16; 506 MiB at 1920x1080,
-S = 128) plus per-row buffers; the module's other aggregators stream plane by plane. The
+S = 128) plus per-row and per-block buffers (the images are read as float planes of each cost
+block's rows); the whole 1920x1080 chain peaks at about 560 MiB (doc/performance.md). The
+module's other aggregators stream plane by plane. The
 volume is kept by the aggregator between calls (no page faults per frame) and released with
 it. StageTimes report the whole front end (cost included) as aggregation time. aggregate()
 of a single plane is not defined for SGM (it has no neighbouring planes) and raises an
