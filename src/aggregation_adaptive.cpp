@@ -39,10 +39,14 @@ namespace detail {
 
 namespace {
 
-//! |u| / gp of eq. 17 for tap offset u: the proximity term of both paths' weights.
-inline float proximityTerm(int u, double gammaProximity)
+//! |u| / gp of eq. 17 for the tap offsets u = -r..r (index u + r): the proximity terms of both
+//! paths' weights, on the CPU and on the device.
+std::vector<float> proximityTerms(int r, double gammaProximity)
 {
-    return (float)(std::abs(u) / gammaProximity);
+    std::vector<float> t(2 * r + 1);
+    for (int k = 0; k <= 2 * r; k++)
+        t[k] = (float)(std::abs(k - r) / gammaProximity);
+    return t;
 }
 
 // ---- the CPU weights and passes: src/aggregation_adaptive.simd.hpp --------------------------
@@ -57,7 +61,7 @@ void adaptiveSupportWeights(const ImagePlanes& guide, int guideRow0, int H, int 
 //! Bytes of the whole-image CPU weights (AwWeights) of a W x H guide for radius r.
 size_t wholeWeightBytes(Size size, int r)
 {
-    const size_t Wp = (size_t)(size.width + 15) / 16 * 16;
+    const size_t Wp = (size_t)(size.width + 15) / 16 * 16; // AwWeights::Wp
     return (size_t)size.height * ((size_t)r * (Wp + r) * 2 + (size_t)r * Wp * 2 + Wp * 2 * sizeof(float));
 }
 
@@ -96,11 +100,9 @@ bool deviceWeights(const UMat& pix, int cn, int r, double gammaColor, double gam
 {
     const Size size = pix.size();
     const int K = 2 * r + 1;
-    Mat prox(1, K, CV_32F);
-    for (int k = 0; k < K; k++)
-        prox.at<float>(k) = proximityTerm(k - r, gammaProximity);
+    const std::vector<float> prox = proximityTerms(r, gammaProximity);
     UMat& uprox = deviceScratch<AdaptiveDeviceBuffers>().prox;
-    prox.copyTo(uprox);
+    Mat(1, K, CV_32F, (void*)prox.data()).copyTo(uprox);
     wH.create(size.height * K, size.width, CV_32F);
     wV.create(size.height * K, size.width, CV_32F);
     const String wopts = format("-D R=%d -D CN=%d", r, cn);
@@ -321,12 +323,10 @@ private:
         {
             // The rows the band's passes read: horizontal y0 - r .. y1 + r - 1, vertical taps
             // y0 - r .. y1 - 1, vertical factors y0 .. y1 - 1; the guide rows of all of them.
-            const int H = guideSize_.height, r = radius(), K = 2 * r + 1;
+            const int H = guideSize_.height, r = radius();
             const int a = std::max(0, y0 - r), b = std::min(H, y1 + r);
             toPlanes(hostGuide_.rowRange(a, b), band.guide);
-            std::vector<float> proximity(K);
-            for (int k = 0; k < K; k++)
-                proximity[k] = proximityTerm(k - r, gp_);
+            const std::vector<float> proximity = proximityTerms(r, gp_);
             adaptiveSupportWeights(band.guide, a, H, r, (float)(1.0 / gs_), proximity.data(), a, b, y1, y0, y1, false,
                                    band.wt);
             band.generation = generation_;
@@ -431,7 +431,7 @@ void AdaptiveWeightsAggregatorImpl::computeCpuWeights() const
     const bool fromDevice = guideOnDevice_;
     if (!hasGuide_ || (fromDevice ? devGuide_.empty() : guideKey_.image().empty()))
         return;
-    const int r = radius(), K = 2 * r + 1;
+    const int r = radius();
     generation_ = ++g_awGeneration;
     if ((double)wholeWeightBytes(guideSize_, r) > memLimit_ * 1048576.0)
     {
@@ -452,9 +452,7 @@ void AdaptiveWeightsAggregatorImpl::computeCpuWeights() const
         toPlanes(devGuide_, guide);
     else
         toPlanes(guideKey_.image(), guide);
-    std::vector<float> proximity(K);
-    for (int k = 0; k < K; k++)
-        proximity[k] = proximityTerm(k - r, gp_);
+    const std::vector<float> proximity = proximityTerms(r, gp_);
     const int H = guide.rows();
     adaptiveSupportWeights(guide, 0, H, r, (float)(1.0 / gs_), proximity.data(), 0, H, H, 0, H, true, weights_);
     cpuWeightsValid_ = true;
