@@ -51,9 +51,9 @@ void penaltyTable(const SgmParams& p, int lut[256])
 // ---- the CPU paths and cost blocks: src/aggregation_semiglobal.simd.hpp ---------------------
 
 void sgmPathAggregation(const SgmCostSource& source, const Mat& guide, const SgmParams& p, const int* lut,
-                        Mat& volume, Mat& disparity)
+                        Mat& volume, Mat& disparity, Mat* cache)
 {
-    CV_CPU_DISPATCH(sgmPathAggregation, (source, guide, p, lut, volume, disparity), CV_CPU_DISPATCH_MODES_ALL);
+    CV_CPU_DISPATCH(sgmPathAggregation, (source, guide, p, lut, volume, disparity, cache), CV_CPU_DISPATCH_MODES_ALL);
 }
 
 void sgmCostBlock(const SgmCostInputs& in, int B, int k, int part, Mat& buffer)
@@ -207,13 +207,21 @@ public:
                                      checkDerivativeWeight(value, "SemiGlobalAggregator "))
     STEREOVIEW_IMPL_PROPERTY_CHECKED(int, DerivativeTruncation, derivativeTruncation_,
                                      checkDerivativeTruncation(value, "SemiGlobalAggregator "))
+    double getCostMemoryLimit() const CV_OVERRIDE { return costMemLimit_; }
+    void setCostMemoryLimit(double mebibytes) CV_OVERRIDE
+    {
+        if (!(mebibytes >= 0.0) || !std::isfinite(mebibytes))
+            CV_Error_(Error::StsOutOfRange,
+                      ("stereoview: SemiGlobalAggregator costMemoryLimit = %g MiB must be finite and >= 0", mebibytes));
+        costMemLimit_ = mebibytes;
+    }
 
     void write(FileStorage& fs) const CV_OVERRIDE
     {
         writeFormat(fs);
         fs << "name" << getDefaultName() << "windowSize" << windowSize_ << "numPaths" << numPaths_ << "P1" << P1_
            << "P2" << P2_ << "gradientScale" << gamma_ << "derivativeWeight" << derivativeWeight_
-           << "derivativeTruncation" << derivativeTruncation_;
+           << "derivativeTruncation" << derivativeTruncation_ << "costMemoryLimit" << costMemLimit_;
     }
     void read(const FileNode& fn) CV_OVERRIDE
     {
@@ -226,6 +234,7 @@ public:
         // FrontEndParams::readDerivative())
         setDerivativeWeight(fn["derivativeWeight"].empty() ? 0.0 : (double)fn["derivativeWeight"]);
         readParam(fn, "derivativeTruncation", *this, &SemiGlobalAggregatorImpl::setDerivativeTruncation);
+        readParam(fn, "costMemoryLimit", *this, &SemiGlobalAggregatorImpl::setCostMemoryLimit);
     }
 
     void estimateWinners(const Mat& left, const Mat& right, int pad, double s, int S, int truncation,
@@ -244,9 +253,16 @@ public:
         // 1.5 s of page faults per call on this VM. A second caller of the same instance at the
         // same time gets a volume of its own.
         std::unique_lock<std::mutex> lock(volumeMutex_, std::try_to_lock);
-        Mat local;
+        Mat local, localCache;
         Mat& volume = lock.owns_lock() ? volume_ : local;
-        semiGlobalAggregate(source, guide_, p, volume, rawDisparity);
+        // The 8-bit cost of the first pass, kept for the second when it fits costMemoryLimit
+        // (else each pass computes it).
+        const double costBytes = (double)left.rows * left.cols * sgmPaddedRange(S);
+        Mat& cache = lock.owns_lock() ? costCache_ : localCache;
+        if (costBytes > costMemLimit_ * 1048576.0)
+            cache.release();
+        semiGlobalAggregate(source, guide_, p, volume, rawDisparity,
+                            costBytes <= costMemLimit_ * 1048576.0 ? &cache : nullptr);
         if (subpixel)
             fitSubpixel(volume, S, rawDisparity);
     }
@@ -334,21 +350,25 @@ private:
     Mat guide_; // CV_8UC1 luma of the guide image
     mutable std::mutex volumeMutex_;
     mutable Mat volume_; // the summed path costs of the last call, reused
+    mutable Mat costCache_; // the 8-bit cost of the last call's first pass (costMemoryLimit), reused
+    double costMemLimit_ = 64.0; // MiB
 };
 
 } // namespace
 
 void semiGlobalAggregate(const SgmCostSource& source, const Mat& guide, const SgmParams& p, Mat& volume,
-                         Mat& disparity)
+                         Mat& disparity, Mat* costCache)
 {
     CV_Assert(guide.type() == CV_8UC1 && !guide.empty());
     CV_Assert(p.S >= 1 && (p.numPaths == 4 || p.numPaths == 8) && p.P1 >= 0 && p.P2 >= p.P1 && p.P2 <= kMaxP2);
     const int H = guide.rows, W = guide.cols, Sp = sgmPaddedRange(p.S);
     volume.create(H, W * Sp, CV_16U);
     disparity.create(H, W, CV_32F);
+    if (costCache)
+        costCache->create(H, W * Sp, CV_8U);
     int lut[256];
     penaltyTable(p, lut);
-    sgmPathAggregation(source, guide, p, lut, volume, disparity);
+    sgmPathAggregation(source, guide, p, lut, volume, disparity, costCache);
 }
 
 } // namespace detail

@@ -60,9 +60,11 @@ public:
 /** Path aggregation and WTA. `guide`: CV_8UC1 H x W. Output: `volume` CV_16UC1
 H x W*Sp, the summed path costs (lanes >= S undefined), and `disparity` CV_32F, the WTA
 over d < S with ties to the smaller d. Integer arithmetic: the result does not depend on the
-thread count. */
+thread count. `costCache` (optional): made H x W*Sp bytes; the first pass keeps the cost of
+every block there and the second pass reads it (the source is asked once per block, not
+twice); the result is the same. */
 CV_EXPORTS void semiGlobalAggregate(const SgmCostSource& source, const Mat& guide, const SgmParams& p, Mat& volume,
-                         Mat& disparity);
+                         Mat& disparity, Mat* costCache = nullptr);
 
 } // namespace detail
 }} // namespace cv::stereoview

@@ -13,9 +13,11 @@ namespace detail {
 CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN
 
 /** The two passes of the path aggregation and the WTA (semiGlobalAggregate()), `lut` the P2 of
-each guide step g = 0..255; `volume` and `disparity` allocated by the caller. */
+each guide step g = 0..255; `volume` and `disparity` allocated by the caller. `cache` (optional,
+H x W*Sp bytes, allocated by the caller): the first pass keeps every block's cost there and the
+second reads it instead of asking the source again. */
 void sgmPathAggregation(const SgmCostSource& source, const Mat& guide, const SgmParams& p, const int* lut,
-                        Mat& volume, Mat& disparity);
+                        Mat& volume, Mat& disparity, Mat* cache);
 
 /** Part `part` (disparities 16 part .. 16 part + 15) of block `k` of the cost `in` (TAD, or
 TAD blended with the derivative TAD, optionally box-filtered), rounded to 8 bits
@@ -215,8 +217,8 @@ class PathAggregator
 {
 public:
     PathAggregator(const SgmCostSource& source, const Mat& guide, const SgmParams& p, const int* lut, Mat& volume,
-                   Mat& disparity)
-        : src_(source), guide_(guide), p_(p), volume_(volume), disp_(disparity)
+                   Mat& disparity, Mat* cache)
+        : src_(source), guide_(guide), p_(p), volume_(volume), disp_(disparity), cache_(cache)
     {
         H_ = guide.rows;
         W_ = guide.cols;
@@ -237,8 +239,9 @@ public:
             h_[b].assign(Ls_, kSgmInf);
         B_ = std::max(1, source.blockRows());
         nb_ = (H_ + B_ - 1) / B_;
-        for (int b = 0; b < 2; b++)
-            block_[b] = Mat::zeros(B_, W_ * Sp_, CV_8U);
+        if (!cache_)
+            for (int b = 0; b < 2; b++)
+                block_[b] = Mat::zeros(B_, W_ * Sp_, CV_8U);
     }
 
     void run()
@@ -248,23 +251,36 @@ public:
     }
 
 private:
+    //! Block k's rows of the cost cache.
+    Mat cacheBlock(int k) const { return cache_->rowRange(k * B_, std::min(H_, (k + 1) * B_)); }
+
     void pass(bool forward)
     {
+        if (cache_ && !forward)
+        {
+            // The first pass kept every block's cost: the paths alone.
+            for (int k = nb_ - 1; k >= 0; k--)
+                rows(k, cacheBlock(k), false);
+            return;
+        }
         auto blockAt = [&](int i) { return forward ? i : nb_ - 1 - i; };
+        // the i-th block's cost: in the cache, or in one of the two block buffers
+        auto bufferOf = [&](int i) { return cache_ ? cacheBlock(blockAt(i)) : block_[i & 1]; };
         const int parts = std::max(1, src_.blockParts());
+        Mat first = bufferOf(0);
         parallel_for_(Range(0, parts), [&](const Range& r) {
             for (int t = r.start; t < r.end; t++)
-                src_.computeBlock(blockAt(0), t, block_[0]);
+                src_.computeBlock(blockAt(0), t, first);
         });
         for (int i = 0; i < nb_; i++)
         {
             const int k = blockAt(i);
-            Mat& cur = block_[i & 1];
+            const Mat cur = bufferOf(i);
             if (i + 1 < nb_)
             {
                 // Task 0: the paths of this block; tasks 1..parts: the next block's cost, taken
                 // by the other workers (and by the first one when its paths are done).
-                Mat& next = block_[(i + 1) & 1];
+                Mat next = bufferOf(i + 1);
                 const int kn = blockAt(i + 1);
                 parallel_for_(Range(0, parts + 1), [&](const Range& r) {
                     for (int t = r.start; t < r.end; t++)
@@ -339,6 +355,7 @@ private:
     const SgmParams p_;
     Mat& volume_;
     Mat& disp_;
+    Mat* cache_;
     int H_ = 0, W_ = 0, Sp_ = 0, Ls_ = 0, nv_ = 1, B_ = 1, nb_ = 0, cur_ = 0;
     int lut_[256];
     std::vector<ushort> padMask_;
@@ -350,9 +367,9 @@ private:
 } // namespace
 
 void sgmPathAggregation(const SgmCostSource& source, const Mat& guide, const SgmParams& p, const int* lut,
-                        Mat& volume, Mat& disparity)
+                        Mat& volume, Mat& disparity, Mat* cache)
 {
-    PathAggregator agg(source, guide, p, lut, volume, disparity);
+    PathAggregator agg(source, guide, p, lut, volume, disparity, cache);
     agg.run();
 }
 

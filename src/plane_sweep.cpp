@@ -336,7 +336,7 @@ void sweepDisparities(const Mat& leftImage, const Mat& rightImage, ImagePlanes& 
         thread_local SubpixelState sub;
         thread_local ImagePlanes dl, dr; // the band's derivative rows (derivative term only)
         // The band's rows of both images as float planes (row c0 at 0): per band, not the whole
-        // pair (1920x1080 colour, S = 128: 54 MiB whole, 9 MiB per worker in bands of AW).
+        // pair (1920x1080 colour, S = 128: 54 MiB for the whole pair, 5 MiB for a band of 100 rows).
         thread_local ImagePlanes bl, br;
         const int maxRows = bh + 2 * R;
         for (int p = 0; p < G; p++)

@@ -5,6 +5,7 @@
 #include "aggregation_semiglobal.hpp" // detail::semiGlobalAggregate: drive the paths directly
 
 #include <opencv2/core/utility.hpp>
+#include <atomic>
 #include <functional>
 
 namespace {
@@ -291,6 +292,9 @@ TEST(SemiGlobal, RejectsBadParameters)
     expectError([&] { a->setNumPaths(16); }, { "numPaths = 16" });
     expectError([&] { a->setDerivativeWeight(2.0); }, { "derivativeWeight = 2" });
     expectError([&] { a->setDerivativeTruncation(-3); }, { "derivativeTruncation = -3" });
+    expectError([&] { a->setCostMemoryLimit(-1.0); }, { "costMemoryLimit = -1" });
+    expectError([&] { a->setCostMemoryLimit(std::nan("")); }, { "costMemoryLimit = nan" });
+    EXPECT_EQ(a->getCostMemoryLimit(), 64.0);
     EXPECT_EQ(a->getP1(), 64); // unchanged after a rejected set
     EXPECT_EQ(a->getNumPaths(), 8);
     EXPECT_EQ(a->getDerivativeWeight(), 0.5);
@@ -325,10 +329,85 @@ TEST(SemiGlobal, DeterministicAcrossThreadCounts)
         EXPECT_EQ(norm(results[i], results[i % 2], NORM_INF), 0.0) << i;
 }
 
+//! VolumeSource that counts its computeBlock() calls.
+class CountingSource : public VolumeSource
+{
+public:
+    CountingSource(const Mat& cost, int S, int rows) : VolumeSource(cost, S, rows) {}
+    void computeBlock(int k, int part, Mat& buffer) const override
+    {
+        calls++;
+        VolumeSource::computeBlock(k, part, buffer);
+    }
+    mutable std::atomic<int> calls{ 0 };
+};
+
+/* The cost cache of the two passes (costMemoryLimit): with it, the source is asked for each
+   block once instead of twice, and the sums and winners are those without it (the brute-force
+   volumes of PathSumsMatchBruteForce, blocks of 3 and 16 rows); in the front end the
+   disparities with the limit 0 (always computed twice) equal the default's (the volume fits). */
+TEST(SemiGlobal, CostCacheGivesTheSameSumsWithHalfTheCostBlocks)
+{
+    RNG rng(21);
+    for (int blockRows : { 3, 16 })
+        for (int paths : { 4, 8 })
+        {
+            const Size size(19, 23);
+            const int S = 21;
+            Mat cost(size.height, size.width * S, CV_8U), guide(size, CV_8U);
+            rng.fill(cost, RNG::UNIFORM, 0, 256);
+            rng.fill(guide, RNG::UNIFORM, 0, 256);
+            sd::SgmParams p;
+            p.S = S;
+            p.numPaths = paths;
+            p.P1 = 8;
+            p.P2 = 96;
+            p.gradientScale = 4.0;
+            CountingSource twice(cost, S, blockRows), once(cost, S, blockRows);
+            Mat v1, d1, v2, d2, cache;
+            sd::semiGlobalAggregate(twice, guide, p, v1, d1);
+            sd::semiGlobalAggregate(once, guide, p, v2, d2, &cache);
+            const int blocks = (size.height + blockRows - 1) / blockRows;
+            EXPECT_EQ(twice.calls.load(), 2 * blocks);
+            EXPECT_EQ(once.calls.load(), blocks);
+            const int Sp = sd::sgmPaddedRange(S);
+            int mismatches = 0;
+            for (int y = 0; y < size.height; y++)
+                for (int x = 0; x < size.width; x++)
+                    for (int d = 0; d < S; d++)
+                        mismatches += v1.ptr<ushort>(y)[x * Sp + d] != v2.ptr<ushort>(y)[x * Sp + d];
+            EXPECT_EQ(mismatches, 0) << "block rows " << blockRows << ", " << paths << " paths";
+            EXPECT_EQ(norm(d1, d2, NORM_INF), 0.0);
+            const std::vector<int> ref = referenceSum(cost, guide, p);
+            int wrong = 0;
+            for (int y = 0; y < size.height; y++)
+                for (int x = 0; x < size.width; x++)
+                {
+                    const int* r = &ref[((size_t)y * size.width + x) * S];
+                    wrong += d2.at<float>(y, x) != (float)(std::min_element(r, r + S) - r); // the first minimum
+                }
+            EXPECT_EQ(wrong, 0);
+        }
+    for (bool subpixel : { false, true })
+        for (double s : { 0.0, 0.5 })
+        {
+            Ptr<SemiGlobalAggregator> cached = SemiGlobalAggregator::create(), recomputed = SemiGlobalAggregator::create();
+            EXPECT_EQ(cached->getCostMemoryLimit(), 64.0);
+            recomputed->setCostMemoryLimit(0.0);
+            Ptr<DisparityEstimator> a = DisparityEstimator::create(cached, 24), b = DisparityEstimator::create(recomputed, 24);
+            a->setSubpixelRefinement(subpixel);
+            b->setSubpixelRefinement(subpixel);
+            EXPECT_EQ(norm(smallPairDisparity(a, s), smallPairDisparity(b, s), NORM_INF), 0.0)
+                << "s = " << s << ", subpixel " << subpixel;
+        }
+}
+
 TEST(SemiGlobal, PersistsAndIsFoundByName)
 {
     Ptr<SemiGlobalAggregator> a = SemiGlobalAggregator::create(4, 9, 300, 2.5, 5, 0.25, 7);
+    a->setCostMemoryLimit(3.5);
     auto b = stereoview_test::roundTrip(*a);
+    EXPECT_EQ(b->getCostMemoryLimit(), 3.5);
     EXPECT_EQ(b->getNumPaths(), 4);
     EXPECT_EQ(b->getP1(), 9);
     EXPECT_EQ(b->getP2(), 300);

@@ -140,6 +140,7 @@ class StereoviewTest(unittest.TestCase):
 
     def test_semi_global_derivative_cost(self):
         sgm = cv.stereoview.SemiGlobalAggregator_create()
+        self.assertEqual(sgm.getCostMemoryLimit(), 64.0)  # the 8-bit cost of small volumes kept between passes
         self.assertEqual(sgm.getDerivativeWeight(), 0.5)
         self.assertEqual(sgm.getDerivativeTruncation(), 3)
         sgm.setDerivativeWeight(0.0)  # the TAD alone

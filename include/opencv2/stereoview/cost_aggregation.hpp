@@ -238,6 +238,14 @@ public:
     //! Truncation of TAD' in grey levels of the luma derivative, 1..255.
     CV_WRAP virtual int getDerivativeTruncation() const = 0;
     CV_WRAP virtual void setDerivativeTruncation(int derivativeTruncation) = 0;
+    /** Memory for the 8-bit cost volume, in MiB (finite, >= 0; default 64). The two passes of
+    the paths need the cost of every block twice. When W x H x S' bytes fit (Teddy, S = 60:
+    10.3 MiB), the first pass keeps it and the second reads it back. Larger volumes (1920x1080,
+    S = 128: 253 MiB) are computed again in the second pass; that costs time, not memory.
+    0: always computed twice. The disparities are the same either way. Not used by the OpenCL
+    path. */
+    CV_WRAP virtual double getCostMemoryLimit() const = 0;
+    CV_WRAP virtual void setCostMemoryLimit(double mebibytes) = 0;
     /** @param windowSize odd, >= 1: box pre-filter of the cost (1 = the pixel cost).
     Defaults chosen by the mean over the six Middlebury 2005 scenes (half size, 128 disparities)
     and the paper's four, in both warping modes (doc/evaluation.md): the derivative term halves
