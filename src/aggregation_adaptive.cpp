@@ -196,9 +196,7 @@ public:
     double getWeightMemoryLimit() const CV_OVERRIDE { return memLimit_; }
     void setWeightMemoryLimit(double mebibytes) CV_OVERRIDE
     {
-        if (!(mebibytes >= 0.0) || !std::isfinite(mebibytes))
-            CV_Error_(Error::StsOutOfRange,
-                      ("stereoview: AdaptiveWeightsAggregator weightMemoryLimit = %g MiB must be finite and >= 0", mebibytes));
+        checkFiniteParameter(mebibytes, "AdaptiveWeightsAggregator weightMemoryLimit", false, "MiB");
         memLimit_ = mebibytes;
         updateWeights();
     }

@@ -207,14 +207,8 @@ public:
                                      checkDerivativeWeight(value, "SemiGlobalAggregator "))
     STEREOVIEW_IMPL_PROPERTY_CHECKED(int, DerivativeTruncation, derivativeTruncation_,
                                      checkDerivativeTruncation(value, "SemiGlobalAggregator "))
-    double getCostMemoryLimit() const CV_OVERRIDE { return costMemLimit_; }
-    void setCostMemoryLimit(double mebibytes) CV_OVERRIDE
-    {
-        if (!(mebibytes >= 0.0) || !std::isfinite(mebibytes))
-            CV_Error_(Error::StsOutOfRange,
-                      ("stereoview: SemiGlobalAggregator costMemoryLimit = %g MiB must be finite and >= 0", mebibytes));
-        costMemLimit_ = mebibytes;
-    }
+    STEREOVIEW_IMPL_PROPERTY_CHECKED(double, CostMemoryLimit, costMemLimit_,
+                                     checkFiniteParameter(value, "SemiGlobalAggregator costMemoryLimit", false, "MiB"))
 
     void write(FileStorage& fs) const CV_OVERRIDE
     {
