@@ -251,12 +251,11 @@ public:
         Mat& volume = lock.owns_lock() ? volume_ : local;
         // The 8-bit cost of the first pass, kept for the second when it fits costMemoryLimit
         // (else each pass computes it).
-        const double costBytes = (double)left.rows * left.cols * sgmPaddedRange(S);
+        const bool keepCost = (double)left.rows * left.cols * sgmPaddedRange(S) <= costMemLimit_ * 1048576.0;
         Mat& cache = lock.owns_lock() ? costCache_ : localCache;
-        if (costBytes > costMemLimit_ * 1048576.0)
+        if (!keepCost)
             cache.release();
-        semiGlobalAggregate(source, guide_, p, volume, rawDisparity,
-                            costBytes <= costMemLimit_ * 1048576.0 ? &cache : nullptr);
+        semiGlobalAggregate(source, guide_, p, volume, rawDisparity, keepCost ? &cache : nullptr);
         if (subpixel)
             fitSubpixel(volume, S, rawDisparity);
     }

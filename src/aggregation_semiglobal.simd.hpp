@@ -407,13 +407,8 @@ void sgmCostBlock(const SgmCostInputs& in, int B, int k, int part, Mat& buffer)
     thread_local BlockRows block;
     if (block.call != in.call || block.k != k)
     {
-        toPlanes(in.left->rowRange(c0, c1), block.left, in.pad);
-        toPlanes(in.right->rowRange(c0, c1), block.right, in.pad);
-        if (derivative)
-        {
-            lumaDerivativeRows(block.left, 0, c1 - c0, block.dLeft);
-            lumaDerivativeRows(block.right, 0, c1 - c0, block.dRight);
-        }
+        pairRowPlanes(*in.left, *in.right, c0, c1, in.pad, derivative, block.left, block.right, block.dLeft,
+                      block.dRight);
         block.call = in.call;
         block.k = k;
     }

@@ -251,14 +251,15 @@ void toDisparity32F(InputArray disparity, Mat& out, const char* name, Size expec
     checkDisparity32F(out, name, maxDisparity);
 }
 
-Mat readDisparity32F(InputArray disparity, Mat& buf, const char* name, Size expectedSize, float maxDisparity)
+Mat readDisparity32F(InputArray disparity, Mat& buf, const char* name, Size expectedSize, float maxDisparity,
+                     bool writable)
 {
-    checkDisparityHeader(disparity, name, expectedSize);
-    if (disparity.type() != CV_32FC1)
+    if (writable || disparity.type() != CV_32FC1)
     {
         toDisparity32F(disparity, buf, name, expectedSize, maxDisparity);
         return buf;
     }
+    checkDisparityHeader(disparity, name, expectedSize);
     Mat d = disparity.getMat();
     checkDisparity32F(d, name, maxDisparity);
     return d;

@@ -241,21 +241,9 @@ public:
         // fewer per view when a renderer passes checked maps, as ViewSynthesizer does).
         thread_local Mat bufD0, bufD1;
         const bool changed = fillInvalid_ || (haveD1 && crossCheck_);
-        Mat D0, D1;
-        if (changed)
-        {
-            detail::toDisparity32F(leftDisparity, bufD0, "leftDisparity (D0)", size, (float)W);
-            D0 = bufD0;
-        }
-        else
-            D0 = detail::readDisparity32F(leftDisparity, bufD0, "leftDisparity (D0)", size, (float)W);
-        if (haveD1 && changed)
-        {
-            detail::toDisparity32F(rightDisparity, bufD1, "rightDisparity (D1)", size, (float)W);
-            D1 = bufD1;
-        }
-        else if (haveD1)
-            D1 = detail::readDisparity32F(rightDisparity, bufD1, "rightDisparity (D1)", size, (float)W);
+        Mat D0 = detail::readDisparity32F(leftDisparity, bufD0, "leftDisparity (D0)", size, (float)W, changed);
+        Mat D1 = haveD1 ? detail::readDisparity32F(rightDisparity, bufD1, "rightDisparity (D1)", size, (float)W, changed)
+                        : Mat();
         if (fillInvalid_)
         {
             detail::fillInvalidDisparities(D0);

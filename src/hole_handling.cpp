@@ -543,16 +543,17 @@ private:
         });
         if (boundarySmoothing_ && s > 0.0 && s < 1.0)
         {
-            // Pass 4: depth boundaries of the filled view, in place, in stripes of rows that run
+            // Pass 3: depth boundaries of the filled view, in place, in stripes of rows that run
             // in parallel; the rows next to each stripe are copied first (their stripes change them).
             const int stripes = std::min(rows, 16);
+            auto stripeStart = [&](int k) { return k * rows / stripes; };
             const size_t rowBytes = (size_t)W * V.elemSize();
             thread_local std::vector<uchar> edgeBuf;
             edgeBuf.resize(rowBytes * 2 * stripes);
             uchar* edges = edgeBuf.data(); // stripe k: the row above at 2k, the row below at 2k+1
             for (int k = 0; k < stripes; k++)
             {
-                const int y0 = k * rows / stripes, y1 = (k + 1) * rows / stripes;
+                const int y0 = stripeStart(k), y1 = stripeStart(k + 1);
                 if (y0 > 0)
                     std::memcpy(edges + rowBytes * 2 * k, V.ptr(y0 - 1), rowBytes);
                 if (y1 < rows)
@@ -560,8 +561,8 @@ private:
             }
             parallel_for_(Range(0, stripes), [&](const Range& r) {
                 for (int k = r.start; k < r.end; k++)
-                    detail::smoothBoundaryRows(D, V, p.gap, k * rows / stripes, (k + 1) * rows / stripes,
-                                               edges + rowBytes * 2 * k, edges + rowBytes * (2 * k + 1));
+                    detail::smoothBoundaryRows(D, V, p.gap, stripeStart(k), stripeStart(k + 1), edges + rowBytes * 2 * k,
+                                               edges + rowBytes * (2 * k + 1));
             }, stripes);
         }
     }

@@ -262,7 +262,7 @@ void smoothBoundaryRowsT(const Mat& D, Mat& V, float gap, int y0, int y1, const 
     // the row above the current one as it was before smoothing: V's row where it was not
     // changed, else a copy of it taken before the change
     AutoBuffer<T> rowCopy(n);
-    const T* prev = y0 > 0 ? above : V.ptr<T>(y0);
+    const T* prev = above; // read from row y0 + 1 on, or at y0 > 0
     int next = std::max(y0 - 2, 0); // the next step row to compute
     for (int y = y0; y < y1; y++)
     {
@@ -333,8 +333,8 @@ void smoothBoundaryRowsT(const Mat& D, Mat& V, float gap, int y0, int y1, const 
                 for (int c = 0; c < cn; c++)
                     markc[x * cn + c] = mark[x];
         // the binomial average at the marked pixels, from the vertical sums of the row
-        const T* next = y + 1 >= rows ? out : (y + 1 < y1 ? V.ptr<T>(y + 1) : below);
-        verticalSums(y > 0 ? prev : out, out, next, n, vs);
+        const T* rowBelow = y + 1 >= rows ? out : (y + 1 < y1 ? V.ptr<T>(y + 1) : below);
+        verticalSums(y > 0 ? prev : out, out, rowBelow, n, vs);
         for (int c = 0; c < cn; c++)
         {
             vs[c - cn] = vs[c];

@@ -44,6 +44,18 @@ void lumaDerivativeRows(const ImagePlanes& im, int y0, int y1, ImagePlanes& out)
     }
 }
 
+void pairRowPlanes(const Mat& left, const Mat& right, int y0, int y1, int pad, bool derivative, ImagePlanes& L,
+                   ImagePlanes& R, ImagePlanes& dL, ImagePlanes& dR)
+{
+    toPlanes(left.rowRange(y0, y1), L, pad);
+    toPlanes(right.rowRange(y0, y1), R, pad);
+    if (derivative)
+    {
+        lumaDerivativeRows(L, 0, y1 - y0, dL);
+        lumaDerivativeRows(R, 0, y1 - y0, dR);
+    }
+}
+
 // ---- OpenCL host code (kernels: src/opencl/matching_cost.cl) --------------------------------
 
 namespace {

@@ -37,6 +37,13 @@ plane is its own Y). One plane of y1 - y0 rows (row y at y - y0) with the paddin
 per block of rows, so the derivative never costs a whole image of memory. */
 void lumaDerivativeRows(const ImagePlanes& im, int y0, int y1, ImagePlanes& out);
 
+/** Rows [y0, y1) of both images of a pair as float planes with `pad` replicated columns (row y0
+at 0; toPlanes()), and with `derivative` their luma derivatives (lumaDerivativeRows()): what
+the CPU sweeps read per band or block of rows, so that the whole pair's planes are never held.
+The outputs keep their storage. */
+void pairRowPlanes(const Mat& left, const Mat& right, int y0, int y1, int pad, bool derivative, ImagePlanes& L,
+                   ImagePlanes& R, ImagePlanes& dL, ImagePlanes& dR);
+
 /** The front end's matching cost settings: the TAD truncated at `truncation`, blended as
 (1 - w) TAD + w TAD' with the TAD of the luma derivative (lumaDerivativeRows()) when
 derivativeWeight w > 0, TAD' truncated at `derivativeTruncation` grey levels. */

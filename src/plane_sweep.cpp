@@ -365,13 +365,7 @@ void sweepDisparities(const Mat& leftImage, const Mat& rightImage, ImagePlanes& 
                 sub.reset(y1 - y0, W);
             {
                 const int64 a = getTickCount();
-                toPlanes(leftImage.rowRange(c0, c1), bl, pad);
-                toPlanes(rightImage.rowRange(c0, c1), br, pad);
-                if (derivative)
-                {
-                    lumaDerivativeRows(bl, 0, c1 - c0, dl);
-                    lumaDerivativeRows(br, 0, c1 - c0, dr);
-                }
+                pairRowPlanes(leftImage, rightImage, c0, c1, pad, derivative, bl, br, dl, dr);
                 cCost += getTickCount() - a;
             }
             for (int g0 = 0; g0 < S; g0 += G)

@@ -142,8 +142,7 @@ bool fusedBoxSweep(int R, const Mat& leftImage, const Mat& rightImage, int pad, 
         {
             const int y0 = band * bh, y1 = std::min(H, y0 + bh);
             const int c0 = std::max(0, y0 - R), c1 = std::min(H, y1 + R), nr = c1 - c0;
-            toPlanes(leftImage.rowRange(c0, c1), left, pad);
-            toPlanes(rightImage.rowRange(c0, c1), right, pad);
+            pairRowPlanes(leftImage, rightImage, c0, c1, pad, derivative, left, right, dl, dr);
             // lattice rows of the band: [row][image][channel][LW]
             lat.resize((size_t)nr * 2 * cn * LW);
             for (int r = 0; r < nr && lattice; r++)
@@ -154,8 +153,6 @@ bool fusedBoxSweep(int R, const Mat& leftImage, const Mat& rightImage, int pad, 
                 }
             if (derivative)
             {
-                lumaDerivativeRows(left, 0, nr, dl);
-                lumaDerivativeRows(right, 0, nr, dr);
                 latD.resize((size_t)nr * 2 * LW);
                 for (int r = 0; r < nr && lattice; r++)
                 {

@@ -141,8 +141,10 @@ INVALID_DISPARITY, and values >= maxDisparity when maxDisparity > 0. */
 void toDisparity32F(InputArray disparity, Mat& out, const char* name, Size expectedSize,
                     float maxDisparity = 0.f);
 /** The checks of toDisparity32F without the copy: a CV_32FC1 map is checked and returned as
-it is (a header of the caller's data: for readers only), a CV_16SC1 one converted into `buf`. */
-Mat readDisparity32F(InputArray disparity, Mat& buf, const char* name, Size expectedSize, float maxDisparity = 0.f);
+it is (a header of the caller's data: for readers only), a CV_16SC1 one converted into `buf`;
+with `writable` always toDisparity32F() into `buf` (a copy the caller may change). */
+Mat readDisparity32F(InputArray disparity, Mat& buf, const char* name, Size expectedSize, float maxDisparity = 0.f,
+                     bool writable = false);
 
 /** Device check of a user disparity map: CV_32FC1, finite, >= 0 or INVALID_DISPARITY, below
 `width`. False sends the caller to the CPU path, which raises the error (or converts CV_16S). */
