@@ -364,6 +364,68 @@ private:
     Mat block_[2];
 };
 
+/* The cost window of rows [y0, y1) (out row y at y - y0) from the cost rows of `cost` (image
+   row r at r - costRow0, clipped to the image): direct sums, the vertical taps first (rows a..b
+   in increasing order), then the horizontal taps of those sums (x - R..x + R, clipped at the
+   borders), renormalised by the window's count. The order of the device's box_vertical and
+   box_horizontal (src/opencl/aggregation_square.cl): the same floats. SGM's windows are small
+   (3x3 by default), where the 2R + 1 taps cost less than boxAggregateBand()'s running sums; the
+   running sums take R > kDirectWindowRadius. colsum, invX: W floats of scratch. */
+const int kDirectWindowRadius = 3;
+void directWindowBand(const Mat& cost, int costRow0, int y0, int y1, int R, Mat& out, float* colsum, float* invX)
+{
+    const int W = cost.cols, last = costRow0 + cost.rows - 1;
+    for (int x = 0; x < W; x++)
+        invX[x] = 1.f / (float)(std::min(W - 1, x + R) - std::max(0, x - R) + 1);
+    for (int y = y0; y < y1; y++)
+    {
+        const int a = std::max(costRow0, y - R), b = std::min(last, y + R);
+        const float* r0 = cost.ptr<float>(a - costRow0);
+        int x = 0;
+#if CV_SIMD
+        const int VL = v_float32::nlanes;
+        for (; x <= W - VL; x += VL)
+        {
+            v_float32 v = vx_load(r0 + x);
+            for (int yy = a + 1; yy <= b; yy++)
+                v = v + vx_load(cost.ptr<float>(yy - costRow0) + x);
+            v_store(colsum + x, v);
+        }
+#endif
+        for (; x < W; x++)
+        {
+            float v = r0[x];
+            for (int yy = a + 1; yy <= b; yy++)
+                v += cost.ptr<float>(yy - costRow0)[x];
+            colsum[x] = v;
+        }
+        const float invY = 1.f / (float)(b - a + 1);
+        float* o = out.ptr<float>(y - y0);
+        auto clipped = [&](int xx) {
+            const int xa = std::max(0, xx - R), xb = std::min(W - 1, xx + R);
+            float v = colsum[xa];
+            for (int k = xa + 1; k <= xb; k++)
+                v += colsum[k];
+            o[xx] = v * invX[xx] * invY;
+        };
+        const int xe = std::max(std::min(W, R), W - R); // [R, xe): every tap inside the row
+        for (x = 0; x < std::min(W, R); x++)
+            clipped(x);
+#if CV_SIMD
+        const v_float32 vy = vx_setall_f32(invY);
+        for (; x + VL <= xe; x += VL)
+        {
+            v_float32 v = vx_load(colsum + x - R);
+            for (int k = -R + 1; k <= R; k++)
+                v = v + vx_load(colsum + x + k);
+            v_store(o + x, v * vx_load(invX + x) * vy);
+        }
+#endif
+        for (; x < W; x++)
+            clipped(x);
+    }
+}
+
 } // namespace
 
 void sgmPathAggregation(const SgmCostSource& source, const Mat& guide, const SgmParams& p, const int* lut,
@@ -427,7 +489,11 @@ void sgmCostBlock(const SgmCostInputs& in, int B, int k, int part, Mat& buffer)
         if (R > 0)
         {
             Mat out = fagg.rowRange(j * B, j * B + (y1 - y0));
-            boxAggregateBand(fc, c0, y0, y1, R, out, scratch);
+            if (R <= kDirectWindowRadius)
+                directWindowBand(fc, c0, y0, y1, R, out, scratch.get(0, 1, W).ptr<float>(),
+                                 scratch.get(1, 1, W).ptr<float>());
+            else
+                boxAggregateBand(fc, c0, y0, y1, R, out, scratch);
             for (int y = y0; y < y1; y++)
                 rowsOf[j][y - y0] = out.ptr<float>(y - y0);
         }

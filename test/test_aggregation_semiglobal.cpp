@@ -444,7 +444,7 @@ TEST(SemiGlobal, PersistsAndIsFoundByName)
 /** The 8-bit cost of the aggregator at (x, y, d), computed here in double from its definition
 (cost_aggregation.hpp): (1 - w) TAD + w TAD', TAD' on the luma derivative (Y(x+1) - Y(x-1)) / 2
 with clamped columns, both samples linearly interpolated with replicated borders. */
-int referenceCost(const Mat& L, const Mat& R, int y, int x, int d, double s, int t, double w, int td)
+double referenceCostFloat(const Mat& L, const Mat& R, int y, int x, int d, double s, int t, double w, int td)
 {
     const int W = L.cols;
     const double lw[3] = { 0.114, 0.587, 0.299 };
@@ -467,7 +467,12 @@ int referenceCost(const Mat& L, const Mat& R, int y, int x, int d, double s, int
     tad = 255.0 / t * std::min(tad, (double)t);
     double tadD = std::abs(sample([&](int i) { return deriv(L, i); }, xl) - sample([&](int i) { return deriv(R, i); }, xr));
     tadD = 255.0 / td * std::min(tadD, (double)td);
-    return std::min(255, (int)std::floor((1 - w) * tad + w * tadD + 0.5));
+    return (1 - w) * tad + w * tadD;
+}
+
+int referenceCost(const Mat& L, const Mat& R, int y, int x, int d, double s, int t, double w, int td)
+{
+    return std::min(255, (int)std::floor(referenceCostFloat(L, R, y, x, d, s, t, w, td) + 0.5));
 }
 
 // The matching cost itself: with P1 = P2 = 0 every path cost is the pixel's cost
@@ -511,6 +516,69 @@ TEST(SemiGlobal, CostIsTheBlendOfTadAndDerivativeTad)
             worst = std::min(worst, same / (double)n);
         }
     std::printf("sgm WTA of the cost against the reference: at least %.2f %% equal\n", 100 * worst);
+}
+
+// The cost window: the mean of the cost over the window clipped to the image, rounded to 8 bits,
+// then the paths. Reference: that volume from referenceCostFloat() through referenceSum() and
+// its argmin. The penalties make neighbours' costs meet, so a wrong count of a clipped window
+// (a border row or column) moves winners. Windows 3 to 7 take the direct sums
+// (directWindowBand), 9 the running sums (boxAggregateBand); the narrow image keeps most pixels
+// near a border.
+TEST(SemiGlobal, WindowIsTheClippedMeanOfTheCost)
+{
+    const Mat L = stereoview_test::randomImage(Size(20, 14), CV_8UC3, 5);
+    Mat R;
+    GaussianBlur(L, R, Size(3, 1), 0);
+    const int S = 7, t = 32, td = 5, H = L.rows, W = L.cols;
+    const double w = 0.5;
+    sd::SgmParams p;
+    p.S = S;
+    p.numPaths = 8;
+    p.P1 = 12;
+    p.P2 = 40;
+    p.gradientScale = 0.0;
+    const Mat guide(L.size(), CV_8UC1, Scalar(0)); // P2 constant: the guide is not read
+    double worst = 1.0;
+    for (int window : { 3, 5, 7, 9 })
+        for (double s : { 0.0, 0.5 })
+        {
+            Ptr<DisparityEstimator> est = DisparityEstimator::create(
+                SemiGlobalAggregator::create(p.numPaths, p.P1, p.P2, 0.0, window, w, td), S, t, false);
+            Mat d;
+            est->compute(L, R, d, s);
+            std::vector<Mat> cost(S);
+            for (int k = 0; k < S; k++)
+            {
+                cost[k].create(L.size(), CV_64F);
+                for (int y = 0; y < H; y++)
+                    for (int x = 0; x < W; x++)
+                        cost[k].at<double>(y, x) = referenceCostFloat(L, R, y, x, k, s, t, w, td);
+            }
+            const int r = window / 2;
+            Mat volume(H, W * S, CV_8UC1);
+            for (int y = 0; y < H; y++)
+                for (int x = 0; x < W; x++)
+                {
+                    const Rect win = Rect(x - r, y - r, window, window) & Rect(Point(), L.size());
+                    for (int k = 0; k < S; k++)
+                        volume.at<uchar>(y, x * S + k) =
+                            (uchar)std::min(255, (int)std::floor(mean(cost[k](win))[0] + 0.5));
+                }
+            const std::vector<int> sum = referenceSum(volume, guide, p);
+            int same = 0;
+            for (int y = 0; y < H; y++)
+                for (int x = 0; x < W; x++)
+                {
+                    const int* c = &sum[((size_t)y * W + x) * S];
+                    same += d.at<float>(y, x) == (float)(std::min_element(c, c + S) - c);
+                }
+            // float against double could round a mean across a half: measured 100 % equal in every
+            // case; bound 99.5 % (at most one of the 280 pixels; a count of 2R + 1 on the clipped rows
+            // or columns gives 96-98 %)
+            EXPECT_GE(same, 0.995 * H * W) << "window " << window << " s=" << s << ": " << same << " of " << H * W;
+            worst = std::min(worst, same / (double)(H * W));
+        }
+    std::printf("sgm winners of the window cost against the reference: at least %.2f %% equal\n", 100 * worst);
 }
 
 // What the derivative term is for: a right image brighter by a constant (exposure, vignetting)

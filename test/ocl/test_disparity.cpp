@@ -116,13 +116,12 @@ TEST(OCL_Disparity, SubpixelMatchesMat)
                 double mx = 0;
                 minMaxLoc(diff, nullptr, &mx);
                 // measured worst 1.4e-4 for the paper's five (float rounding of the aggregated costs);
-                // sgm rounds its costs to 8 bits, so where the device's box filter (another
-                // summation order) rounds one cost across a half, the path sums beside the winner
-                // move by whole units: measured 1.27e-2 (s = 0, window 3; without the box the two
-                // are identical, derivative cost included).
+                // sgm: 0 on PoCL (its 8-bit costs come from the same sums in the same order: the
+                // CPU's cost window adds its taps as box_vertical and box_horizontal do; before
+                // that, a cost rounded across a half moved the path sums by whole units, 1.27e-2)
                 const bool sgm = name == "sgm";
                 (sgm ? worstSgm : worst) = std::max(sgm ? worstSgm : worst, mx);
-                EXPECT_LT(mx, sgm ? 3e-2 : 2e-3) << name << " s=" << s << " S=" << S;
+                EXPECT_LT(mx, 2e-3) << name << " s=" << s << " S=" << S;
                 // and the values are sub-pixel: most winners have a fractional part on the device too
                 int fractional = 0;
                 for (int y = 0; y < d.rows; y++)
