@@ -103,27 +103,32 @@ inline int pathLanes(const uchar* C, const ushort* prev, int minPrev, int P1, in
     return (int)v_reduce_min(vbest);
 }
 
-//! Per lane of V over [d0, d1) (whole vectors): the minimum of acc and its first d.
+//! The minimum of acc over [d0, d1) (whole vectors of V), and m if smaller.
 template <typename V>
-inline void laneMinima(const ushort* acc, int d0, int d1, V& vbest, V& vbd)
+inline int rangeMin(const ushort* acc, int d0, int d1, int m)
 {
     typedef U16Lanes<V> T;
-    const int VL = V::nlanes;
-    ushort iota[V::nlanes];
-    for (int i = 0; i < VL; i++)
-        iota[i] = (ushort)(d0 + i);
-    V vd = T::load(iota);
-    vbd = T::all(0);
-    vbest = T::all(kSgmInf);
-    const V vstep = T::all((ushort)VL);
-    for (int d = d0; d < d1; d += VL)
+    if (d0 >= d1)
+        return m;
+    V v = T::load(acc + d0);
+    for (int d = d0 + V::nlanes; d < d1; d += V::nlanes)
+        v = v_min(v, T::load(acc + d));
+    return std::min(m, (int)v_reduce_min(v));
+}
+
+//! The first d in [d0, d1) (whole vectors of V) with acc[d] == m, or -1.
+template <typename V>
+inline int firstEqual(const ushort* acc, int d0, int d1, int m)
+{
+    typedef U16Lanes<V> T;
+    const V vm = T::all((ushort)m);
+    for (int d = d0; d < d1; d += V::nlanes)
     {
-        const V v = T::load(acc + d);
-        const V less = v < vbest; // strict: the earlier (smaller) d of a lane stays
-        vbest = v_min(vbest, v);
-        vbd = v_select(less, vd, vbd);
-        vd = vd + vstep;
+        const int mask = v_signmask(T::load(acc + d) == vm);
+        if (mask)
+            return d + trailingZeros32((unsigned)mask);
     }
+    return -1;
 }
 #endif
 
@@ -175,25 +180,17 @@ inline int pathStep(const uchar* C, const ushort* prev, int minPrev, int P1, int
 inline int winner(const ushort* acc, int Sp)
 {
 #if CV_SIMD
-    // Per lane the first d of its minimum; of the lanes holding the overall minimum m the
-    // smallest such d. Whole vectors, then (512-bit variant) 16 lanes of a 256-bit one.
+    // The minimum m, then the first d that holds it: whole vectors, then (512-bit variant) 16
+    // lanes of a 256-bit one.
     const int Sv = Sp - Sp % v_uint16::nlanes;
-    v_uint16 vbest, vbd;
-    laneMinima(acc, 0, Sv, vbest, vbd);
-    int m = (int)v_reduce_min(vbest);
+    int m = rangeMin<v_uint16>(acc, 0, Sv, kSgmInf);
 #if CV_SIMD_WIDTH == 64
-    v_uint16x16 tbest, tbd;
-    if (Sv < Sp)
-    {
-        laneMinima(acc, Sv, Sp, tbest, tbd);
-        m = std::min(m, (int)v_reduce_min(tbest));
-    }
+    m = rangeMin<v_uint16x16>(acc, Sv, Sp, m);
 #endif
-    int best = (int)v_reduce_min(v_select(vbest == vx_setall_u16((ushort)m), vbd, vx_setall_u16(kSgmInf)));
+    int best = firstEqual<v_uint16>(acc, 0, Sv, m);
 #if CV_SIMD_WIDTH == 64
-    if (Sv < Sp)
-        best = std::min(best, (int)v_reduce_min(v_select(tbest == v256_setall_u16((ushort)m), tbd,
-                                                         v256_setall_u16(kSgmInf))));
+    if (best < 0)
+        best = firstEqual<v_uint16x16>(acc, Sv, Sp, m);
 #endif
     return best;
 #else
