@@ -255,9 +255,13 @@ private:
     {
         if (cache_ && !forward)
         {
-            // The first pass kept every block's cost: the paths alone.
-            for (int k = nb_ - 1; k >= 0; k--)
-                rows(k, cacheBlock(k), false);
+            // The first pass kept every block's cost: the paths alone. On more than one thread
+            // they are split in two groups of directions (splitBackwardPass()).
+            if (getNumThreads() > 1 && nv_ > 0)
+                splitBackwardPass();
+            else
+                for (int k = nb_ - 1; k >= 0; k--)
+                    rows(k, cacheBlock(k), false);
             return;
         }
         auto blockAt = [&](int i) { return forward ? i : nb_ - 1 - i; };
@@ -297,54 +301,135 @@ private:
         const int y0 = k * B_, y1 = std::min(H_, y0 + B_);
         if (forward)
             for (int y = y0; y < y1; y++)
-                row(y, block.ptr<uchar>(y - y0), true);
+                row(y, block.ptr<uchar>(y - y0), true, true, 0, nv_, volume_.ptr<ushort>(y), true);
         else
             for (int y = y1 - 1; y >= y0; y--)
-                row(y, block.ptr<uchar>(y - y0), false);
+                row(y, block.ptr<uchar>(y - y0), false, true, 0, nv_, volume_.ptr<ushort>(y), true);
     }
 
-    void row(int y, const uchar* Crow, bool forward)
+    /* The second pass over the cached cost on two workers, chunks of kChunk rows from the
+       bottom: group A (the horizontal path and the directions [0, nA)) adds into the volume,
+       group B (the directions [nA, nv_)) sums into a chunk buffer; then each row adds group B's
+       sums and takes its winner, as a task beside the next chunk's groups. Every sum is the
+       same integer as in one sweep: the 16-bit sums never saturate (kMaxP2), so the order of
+       the additions does not matter, and nothing depends on the thread count. */
+    void splitBackwardPass()
+    {
+        const int kChunk = 16, nA = nv_ / 2, nchunks = (H_ + kChunk - 1) / kChunk;
+        const size_t rowLen = (size_t)W_ * Sp_;
+        // group B's sums of two chunks in flight (Teddy: 1.8 MiB), kept by the calling thread
+        // between calls (fresh pages cost more than the pass saves)
+        // (the tasks read them through `sums`: a thread_local named in the lambdas would be the
+        // worker's own)
+        thread_local Mat chunkSums[2];
+        for (int b = 0; b < 2; b++)
+            if (chunkSums[b].rows < kChunk || chunkSums[b].cols != (int)rowLen)
+                chunkSums[b].create(kChunk, (int)rowLen, CV_16U);
+        Mat* const sums = chunkSums;
+        auto chunkRows = [&](int c, int& ya, int& yb) { // chunk c from the bottom: rows [ya, yb)
+            yb = H_ - c * kChunk;
+            ya = std::max(0, yb - kChunk);
+        };
+        auto costRow = [&](int y) { return cache_->ptr<uchar>(y); };
+        auto finish = [&](int c, int part, int parts) { // add group B's sums, the winners
+            int ya, yb;
+            chunkRows(c, ya, yb);
+            const Mat& chunk = sums[c & 1];
+            const int n = yb - ya, r0 = ya + n * part / parts, r1 = ya + n * (part + 1) / parts;
+            for (int y = r0; y < r1; y++)
+            {
+                ushort* acc = volume_.ptr<ushort>(y);
+                const ushort* add = chunk.ptr<ushort>(y - ya);
+                addSums(acc, add, rowLen);
+                float* disp = disp_.ptr<float>(y);
+                for (int x = 0; x < W_; x++)
+                    disp[x] = (float)winner(acc + (size_t)x * Sp_, Sp_);
+            }
+        };
+        for (int c = 0; c <= nchunks; c++)
+        {
+            // tasks 0, 1: the groups of chunk c; 2, 3: the two halves of chunk c - 1's finish
+            parallel_for_(Range(0, 4), [&](const Range& r) {
+                for (int t = r.start; t < r.end; t++)
+                {
+                    if (t < 2 && c < nchunks)
+                    {
+                        int ya, yb;
+                        chunkRows(c, ya, yb);
+                        for (int y = yb - 1; y >= ya; y--)
+                            if (t == 0)
+                                row(y, costRow(y), false, true, 0, nA, volume_.ptr<ushort>(y), false);
+                            else
+                                row(y, costRow(y), false, false, nA, nv_, sums[c & 1].ptr<ushort>(y - ya), false);
+                    }
+                    else if (t >= 2 && c > 0)
+                        finish(c - 1, t - 2, 2);
+                }
+            }, 4);
+        }
+    }
+
+    //! acc += add (n lanes; the sums never saturate).
+    static void addSums(ushort* acc, const ushort* add, size_t n)
+    {
+        size_t i = 0;
+#if CV_SIMD
+        for (; i + v_uint16::nlanes <= n; i += v_uint16::nlanes)
+            v_store(acc + i, vx_load(acc + i) + vx_load(add + i));
+#endif
+        for (; i < n; i++)
+            acc[i] = (ushort)(acc[i] + add[i]);
+    }
+
+    /* One row of the paths: the horizontal path when `horizontal`, the vertical and diagonal
+       directions [v0, v1), summed into accRow (W slots of Sp lanes). In the first pass the
+       row's first path stores (the volume holds nothing yet), and a path sum that starts a
+       chunk buffer (no horizontal path) stores too; otherwise they add. `winners`: accRow is
+       the row's complete sum (the second pass in one sweep): take the disparities. */
+    void row(int y, const uchar* Crow, bool forward, bool horizontal, int v0, int v1, ushort* accRow, bool winners)
     {
         const int W = W_, Sp = Sp_, Ls = Ls_, P1 = p_.P1;
         const int step = forward ? 1 : -1;
         const bool firstRow = forward ? y == 0 : y == H_ - 1;
         const uchar* g = guide_.ptr<uchar>(y);
         const uchar* gp = firstRow ? nullptr : guide_.ptr<uchar>(y - step);
-        ushort* vol = volume_.ptr<ushort>(y);
         float* disp = disp_.ptr<float>(y);
         const ushort* mask = padMask_.data();
         // prev x of the vertical (0) and the two diagonal directions
         static const int offsets[3] = { 0, -1, 1 };
-        const int cb = cur_, pb = cur_ ^ 1;
+        const bool storeFirst = forward || !horizontal; // the first path of a pixel stores
         int hmin = 0, hb = 0;
         for (int i = 0; i < W; i++)
         {
             const int x = forward ? i : W - 1 - i;
             const uchar* C = Crow + (size_t)x * Sp;
-            ushort* acc = vol + (size_t)x * Sp;
-            // horizontal: -> in the first pass (stores), <- in the second (adds)
+            ushort* acc = accRow + (size_t)x * Sp;
+            // horizontal: -> in the first pass, <- in the second
+            if (horizontal)
             {
                 const ushort* prev = i == 0 ? nullptr : h_[hb].data() + 1;
                 ushort* cur = h_[hb ^ 1].data() + 1;
                 const int P2p = i == 0 ? 0 : lut_[std::abs(g[x] - g[x - step])];
-                hmin = forward ? pathStep<1>(C, prev, hmin, P1, P2p, cur, acc, Sp, mask)
-                               : pathStep<2>(C, prev, hmin, P1, P2p, cur, acc, Sp, mask);
+                hmin = storeFirst ? pathStep<1>(C, prev, hmin, P1, P2p, cur, acc, Sp, mask)
+                                  : pathStep<2>(C, prev, hmin, P1, P2p, cur, acc, Sp, mask);
                 hb ^= 1;
             }
-            for (int v = 0; v < nv_; v++)
+            for (int v = v0; v < v1; v++)
             {
                 const int px = x + offsets[v];
+                const int cb = cur_[v], pb = cur_[v] ^ 1;
                 ushort* cur = rowL_[v][cb].data() + (size_t)x * Ls + 1;
-                if (firstRow || px < 0 || px >= W)
-                    rowMin_[v][cb][x] = pathStep<2>(C, nullptr, 0, P1, 0, cur, acc, Sp, mask);
-                else
-                    rowMin_[v][cb][x] = pathStep<2>(C, rowL_[v][pb].data() + (size_t)px * Ls + 1, rowMin_[v][pb][px], P1,
-                                                    lut_[std::abs(g[x] - gp[px])], cur, acc, Sp, mask);
+                const bool store = storeFirst && !horizontal && v == v0;
+                const ushort* prev = firstRow || px < 0 || px >= W ? nullptr : rowL_[v][pb].data() + (size_t)px * Ls + 1;
+                const int minPrev = prev ? rowMin_[v][pb][px] : 0, P2p = prev ? lut_[std::abs(g[x] - gp[px])] : 0;
+                rowMin_[v][cb][x] = store ? pathStep<1>(C, prev, minPrev, P1, P2p, cur, acc, Sp, mask)
+                                          : pathStep<2>(C, prev, minPrev, P1, P2p, cur, acc, Sp, mask);
             }
-            if (!forward)
+            if (winners)
                 disp[x] = (float)winner(acc, Sp);
         }
-        cur_ ^= 1;
+        for (int v = v0; v < v1; v++)
+            cur_[v] ^= 1;
     }
 
     const SgmCostSource& src_;
@@ -353,7 +438,8 @@ private:
     Mat& volume_;
     Mat& disp_;
     Mat* cache_;
-    int H_ = 0, W_ = 0, Sp_ = 0, Ls_ = 0, nv_ = 1, B_ = 1, nb_ = 0, cur_ = 0;
+    int H_ = 0, W_ = 0, Sp_ = 0, Ls_ = 0, nv_ = 1, B_ = 1, nb_ = 0;
+    int cur_[3] = { 0, 0, 0 }; // per direction: the slot of the current row in rowL_, rowMin_
     int lut_[256];
     std::vector<ushort> padMask_;
     std::vector<ushort> rowL_[3][2], h_[2];
