@@ -327,6 +327,32 @@ TEST(SemiGlobal, DeterministicAcrossThreadCounts)
     setNumThreads(saved);
     for (size_t i = 2; i < results.size(); i++)
         EXPECT_EQ(norm(results[i], results[i % 2], NORM_INF), 0.0) << i;
+
+    // On more than one thread the second pass over the cached cost splits its paths in two
+    // groups (the diagonals sum into 16-row chunks): the same integers as one thread's single
+    // sweep and as the passes without the cache. 4 and 8 paths, a height of 2 chunks + 5 rows.
+    const Mat L = stereoview_test::randomImage(Size(45, 37), CV_8UC3, 21);
+    Mat R;
+    GaussianBlur(L, R, Size(3, 1), 0);
+    for (int paths : { 8, 4 })
+    {
+        Mat ref;
+        for (double limit : { 64.0, 0.0 })
+            for (int threads : { 2, 1 })
+            {
+                setNumThreads(threads);
+                Ptr<SemiGlobalAggregator> a = SemiGlobalAggregator::create(paths, 16, 128, 4.0, 3);
+                a->setCostMemoryLimit(limit);
+                Mat d;
+                DisparityEstimator::create(a, 20, 32, false)->compute(L, R, d, 0.5);
+                if (ref.empty())
+                    ref = d;
+                else
+                    EXPECT_EQ(norm(d, ref, NORM_INF), 0.0) << paths << " paths, limit " << limit << ", " << threads
+                                                           << " threads";
+            }
+        setNumThreads(saved);
+    }
 }
 
 //! VolumeSource that counts its computeBlock() calls.
