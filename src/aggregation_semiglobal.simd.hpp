@@ -257,7 +257,7 @@ private:
         {
             // The first pass kept every block's cost: the paths alone. On more than one thread
             // they are split in two groups of directions (splitBackwardPass()).
-            if (getNumThreads() > 1 && nv_ > 0)
+            if (getNumThreads() > 1)
                 splitBackwardPass();
             else
                 for (int k = nb_ - 1; k >= 0; k--)
@@ -317,10 +317,9 @@ private:
     {
         const int kChunk = 16, nA = nv_ / 2, nchunks = (H_ + kChunk - 1) / kChunk;
         const size_t rowLen = (size_t)W_ * Sp_;
-        // group B's sums of two chunks in flight (Teddy: 1.8 MiB), kept by the calling thread
-        // between calls (fresh pages cost more than the pass saves)
-        // (the tasks read them through `sums`: a thread_local named in the lambdas would be the
-        // worker's own)
+        // Group B's sums of two chunks in flight (Teddy: 1.8 MiB), kept by the calling thread
+        // between calls (fresh pages cost more than the pass saves). The tasks read them through
+        // `sums`: a thread_local named in the lambdas would be the worker's own.
         thread_local Mat chunkSums[2];
         for (int b = 0; b < 2; b++)
             if (chunkSums[b].rows < kChunk || chunkSums[b].cols != (int)rowLen)
