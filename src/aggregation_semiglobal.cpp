@@ -18,10 +18,9 @@
 // aggregation_semiglobal.simd.hpp), so from the 8-bit cost on the result depends neither on the
 // thread count nor on the variant (the float cost before it follows the variant's v_fma).
 #include "aggregation_semiglobal.hpp"
-
-#include <atomic>
 #include "matching_cost.hpp" // tadCostRow
 
+#include <atomic>
 #include <mutex>
 
 #include "aggregation_semiglobal.simd.hpp"

@@ -299,9 +299,9 @@ private:
     void rows(int k, const Mat& block, bool forward)
     {
         const int y0 = k * B_, y1 = std::min(H_, y0 + B_);
-        if (forward)
+        if (forward) // the sums are not complete yet: no winners
             for (int y = y0; y < y1; y++)
-                row(y, block.ptr<uchar>(y - y0), true, true, 0, nv_, volume_.ptr<ushort>(y), true);
+                row(y, block.ptr<uchar>(y - y0), true, true, 0, nv_, volume_.ptr<ushort>(y), false);
         else
             for (int y = y1 - 1; y >= y0; y--)
                 row(y, block.ptr<uchar>(y - y0), false, true, 0, nv_, volume_.ptr<ushort>(y), true);
@@ -452,13 +452,18 @@ private:
    borders), renormalised by the window's count. The order of the device's box_vertical and
    box_horizontal (src/opencl/aggregation_square.cl): the same floats. SGM's windows are small
    (3x3 by default), where the 2R + 1 taps cost less than boxAggregateBand()'s running sums; the
-   running sums take R > kDirectWindowRadius. colsum, invX: W floats of scratch. */
+   running sums take R > kDirectWindowRadius. colsum: W floats of scratch; invX: the reciprocal
+   horizontal counts (windowCounts()). */
 const int kDirectWindowRadius = 3;
-void directWindowBand(const Mat& cost, int costRow0, int y0, int y1, int R, Mat& out, float* colsum, float* invX)
+void windowCounts(int W, int R, float* invX)
 {
-    const int W = cost.cols, last = costRow0 + cost.rows - 1;
     for (int x = 0; x < W; x++)
         invX[x] = 1.f / (float)(std::min(W - 1, x + R) - std::max(0, x - R) + 1);
+}
+void directWindowBand(const Mat& cost, int costRow0, int y0, int y1, int R, Mat& out, float* colsum,
+                      const float* invX)
+{
+    const int W = cost.cols, last = costRow0 + cost.rows - 1;
     for (int y = y0; y < y1; y++)
     {
         const int a = std::max(costRow0, y - R), b = std::min(last, y + R);
@@ -557,6 +562,11 @@ void sgmCostBlock(const SgmCostInputs& in, int B, int k, int part, Mat& buffer)
         block.k = k;
     }
     const ImagePlanes &left = block.left, &right = block.right, &dLeft = block.dLeft, &dRight = block.dRight;
+    const bool direct = R > 0 && R <= kDirectWindowRadius;
+    float* colsum = direct ? scratch.get(0, 1, W).ptr<float>() : nullptr;
+    float* invX = direct ? scratch.get(1, 1, W).ptr<float>() : nullptr;
+    if (direct)
+        windowCounts(W, R, invX); // once for the block's planes
     for (int j = 0; j < nd; j++)
     {
         Mat fc = R > 0 ? fcost.rowRange(0, c1 - c0) : fcost.rowRange(j * B, j * B + (c1 - c0));
@@ -571,9 +581,8 @@ void sgmCostBlock(const SgmCostInputs& in, int B, int k, int part, Mat& buffer)
         if (R > 0)
         {
             Mat out = fagg.rowRange(j * B, j * B + (y1 - y0));
-            if (R <= kDirectWindowRadius)
-                directWindowBand(fc, c0, y0, y1, R, out, scratch.get(0, 1, W).ptr<float>(),
-                                 scratch.get(1, 1, W).ptr<float>());
+            if (direct)
+                directWindowBand(fc, c0, y0, y1, R, out, colsum, invX);
             else
                 boxAggregateBand(fc, c0, y0, y1, R, out, scratch);
             for (int y = y0; y < y1; y++)
