@@ -27,12 +27,12 @@ void fillInvalidDisparities(Mat& D)
 //! DisparityFirstWarper::warp() on the host, the widest compiled variant this CPU runs (see
 //! disparity_first_warping.simd.hpp).
 static void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Mat& D1, double s,
-                                  float colorThreshold, float gapThreshold, bool cubic, bool photometricHoles,
-                                  bool fillRightOnly, Mat& view, Mat& H, Mat& Ds)
+                                  float colorThreshold, float gapThreshold, float mixedPixelThreshold, bool cubic,
+                                  bool photometricHoles, bool fillRightOnly, Mat& view, Mat& H, Mat& Ds)
 {
     CV_CPU_DISPATCH(disparityFirstWarpCpu,
-                    (I0, I1, D0, D1, s, colorThreshold, gapThreshold, cubic, photometricHoles, fillRightOnly, view,
-                     H, Ds),
+                    (I0, I1, D0, D1, s, colorThreshold, gapThreshold, mixedPixelThreshold, cubic, photometricHoles,
+                     fillRightOnly, view, H, Ds),
                     CV_CPU_DISPATCH_MODES_ALL);
 }
 
@@ -43,6 +43,7 @@ namespace {
 struct DisparityFirstDeviceBuffers
 {
     UMat c0, c1, d1, f0, f1, p1; // p1: D0 projected to the right view, unknown pixels filled
+    UMat m0, m1;                 // the two maps without their mixed pixels
 };
 
 String disparityFirstOpts(int cn, int depth, int interpolation)
@@ -69,9 +70,17 @@ bool crossCheckDisparitiesDevice(const UMat& D0, const UMat& D1, float gap, UMat
         .run(D0.rows, 0); // a row per work-item
 }
 
+//! m = D without its mixed pixels (setMixedPixelThreshold), a pixel per work-item.
+static bool dropMixedPixelsDevice(const UMat& D, float jump, UMat& m)
+{
+    m.create(D.size(), CV_32FC1);
+    Launch l("dfw_mixed_pixels", ocl::stereoview::disparity_first_warping_oclsrc, disparityFirstOpts(1, CV_32F, INTER_LINEAR));
+    return l.args(KA::ReadOnlyNoSize(D), KA::WriteOnlyNoSize(m), D.rows, D.cols, jump).run(D.cols, D.rows);
+}
+
 bool disparityFirstWarpDevice(const DeviceImages& im, const UMat& D0, const UMat& D1, double s, double l, double gap,
-                              int interpolation, bool photometricHoles, bool fillInvalid, UMat& view, UMat& hole,
-                              UMat& viewDisparity)
+                              double mixedPixelThreshold, int interpolation, bool photometricHoles, bool fillInvalid,
+                              UMat& view, UMat& hole, UMat& viewDisparity)
 {
     const Size size = im.left.size();
     const int W = size.width, H = size.height;
@@ -120,13 +129,24 @@ bool disparityFirstWarpDevice(const DeviceImages& im, const UMat& D0, const UMat
         right->copyTo(viewDisparity);
         return true;
     }
+    const UMat* left = &D0;
+    if (mixedPixelThreshold > 0.0)
+    {
+        // both cameras' maps without their mixed pixels, for the projection and the texture
+        DisparityFirstDeviceBuffers& b = deviceScratch<DisparityFirstDeviceBuffers>();
+        if (!dropMixedPixelsDevice(D0, (float)mixedPixelThreshold, b.m0) ||
+            !dropMixedPixelsDevice(*right, (float)mixedPixelThreshold, b.m1))
+            return false;
+        left = &b.m0;
+        right = &b.m1;
+    }
     Launch p("dfw_project", src, opts);
-    if (!p.args(KA::ReadOnlyNoSize(D0), KA::ReadOnlyNoSize(*right), KA::WriteOnlyNoSize(viewDisparity), H, W, -fs,
+    if (!p.args(KA::ReadOnlyNoSize(*left), KA::ReadOnlyNoSize(*right), KA::WriteOnlyNoSize(viewDisparity), H, W, -fs,
                 1.f - fs, projectRight ? 1 : 0, fgap)
              .run(H, 0))
         return false;
     Launch t("dfw_texture", src, opts);
-    return t.args(KA::ReadOnlyNoSize(im.leftPix), KA::ReadOnlyNoSize(im.rightPix), KA::ReadOnlyNoSize(D0),
+    return t.args(KA::ReadOnlyNoSize(im.leftPix), KA::ReadOnlyNoSize(im.rightPix), KA::ReadOnlyNoSize(*left),
                   KA::ReadOnlyNoSize(*right), KA::ReadWriteNoSize(viewDisparity), KA::WriteOnlyNoSize(view),
                   KA::WriteOnlyNoSize(hole), H, W, fs, (float)l, fgap, photometricHoles ? 1 : 0)
         .run(W, H);
@@ -134,8 +154,9 @@ bool disparityFirstWarpDevice(const DeviceImages& im, const UMat& D0, const UMat
 
 //! The public warp() on the device: validated float maps, outputs that alias no input.
 static bool ocl_disparityFirstWarp(InputArray left, InputArray right, InputArray leftDisparity,
-                                   InputArray rightDisparity, double s, double l, double gap, int interpolation,
-                                   bool fillInvalid, bool crossCheck, bool photometricHoles, OutputArray _view,
+                                   InputArray rightDisparity, double s, double l, double gap,
+                                   double mixedPixelThreshold, int interpolation, bool fillInvalid, bool crossCheck,
+                                   bool photometricHoles, OutputArray _view,
                                    OutputArray _holeMask, OutputArray _viewDisparity)
 {
     const UMat D0 = leftDisparity.getUMat(), D1 = rightDisparity.empty() ? UMat() : rightDisparity.getUMat();
@@ -170,8 +191,8 @@ static bool ocl_disparityFirstWarp(InputArray left, InputArray right, InputArray
         _viewDisparity.create(left.size(), CV_32FC1);
         Ds = _viewDisparity.getUMat();
     }
-    return disparityFirstWarpDevice(im, *a0, *a1, s, l, gap, interpolation, photometricHoles, fillInvalid, view, hole,
-                                    Ds);
+    return disparityFirstWarpDevice(im, *a0, *a1, s, l, gap, mixedPixelThreshold, interpolation, photometricHoles,
+                                    fillInvalid, view, hole, Ds);
 }
 
 } // namespace detail
@@ -196,6 +217,14 @@ void checkInterpolation(int interpolation)
 void checkGapThreshold(double v)
 {
     checkFiniteParameter(v, "gapThreshold", true, "pixels, default 2");
+}
+
+//! DisparityFirstWarper::setMixedPixelThreshold (header): measured in doc/evaluation.md.
+const double kDefaultMixedPixelThreshold = 6.0;
+
+void checkMixedPixelThreshold(double v)
+{
+    checkFiniteParameter(v, "mixedPixelThreshold", false, "pixels, default 6, 0 = off");
 }
 
 class DisparityFirstWarperImpl CV_FINAL : public DisparityFirstWarper
@@ -232,7 +261,8 @@ public:
         CV_OCL_RUN(_view.isUMat() && leftDisparity.isUMat() && (!haveD1 || rightDisparity.isUMat()) &&
                        leftDisparity.size() == size && (!haveD1 || rightDisparity.size() == size),
                    detail::ocl_disparityFirstWarp(left, right, leftDisparity, rightDisparity, s, colorThreshold_,
-                                                  gapThreshold_, interpolation_, fillInvalid_, crossCheck_,
+                                                  gapThreshold_, mixedPixelThreshold_, interpolation_, fillInvalid_,
+                                                  crossCheck_,
                                                   photometricHoles_, _view, _holeMask, _viewDisparity))
         // float copies kept per thread between calls: a fresh 0.7 MiB map per call and view cost
         // ~1.5 ms of page faults at Teddy size on the 2-core VM
@@ -271,11 +301,14 @@ public:
         }
 
         detail::disparityFirstWarpCpu(I0, I1, D0, D1, s, (float)colorThreshold_, (float)gapThreshold_,
-                                      interpolation_ == INTER_CUBIC, photometricHoles_, fillInvalid_, view, H, Ds);
+                                      (float)mixedPixelThreshold_, interpolation_ == INTER_CUBIC, photometricHoles_,
+                                      fillInvalid_, view, H, Ds);
     }
 
     STEREOVIEW_IMPL_PROPERTY_CHECKED(double, ColorThreshold, colorThreshold_, checkColorThreshold(value))
     STEREOVIEW_IMPL_PROPERTY_CHECKED(double, GapThreshold, gapThreshold_, checkGapThreshold(value))
+    STEREOVIEW_IMPL_PROPERTY_CHECKED(double, MixedPixelThreshold, mixedPixelThreshold_,
+                                     checkMixedPixelThreshold(value))
     STEREOVIEW_IMPL_PROPERTY(bool, CrossCheck, crossCheck_)
     STEREOVIEW_IMPL_PROPERTY(bool, FillInvalid, fillInvalid_)
     STEREOVIEW_IMPL_PROPERTY(bool, PhotometricHoles, photometricHoles_)
@@ -286,7 +319,7 @@ public:
         writeFormat(fs);
         fs << "name" << getDefaultName() << "colorThreshold" << colorThreshold_ << "gapThreshold" << gapThreshold_
            << "interpolation" << interpolation_ << "crossCheck" << (int)crossCheck_ << "fillInvalid" << (int)fillInvalid_
-           << "photometricHoles" << (int)photometricHoles_;
+           << "photometricHoles" << (int)photometricHoles_ << "mixedPixelThreshold" << mixedPixelThreshold_;
     }
     void read(const FileNode& fn) CV_OVERRIDE
     {
@@ -297,11 +330,12 @@ public:
         detail::readParam(fn, "crossCheck", *this, &DisparityFirstWarperImpl::setCrossCheck);
         detail::readParam(fn, "fillInvalid", *this, &DisparityFirstWarperImpl::setFillInvalid);
         detail::readParam(fn, "photometricHoles", *this, &DisparityFirstWarperImpl::setPhotometricHoles);
+        detail::readParam(fn, "mixedPixelThreshold", *this, &DisparityFirstWarperImpl::setMixedPixelThreshold);
     }
     String getDefaultName() const CV_OVERRIDE { return "StereoView.DisparityFirstWarper"; }
 
 private:
-    double colorThreshold_, gapThreshold_;
+    double colorThreshold_, gapThreshold_, mixedPixelThreshold_ = kDefaultMixedPixelThreshold;
     int interpolation_;
     bool crossCheck_ = false, fillInvalid_ = true, photometricHoles_ = false;
 };

@@ -27,8 +27,8 @@ I0, I1 through the CV_32FC1 maps D0 and D1 (D1 empty: D0 projected to the right 
 one size and allocated by the caller. fillRightOnly (D1 empty): the pixels of the right view
 that D0 does not describe take the background neighbour, and the right camera projects them. */
 void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Mat& D1, double s,
-                           float colorThreshold, float gapThreshold, bool cubic, bool photometricHoles,
-                           bool fillRightOnly, Mat& view, Mat& H, Mat& Ds);
+                           float colorThreshold, float gapThreshold, float mixedPixelThreshold, bool cubic,
+                           bool photometricHoles, bool fillRightOnly, Mat& view, Mat& H, Mat& Ds);
 
 #ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
 namespace {
@@ -350,6 +350,22 @@ void fillInvalidRow(float* d, uchar* flag, int W)
     fillBackground(d, flag, W);
 }
 
+/* Mixed pixels (DisparityFirstWarper::setMixedPixelThreshold): out = the row D with every valid
+   pixel that has a valid row neighbour nearer by more than `jump` made invalid. Such a pixel
+   lies on the background side of a depth edge, and its colour is partly the foreground's: it
+   is neither projected nor taken as seen by its camera, so that the other camera, or the hole
+   handling from the background, renders its place (no ghost contour beside the foreground). */
+void dropMixedPixels(const float* D, int W, float jump, float* out)
+{
+    for (int x = 0; x < W; x++)
+    {
+        const float d = D[x];
+        const float l = x > 0 ? D[x - 1] : -1.f, r = x + 1 < W ? D[x + 1] : -1.f;
+        // invalid neighbours (< 0) are never nearer: d >= 0 > l - jump
+        out[x] = d >= 0.f && (l - d > jump || r - d > jump) ? INVALID_DISPARITY : d;
+    }
+}
+
 #if CV_SIMD
 //! mx[i] = the largest D over [i - kEdgeRadius + 1, i + kEdgeRadius] (clamped): the edge test of sees().
 void windowMax(const float* D, int W, float* mx)
@@ -538,8 +554,8 @@ void fillInvalidDisparities(Mat& D)
 }
 
 void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Mat& D1, double s,
-                           float colorThreshold, float gapThreshold, bool cubic, bool photometricHoles,
-                           bool fillRightOnly, Mat& view, Mat& H, Mat& Ds)
+                           float colorThreshold, float gapThreshold, float mixedPixelThreshold, bool cubic,
+                           bool photometricHoles, bool fillRightOnly, Mat& view, Mat& H, Mat& Ds)
 {
     static const float gray[1] = { 1.f };
     static const float luma[3] = { kLumaB, kLumaG, kLumaR };
@@ -561,8 +577,9 @@ void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Ma
     // unknown pixels (seen by the right camera only) take the background neighbour, and it is
     // projected to the view like a given D1
     const bool projectD1 = haveD1 || fillRightOnly;
+    const bool mixed = mixedPixelThreshold > 0.f;
     parallel_for_(Range(0, I0.rows), [&](const Range& r) {
-        std::vector<float> zbuf(W), rbuf(W);
+        std::vector<float> zbuf(W), rbuf(W), mbuf(mixed ? 2 * W : 0);
         std::vector<uchar> unknown(fillRightOnly && !haveD1 ? W : 0);
         ProjectScratch proj(W);
         float* z = zbuf.data();
@@ -608,6 +625,14 @@ void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Ma
                 if (!Ds.empty())
                     std::memcpy(Ds.ptr(y), d, W * sizeof(float));
                 continue;
+            }
+            if (mixed)
+            {
+                // both cameras' maps without their mixed pixels, for the projection and the texture
+                dropMixedPixels(d0, W, mixedPixelThreshold, mbuf.data());
+                dropMixedPixels(d1, W, mixedPixelThreshold, mbuf.data() + W);
+                d0 = mbuf.data();
+                d1 = mbuf.data() + W;
             }
             std::fill(zbuf.begin(), zbuf.end(), INVALID_DISPARITY);
             projectRow(d0, W, -p.s, p.gap, z, proj);

@@ -363,7 +363,8 @@ private:
             {
                 const DisparityFirstWarper& w = *vs.twoSided_;
                 if (!disparityFirstWarpDevice(im, buf.checkedD0, buf.checkedD1, s, w.getColorThreshold(),
-                                              w.getGapThreshold(), w.getInterpolation(), w.getPhotometricHoles(),
+                                              w.getGapThreshold(), w.getMixedPixelThreshold(), w.getInterpolation(),
+                                              w.getPhotometricHoles(),
                                               w.getFillInvalid(), view, buf.hole, buf.viewDisparity))
                     return false;
             }

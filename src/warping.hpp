@@ -46,8 +46,8 @@ CV_EXPORTS bool crossCheckDisparitiesDevice(const UMat& D0, const UMat& D1, floa
 CV_32FC1 (D1 empty: D0 projected to the right view); view, hole mask and the view's
 disparity Ds (all of the image size, allocated here). */
 bool disparityFirstWarpDevice(const DeviceImages& im, const UMat& D0, const UMat& D1, double s, double colorThreshold,
-                              double gapThreshold, int interpolation, bool photometricHoles, bool fillInvalid,
-                              UMat& view, UMat& hole, UMat& viewDisparity);
+                              double gapThreshold, double mixedPixelThreshold, int interpolation,
+                              bool photometricHoles, bool fillInvalid, UMat& view, UMat& hole, UMat& viewDisparity);
 
 /** Forward splat of D (validated CV_32FC1) from `left` (source FROM_LEFT) or `right` to s:
 view, hole mask and projected disparity (all of the image size, allocated here). */

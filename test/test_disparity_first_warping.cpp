@@ -249,6 +249,7 @@ TEST(DisparityFirstWarping, CracksCloseDepthGapsStay)
     EXPECT_EQ(countNonZero(holes.row(1).colRange(2, 60)), 0);
     // without that, the invalid pixels project nothing: cracks of 1-2 px close, 3 px stay
     w->setFillInvalid(false);
+    w->setMixedPixelThreshold(0.0); // the depth steps below keep their edge pixels (see MixedPixels...)
     w->warp(I0, I1, D0, Mat(), 0.5, view, holes, Ds);
     // s = 0.5: x0 lands at x0 - 2 (d 4) and x0 - 6 (d 12)
     const uchar* h = holes.ptr<uchar>(1);
@@ -277,6 +278,110 @@ TEST(DisparityFirstWarping, CracksCloseDepthGapsStay)
     w->setGapThreshold(4.0);
     w->warp(I0, I1, D0c, Mat(), 0.5, view, holes, Ds);
     EXPECT_EQ(countNonZero(holes.row(1).colRange(2, 60)), 0);
+}
+
+/* setMixedPixelThreshold (default 6): the background pixel beside a nearer neighbour (a step
+   of more than the threshold) carries foreground colour in real images. It is neither
+   projected nor seen, so where only its camera sees the point the view has a hole there (for
+   HoleHandler's background fill), not a ghost of the foreground's colour. Rows of 64 px: the
+   background at d 2, a foreground at d 12 (or 6) on left columns 20..29, the left pixel 30 half
+   foreground colour; the right camera is blinded (invalid D1, no fill) where it would see that
+   point, so only the left camera could render it. */
+TEST(DisparityFirstWarping, MixedPixelsAreNeitherProjectedNorSeen)
+{
+    const Size size(64, 4);
+    auto background = [](int X) { return 100 + 2 * X; }; // colour of the background point at left x0 = X
+    for (float fg : { 12.f, 6.f })
+    {
+        SCOPED_TRACE(format("foreground d %g, step %g", fg, fg - 2.f));
+        Mat I0(size, CV_8UC1), I1(size, CV_8UC1), D0(size, CV_32F, Scalar(2.f)), D1(size, CV_32F, Scalar(2.f));
+        const int f1 = 20 - (int)fg, f2 = 30 - (int)fg; // the foreground in the right view
+        for (int x = 0; x < size.width; x++)
+        {
+            I0.col(x).setTo(Scalar(x >= 20 && x < 30 ? 20 : background(x)));
+            I1.col(x).setTo(Scalar(x >= f1 && x < f2 ? 20 : background(x + 2)));
+        }
+        I0.col(30).setTo(Scalar((20 + background(30)) / 2)); // the mixed pixel
+        D0.colRange(20, 30).setTo(fg);
+        D1.colRange(f1, f2).setTo(fg);
+        D1.colRange(24, 34).setTo(INVALID_DISPARITY); // the right camera does not see x0 = 30 (x1 = 28)
+        Ptr<DisparityFirstWarper> w = DisparityFirstWarper::create();
+        EXPECT_EQ(w->getMixedPixelThreshold(), 6.0);
+        w->setFillInvalid(false);
+        Mat view, holes, Ds;
+        // x0 = 30 (d 2) lands at 29 at s = 0.5; its neighbour x0 = 31 at 30
+        w->setMixedPixelThreshold(0.0);
+        w->warp(I0, I1, D0, D1, 0.5, view, holes, Ds);
+        EXPECT_EQ(holes.at<uchar>(1, 29), 0) << "off: the mixed pixel is rendered";
+        EXPECT_EQ(view.at<uchar>(1, 29), (20 + background(30)) / 2);
+        w->setMixedPixelThreshold(6.0);
+        w->warp(I0, I1, D0, D1, 0.5, view, holes, Ds);
+        EXPECT_EQ(holes.at<uchar>(1, 30), 0);
+        EXPECT_EQ(view.at<uchar>(1, 30), background(31)) << "the clean background beside it is rendered";
+        if (fg - 2.f > 6.f)
+        {
+            EXPECT_EQ(holes.at<uchar>(1, 29), 255) << "a step of 10 > 6: the mixed pixel leaves a hole";
+            EXPECT_EQ(Ds.at<float>(1, 29), INVALID_DISPARITY);
+        }
+        else
+        {
+            EXPECT_EQ(holes.at<uchar>(1, 29), 0) << "a step of 4 <= 6 is not a depth edge of mixed pixels";
+            EXPECT_EQ(view.at<uchar>(1, 29), (20 + background(30)) / 2);
+        }
+        // the foreground itself is rendered either way
+        EXPECT_EQ(countNonZero(holes.row(1).colRange(20 - (int)fg / 2, 30 - (int)fg / 2)), 0);
+    }
+}
+
+/* The true D0, D1 of the six 2005 scenes (unknown truth invalid, the default fill) through
+   DisparityFirstWarper + HoleHandler (FILL_FROM_VIEW_BACKGROUND), centre view: NRMSE all per
+   scene at most the measured value + 3 %, and the mixed-pixel rule is what brings the mean
+   from 1.113 (off) to 0.924 (doc/evaluation.md, "True disparities + our back end"). */
+TEST(DisparityFirstWarping, TrueMapsOfTheMiddleburyScenes)
+{
+    SKIP_WITHOUT_MIDDLEBURY("Art/view3.png");
+    struct TrueScene
+    {
+        const char *name, *d0, *d1;
+        double nrmseOn, nrmseOff; // measured, mixedPixelThreshold 6 and 0
+    };
+    const TrueScene scenes[] = { { "Art", "disp1.png", "disp5.png", 1.2776, 1.9781 },
+                                 { "Books", "disp1.png", "disp5.png", 0.6999, 0.7062 },
+                                 { "Dolls", "disp1.png", "disp5.png", 0.6532, 0.7509 },
+                                 { "Laundry", "disp1_.png", "disp5_.png", 1.2259, 1.2529 },
+                                 { "Moebius", "disp1.png", "disp5.png", 0.7469, 0.7607 },
+                                 { "Reindeer", "disp1.png", "disp5.png", 0.9389, 1.2283 } };
+    double meanOn = 0, meanOff = 0;
+    for (const TrueScene& sc : scenes)
+    {
+        const std::string dir = stereoview_test::middleburyDir() + "/" + sc.name + "/";
+        const Mat L = stereoview_io::readImage(dir + "view1.png"), C = stereoview_io::readImage(dir + "view3.png"),
+                  R = stereoview_io::readImage(dir + "view5.png");
+        const Mat g0 = stereoview_io::readGray(dir + sc.d0), g1 = stereoview_io::readGray(dir + sc.d1);
+        ASSERT_FALSE(L.empty() || C.empty() || R.empty() || g0.empty() || g1.empty()) << sc.name;
+        Mat D0 = g0 * 0.5, D1 = g1 * 0.5; // half size: stored value / 2
+        D0.setTo(INVALID_DISPARITY, g0 == 0); // unknown truth
+        D1.setTo(INVALID_DISPARITY, g1 == 0);
+        Ptr<DisparityFirstWarper> w = DisparityFirstWarper::create();
+        Ptr<HoleHandler> hh = HoleHandler::create();
+        hh->setFillMethod(HoleHandler::FILL_FROM_VIEW_BACKGROUND);
+        double e[2];
+        for (int on = 0; on < 2; on++)
+        {
+            w->setMixedPixelThreshold(on ? 6.0 : 0.0);
+            Mat view, holes, Ds;
+            w->warp(L, R, D0, D1, 0.5, view, holes, Ds);
+            hh->handle(L, R, 0.5, view, holes, Ds);
+            e[on] = computeNRMSE(view, C);
+        }
+        std::printf("true D0, D1 %-8s NRMSE all: mixed pixels kept %.4f, dropped %.4f\n", sc.name, e[0], e[1]);
+        EXPECT_LE(e[1], sc.nrmseOn * 1.03) << sc.name;
+        EXPECT_LE(e[0], sc.nrmseOff * 1.03) << sc.name;
+        meanOn += e[1] / 6;
+        meanOff += e[0] / 6;
+    }
+    EXPECT_LE(meanOn, 0.924 * 1.03);
+    EXPECT_GT(meanOff - meanOn, 0.15) << "the mixed-pixel rule no longer pays (measured 1.113 -> 0.924)";
 }
 
 /* setFillInvalid (default on): a run of invalid pixels takes the smaller of the valid
@@ -540,6 +645,19 @@ TEST(DisparityFirstWarping, BadInputIsRejected)
         EXPECT_NE(std::string(e.what()).find("interpolation = 0"), std::string::npos) << e.what();
     }
     EXPECT_EQ(w->getGapThreshold(), 2.0);
+    for (double bad : { -1.0, std::nan(""), std::numeric_limits<double>::infinity() })
+    {
+        try
+        {
+            w->setMixedPixelThreshold(bad);
+            ADD_FAILURE() << "mixedPixelThreshold " << bad << " accepted";
+        }
+        catch (const cv::Exception& e)
+        {
+            EXPECT_NE(std::string(e.what()).find("mixedPixelThreshold = "), std::string::npos) << e.what();
+        }
+    }
+    EXPECT_EQ(w->getMixedPixelThreshold(), 6.0);
 }
 
 TEST(DisparityFirstWarping, ReadWriteRoundTrip)
@@ -551,11 +669,14 @@ TEST(DisparityFirstWarping, ReadWriteRoundTrip)
     EXPECT_EQ(b->getGapThreshold(), 1.5);
     EXPECT_TRUE(b->getFillInvalid());
     EXPECT_FALSE(b->getPhotometricHoles());
+    EXPECT_EQ(b->getMixedPixelThreshold(), 6.0);
     a->setFillInvalid(false);
     a->setPhotometricHoles(true);
+    a->setMixedPixelThreshold(0.0);
     auto c = stereoview_test::roundTrip(*a);
     EXPECT_FALSE(c->getFillInvalid());
     EXPECT_TRUE(c->getPhotometricHoles());
+    EXPECT_EQ(c->getMixedPixelThreshold(), 0.0);
     EXPECT_EQ(b->getDefaultName(), "StereoView.DisparityFirstWarper");
     // a node of another algorithm is refused
     Ptr<HoleHandler> hh = HoleHandler::create();

@@ -76,6 +76,22 @@ __kernel void dfw_cross_check(__global const uchar* d0, int d0_step, int d0_offs
     fill_background(o1, W);
 }
 
+// ---- mixed pixels -----------------------------------------------------------------------------
+
+// One pixel per work-item: m = D without its mixed pixels (dropMixedPixels() of the CPU path): a
+// valid pixel with a valid row neighbour nearer by more than `jump` becomes invalid.
+__kernel void dfw_mixed_pixels(__global const uchar* d, int d_step, int d_offset, __global uchar* m, int m_step,
+                               int m_offset, int rows, int cols, float jump)
+{
+    const int x = get_global_id(0), y = get_global_id(1), W = cols;
+    if (x >= cols || y >= rows)
+        return;
+    __global const float* D = DROW(d, d_step, d_offset, y);
+    const float v = D[x];
+    const float l = x > 0 ? D[x - 1] : -1.f, r = x + 1 < W ? D[x + 1] : -1.f;
+    DROW(m, m_step, m_offset, y)[x] = v >= 0.f && (l - v > jump || r - v > jump) ? INVALID : v;
+}
+
 // ---- projection and crack closing -----------------------------------------------------------
 
 inline void zwrite(__global float* z, int W, int xi, float d)

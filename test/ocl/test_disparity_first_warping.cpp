@@ -18,11 +18,13 @@ struct DfwCase
     bool withD1;
     int interpolation;
     bool photometricHoles;
+    double mixedPixelThreshold = 6.0; // the default
 };
 inline void PrintTo(const DfwCase& c, std::ostream* os)
 {
     *os << c.channels << "ch_" << (c.depth == CV_8U ? "8U" : "32F") << "_s" << c.s << (c.withD1 ? "_D0D1" : "_D0")
-        << (c.interpolation == INTER_CUBIC ? "_cubic" : "_linear") << (c.photometricHoles ? "_photometric" : "");
+        << (c.interpolation == INTER_CUBIC ? "_cubic" : "_linear") << (c.photometricHoles ? "_photometric" : "")
+        << "_mixed" << c.mixedPixelThreshold;
 }
 
 class OCL_DisparityFirstWarping : public ::testing::TestWithParam<DfwCase> {};
@@ -42,8 +44,21 @@ TEST_P(OCL_DisparityFirstWarping, UMatMatchesMat)
     I1.convertTo(I1, p.depth);
     Ptr<DisparityFirstWarper> w = DisparityFirstWarper::create(p.photometricHoles ? 40.0 : 80.0, 2.0, p.interpolation);
     w->setPhotometricHoles(p.photometricHoles);
+    w->setMixedPixelThreshold(p.mixedPixelThreshold);
     Mat v, h, ds;
     w->warp(I0, I1, D0, p.withD1 ? D1 : Mat(), p.s, v, h, ds);
+    if (p.mixedPixelThreshold > 0.0 && p.s > 0.0 && p.s < 1.0 && p.withD1)
+    {
+        // the scene's depth steps (8 to 22 px) have mixed pixels, and with D0, D1 dropping them
+        // changes the view here (measured; with D0 alone the right map often renders the same
+        // colours where they were): the device rule is compared against the CPU's
+        Ptr<DisparityFirstWarper> off = DisparityFirstWarper::create(w->getColorThreshold(), 2.0, p.interpolation);
+        off->setPhotometricHoles(p.photometricHoles);
+        off->setMixedPixelThreshold(0.0);
+        Mat v0, h0;
+        off->warp(I0, I1, D0, p.withD1 ? D1 : Mat(), p.s, v0, h0);
+        EXPECT_GT(differingFraction(h0, h) + differingFraction(v0, v, 0.0), 0.0) << "no mixed pixel dropped";
+    }
 
     UMat uI0 = I0.getUMat(ACCESS_READ), uI1 = I1.getUMat(ACCESS_READ), uD0 = D0.getUMat(ACCESS_READ),
          uD1 = D1.getUMat(ACCESS_READ), uv, uh, uds;
@@ -79,7 +94,10 @@ INSTANTIATE_TEST_CASE_P(OCL, OCL_DisparityFirstWarping,
                                           // photometric holes (at the half-occlusions here)
                                           DfwCase{ 3, CV_8U, 0.5, true, INTER_CUBIC, true },
                                           DfwCase{ 1, CV_32F, 0.3, true, INTER_LINEAR, true },
-                                          DfwCase{ 3, CV_8U, 0.6, false, INTER_CUBIC, true }));
+                                          DfwCase{ 3, CV_8U, 0.6, false, INTER_CUBIC, true },
+                                          // mixed pixels kept (setMixedPixelThreshold(0))
+                                          DfwCase{ 3, CV_8U, 0.5, true, INTER_CUBIC, false, 0.0 },
+                                          DfwCase{ 1, CV_32F, 0.3, false, INTER_LINEAR, true, 0.0 }));
 
 // The left-right check on the device (estimated maps have inconsistent pixels): the checked maps
 // are the CPU's exactly (the same comparisons on the same floats, the same row fill).

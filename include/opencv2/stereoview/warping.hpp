@@ -76,7 +76,8 @@ public:
 /** @brief Disparity-first forward warping from both cameras (depth-image-based rendering).
 
 The forward path that reuses one pair of disparity maps for any number of views at the
-quality of a single view. Per view:
+quality of a single view. Per view (after removing the mixed pixels of D0 and D1 at depth
+edges, see setMixedPixelThreshold()):
 1. Projection: every left pixel x0 with a valid D0(x0) = d lands at the sub-pixel position
    xs = x0 - s*d, every right pixel x1 with a valid D1(x1) = d at xs = x1 + (1-s)*d. Two
    neighbours of one surface (disparities within `gapThreshold`, order kept) span a segment,
@@ -139,6 +140,17 @@ public:
     (crack closing), a camera whose disparity is within it of Ds sees the view pixel. */
     CV_WRAP virtual double getGapThreshold() const = 0;
     CV_WRAP virtual void setGapThreshold(double gapThreshold) = 0;
+    /** Mixed pixels at depth edges, in pixels of disparity (>= 0, default 6; 0 = off): a valid
+    pixel of D0 or D1 whose left or right neighbour on its row is nearer by more than this lies
+    on the background side of a depth edge, and its colour is partly the foreground's. It is
+    neither projected nor taken as seen by its camera: the other camera, or the hole handling
+    from the background, renders its place instead of a ghost contour of foreground colour beside
+    the foreground. Measured with the true D0, D1 of the six 2005 scenes and
+    HoleHandler::FILL_FROM_VIEW_BACKGROUND (mean NRMSE all / nonocc): off 1.113 / 0.555, 6 0.924 / 0.538
+    (thresholds 2 to 12: doc/evaluation.md); with estimated maps it changes forward views by
+    -0.7 % to +0.5 %. */
+    CV_WRAP virtual double getMixedPixelThreshold() const = 0;
+    CV_WRAP virtual void setMixedPixelThreshold(double mixedPixelThreshold) = 0;
     /** Left-right consistency check of D0 and D1 before projecting (default off; used only
     when D1 is given): a pixel whose match in the other view has a disparity further than
     `gapThreshold` from its own is rejected, and a rejected run on a row takes the smaller
