@@ -351,18 +351,21 @@ void fillInvalidRow(float* d, uchar* flag, int W)
 }
 
 /* Mixed pixels (DisparityFirstWarper::setMixedPixelThreshold): out = the row D with every valid
-   pixel that has a valid row neighbour nearer by more than `jump` made invalid. Such a pixel
-   lies on the background side of a depth edge, and its colour is partly the foreground's: it
-   is neither projected nor taken as seen by its camera, so that the other camera, or the hole
-   handling from the background, renders its place (no ghost contour beside the foreground). */
+   pixel that has a pixel nearer by more than `jump` within kEdgeRadius on its row made invalid.
+   Such a pixel lies on the background side of a depth edge, and its colour may be partly the
+   foreground's: it is neither projected nor taken as seen by its camera, so that the other
+   camera, or the hole handling from the background, renders its place (no ghost contour beside
+   the foreground). */
 void dropMixedPixels(const float* D, int W, float jump, float* out)
 {
     for (int x = 0; x < W; x++)
     {
         const float d = D[x];
-        const float l = x > 0 ? D[x - 1] : -1.f, r = x + 1 < W ? D[x + 1] : -1.f;
-        // invalid neighbours (< 0) are never nearer: d >= 0 > l - jump
-        out[x] = d >= 0.f && (l - d > jump || r - d > jump) ? INVALID_DISPARITY : d;
+        bool mixed = false;
+        // invalid pixels (< 0) are never nearer: d >= 0 > D - jump
+        for (int k = std::max(x - kEdgeRadius, 0); k <= std::min(x + kEdgeRadius, W - 1); k++)
+            mixed = mixed || D[k] - d > jump;
+        out[x] = d >= 0.f && mixed ? INVALID_DISPARITY : d;
     }
 }
 

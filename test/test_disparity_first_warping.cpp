@@ -282,8 +282,9 @@ TEST(DisparityFirstWarping, CracksCloseDepthGapsStay)
 
 /* setMixedPixelThreshold (default 6): the background pixel beside a nearer neighbour (a step
    of more than the threshold) carries foreground colour in real images. It is neither
-   projected nor seen, so where only its camera sees the point the view has a hole there (for
-   HoleHandler's background fill), not a ghost of the foreground's colour. Rows of 64 px: the
+   projected nor seen, nor is the next background pixel (2 px, the visibility test's edge
+   radius), so where only their camera sees them the view has holes there (for HoleHandler's
+   background fill), not a ghost of the foreground's colour. Rows of 64 px: the
    background at d 2, a foreground at d 12 (or 6) on left columns 20..29, the left pixel 30 half
    foreground colour; the right camera is blinded (invalid D1, no fill) where it would see that
    point, so only the left camera could render it. */
@@ -309,24 +310,30 @@ TEST(DisparityFirstWarping, MixedPixelsAreNeitherProjectedNorSeen)
         EXPECT_EQ(w->getMixedPixelThreshold(), 6.0);
         w->setFillInvalid(false);
         Mat view, holes, Ds;
-        // x0 = 30 (d 2) lands at 29 at s = 0.5; its neighbour x0 = 31 at 30
+        // x0 = 30, 31, 32 (d 2) land at 29, 30, 31 at s = 0.5
         w->setMixedPixelThreshold(0.0);
         w->warp(I0, I1, D0, D1, 0.5, view, holes, Ds);
         EXPECT_EQ(holes.at<uchar>(1, 29), 0) << "off: the mixed pixel is rendered";
         EXPECT_EQ(view.at<uchar>(1, 29), (20 + background(30)) / 2);
+        EXPECT_EQ(view.at<uchar>(1, 30), background(31));
         w->setMixedPixelThreshold(6.0);
         w->warp(I0, I1, D0, D1, 0.5, view, holes, Ds);
-        EXPECT_EQ(holes.at<uchar>(1, 30), 0);
-        EXPECT_EQ(view.at<uchar>(1, 30), background(31)) << "the clean background beside it is rendered";
+        EXPECT_EQ(holes.at<uchar>(1, 31), 0);
+        EXPECT_EQ(view.at<uchar>(1, 31), background(32)) << "the background beyond 2 px of the step is rendered";
         if (fg - 2.f > 6.f)
         {
-            EXPECT_EQ(holes.at<uchar>(1, 29), 255) << "a step of 10 > 6: the mixed pixel leaves a hole";
-            EXPECT_EQ(Ds.at<float>(1, 29), INVALID_DISPARITY);
+            // the two background pixels within 2 px of a step of 10 > 6 leave holes
+            for (int x = 29; x <= 30; x++)
+            {
+                EXPECT_EQ(holes.at<uchar>(1, x), 255) << "x = " << x;
+                EXPECT_EQ(Ds.at<float>(1, x), INVALID_DISPARITY) << "x = " << x;
+            }
         }
         else
         {
             EXPECT_EQ(holes.at<uchar>(1, 29), 0) << "a step of 4 <= 6 is not a depth edge of mixed pixels";
             EXPECT_EQ(view.at<uchar>(1, 29), (20 + background(30)) / 2);
+            EXPECT_EQ(view.at<uchar>(1, 30), background(31));
         }
         // the foreground itself is rendered either way
         EXPECT_EQ(countNonZero(holes.row(1).colRange(20 - (int)fg / 2, 30 - (int)fg / 2)), 0);
@@ -336,7 +343,7 @@ TEST(DisparityFirstWarping, MixedPixelsAreNeitherProjectedNorSeen)
 /* The true D0, D1 of the six 2005 scenes (unknown truth invalid, the default fill) through
    DisparityFirstWarper + HoleHandler (FILL_FROM_VIEW_BACKGROUND), centre view: NRMSE all per
    scene at most the measured value + 3 %, and the mixed-pixel rule is what brings the mean
-   from 1.113 (off) to 0.924 (doc/evaluation.md, "True disparities + our back end"). */
+   from 1.113 (off) to 0.912 (doc/evaluation.md, "True disparities + our back end"). */
 TEST(DisparityFirstWarping, TrueMapsOfTheMiddleburyScenes)
 {
     SKIP_WITHOUT_MIDDLEBURY("Art/view3.png");
@@ -345,12 +352,12 @@ TEST(DisparityFirstWarping, TrueMapsOfTheMiddleburyScenes)
         const char *name, *d0, *d1;
         double nrmseOn, nrmseOff; // measured, mixedPixelThreshold 6 and 0
     };
-    const TrueScene scenes[] = { { "Art", "disp1.png", "disp5.png", 1.2776, 1.9781 },
-                                 { "Books", "disp1.png", "disp5.png", 0.6999, 0.7062 },
-                                 { "Dolls", "disp1.png", "disp5.png", 0.6532, 0.7509 },
-                                 { "Laundry", "disp1_.png", "disp5_.png", 1.2259, 1.2529 },
-                                 { "Moebius", "disp1.png", "disp5.png", 0.7469, 0.7607 },
-                                 { "Reindeer", "disp1.png", "disp5.png", 0.9389, 1.2283 } };
+    const TrueScene scenes[] = { { "Art", "disp1.png", "disp5.png", 1.2131, 1.9781 },
+                                 { "Books", "disp1.png", "disp5.png", 0.7011, 0.7062 },
+                                 { "Dolls", "disp1.png", "disp5.png", 0.6718, 0.7509 },
+                                 { "Laundry", "disp1_.png", "disp5_.png", 1.2374, 1.2529 },
+                                 { "Moebius", "disp1.png", "disp5.png", 0.7619, 0.7607 },
+                                 { "Reindeer", "disp1.png", "disp5.png", 0.8843, 1.2283 } };
     double meanOn = 0, meanOff = 0;
     for (const TrueScene& sc : scenes)
     {
@@ -380,8 +387,8 @@ TEST(DisparityFirstWarping, TrueMapsOfTheMiddleburyScenes)
         meanOn += e[1] / 6;
         meanOff += e[0] / 6;
     }
-    EXPECT_LE(meanOn, 0.924 * 1.03);
-    EXPECT_GT(meanOff - meanOn, 0.15) << "the mixed-pixel rule no longer pays (measured 1.113 -> 0.924)";
+    EXPECT_LE(meanOn, 0.9116 * 1.03);
+    EXPECT_GT(meanOff - meanOn, 0.15) << "the mixed-pixel rule no longer pays (measured 1.113 -> 0.912)";
 }
 
 /* setFillInvalid (default on): a run of invalid pixels takes the smaller of the valid

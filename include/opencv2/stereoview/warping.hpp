@@ -141,14 +141,14 @@ public:
     CV_WRAP virtual double getGapThreshold() const = 0;
     CV_WRAP virtual void setGapThreshold(double gapThreshold) = 0;
     /** Mixed pixels at depth edges, in pixels of disparity (>= 0, default 6; 0 = off): a valid
-    pixel of D0 or D1 whose left or right neighbour on its row is nearer by more than this lies
-    on the background side of a depth edge, and its colour is partly the foreground's. It is
+    pixel of D0 or D1 with a pixel nearer by more than this within 2 px on its row lies on the
+    background side of a depth edge, and its colour may be partly the foreground's. It is
     neither projected nor taken as seen by its camera: the other camera, or the hole handling
     from the background, renders its place instead of a ghost contour of foreground colour beside
     the foreground. Measured with the true D0, D1 of the six 2005 scenes and
-    HoleHandler::FILL_FROM_VIEW_BACKGROUND (mean NRMSE all / nonocc): off 1.113 / 0.555, 6 0.924 / 0.538
-    (thresholds 2 to 12: doc/evaluation.md); with estimated maps it changes forward views by
-    -0.7 % to +0.5 %. */
+    HoleHandler::FILL_FROM_VIEW_BACKGROUND (mean NRMSE all / nonocc): off 1.113 / 0.555, 6 0.912 / 0.535
+    (other thresholds and a 1 px reach: doc/evaluation.md); with estimated maps it changes the
+    synthesizer's forward views by -0.7 % to +0.3 % (all) and -0.4 % to +1.0 % (nonocc). */
     CV_WRAP virtual double getMixedPixelThreshold() const = 0;
     CV_WRAP virtual void setMixedPixelThreshold(double mixedPixelThreshold) = 0;
     /** Left-right consistency check of D0 and D1 before projecting (default off; used only
