@@ -358,15 +358,31 @@ void fillInvalidRow(float* d, uchar* flag, int W)
    the foreground). */
 void dropMixedPixels(const float* D, int W, float jump, float* out)
 {
-    for (int x = 0; x < W; x++)
-    {
+    CV_StaticAssert(kEdgeRadius == 2, "dropMixedPixels: the vector loop is unrolled for kEdgeRadius = 2");
+    // the nearest (largest) disparity within kEdgeRadius decides; invalid pixels (< 0) are never
+    // nearer: d >= 0 > D - jump
+    auto scalarAt = [&](int x) {
         const float d = D[x];
-        bool mixed = false;
-        // invalid pixels (< 0) are never nearer: d >= 0 > D - jump
+        float m = d;
         for (int k = std::max(x - kEdgeRadius, 0); k <= std::min(x + kEdgeRadius, W - 1); k++)
-            mixed = mixed || D[k] - d > jump;
-        out[x] = d >= 0.f && mixed ? INVALID_DISPARITY : d;
+            m = std::max(m, D[k]);
+        out[x] = d >= 0.f && m - d > jump ? INVALID_DISPARITY : d;
+    };
+    int x = 0;
+    for (; x < std::min(kEdgeRadius, W); x++)
+        scalarAt(x);
+#if CV_SIMD
+    const int VL = v_float32::nlanes;
+    const v_float32 vjump = vx_setall_f32(jump), vzero = vx_setzero_f32(), vinv = vx_setall_f32(INVALID_DISPARITY);
+    for (; x + VL + kEdgeRadius <= W; x += VL)
+    {
+        const v_float32 d = vx_load(D + x);
+        const v_float32 m = v_max(v_max(v_max(vx_load(D + x - 2), vx_load(D + x - 1)), v_max(vx_load(D + x + 1), vx_load(D + x + 2))), d);
+        v_store(out + x, v_select((d >= vzero) & (m - d > vjump), vinv, d));
     }
+#endif
+    for (; x < W; x++)
+        scalarAt(x);
 }
 
 #if CV_SIMD
