@@ -79,7 +79,8 @@ __kernel void dfw_cross_check(__global const uchar* d0, int d0_step, int d0_offs
 // ---- mixed pixels -----------------------------------------------------------------------------
 
 // One pixel per work-item: m = D without its mixed pixels (dropMixedPixels() of the CPU path): a
-// valid pixel with a valid row neighbour nearer by more than `jump` becomes invalid.
+// valid pixel with a pixel nearer by more than `jump` within EDGE_RADIUS on its row becomes
+// invalid (the largest disparity there decides; invalid pixels are never nearer).
 __kernel void dfw_mixed_pixels(__global const uchar* d, int d_step, int d_offset, __global uchar* m, int m_step,
                                int m_offset, int rows, int cols, float jump)
 {
@@ -88,8 +89,10 @@ __kernel void dfw_mixed_pixels(__global const uchar* d, int d_step, int d_offset
         return;
     __global const float* D = DROW(d, d_step, d_offset, y);
     const float v = D[x];
-    const float l = x > 0 ? D[x - 1] : -1.f, r = x + 1 < W ? D[x + 1] : -1.f;
-    DROW(m, m_step, m_offset, y)[x] = v >= 0.f && (l - v > jump || r - v > jump) ? INVALID : v;
+    float near = v;
+    for (int k = max(x - EDGE_RADIUS, 0); k <= min(x + EDGE_RADIUS, W - 1); k++)
+        near = max(near, D[k]);
+    DROW(m, m_step, m_offset, y)[x] = v >= 0.f && near - v > jump ? INVALID : v;
 }
 
 // ---- projection and crack closing -----------------------------------------------------------
