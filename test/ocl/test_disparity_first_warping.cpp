@@ -18,7 +18,7 @@ struct DfwCase
     bool withD1;
     int interpolation;
     bool photometricHoles;
-    double mixedPixelThreshold = 6.0; // the default
+    double mixedPixelThreshold; // 6: the default (no member initialiser: an aggregate in C++11)
 };
 inline void PrintTo(const DfwCase& c, std::ostream* os)
 {
@@ -82,19 +82,19 @@ TEST_P(OCL_DisparityFirstWarping, UMatMatchesMat)
 }
 
 INSTANTIATE_TEST_CASE_P(OCL, OCL_DisparityFirstWarping,
-                        ::testing::Values(DfwCase{ 3, CV_8U, 0.5, true, INTER_CUBIC, false },
-                                          DfwCase{ 3, CV_8U, 0.3, true, INTER_CUBIC, false },
-                                          DfwCase{ 3, CV_8U, 0.7, false, INTER_CUBIC, false },
-                                          DfwCase{ 3, CV_32F, 0.5, true, INTER_LINEAR, false },
-                                          DfwCase{ 1, CV_8U, 0.25, true, INTER_LINEAR, false },
-                                          DfwCase{ 1, CV_32F, 0.5, false, INTER_CUBIC, false },
-                                          DfwCase{ 3, CV_8U, 0.0, true, INTER_CUBIC, false },
-                                          DfwCase{ 3, CV_8U, 1.0, true, INTER_CUBIC, false },
-                                          DfwCase{ 3, CV_8U, 1.0, false, INTER_LINEAR, false },
+                        ::testing::Values(DfwCase{ 3, CV_8U, 0.5, true, INTER_CUBIC, false, 6.0 },
+                                          DfwCase{ 3, CV_8U, 0.3, true, INTER_CUBIC, false, 6.0 },
+                                          DfwCase{ 3, CV_8U, 0.7, false, INTER_CUBIC, false, 6.0 },
+                                          DfwCase{ 3, CV_32F, 0.5, true, INTER_LINEAR, false, 6.0 },
+                                          DfwCase{ 1, CV_8U, 0.25, true, INTER_LINEAR, false, 6.0 },
+                                          DfwCase{ 1, CV_32F, 0.5, false, INTER_CUBIC, false, 6.0 },
+                                          DfwCase{ 3, CV_8U, 0.0, true, INTER_CUBIC, false, 6.0 },
+                                          DfwCase{ 3, CV_8U, 1.0, true, INTER_CUBIC, false, 6.0 },
+                                          DfwCase{ 3, CV_8U, 1.0, false, INTER_LINEAR, false, 6.0 },
                                           // photometric holes (at the half-occlusions here)
-                                          DfwCase{ 3, CV_8U, 0.5, true, INTER_CUBIC, true },
-                                          DfwCase{ 1, CV_32F, 0.3, true, INTER_LINEAR, true },
-                                          DfwCase{ 3, CV_8U, 0.6, false, INTER_CUBIC, true },
+                                          DfwCase{ 3, CV_8U, 0.5, true, INTER_CUBIC, true, 6.0 },
+                                          DfwCase{ 1, CV_32F, 0.3, true, INTER_LINEAR, true, 6.0 },
+                                          DfwCase{ 3, CV_8U, 0.6, false, INTER_CUBIC, true, 6.0 },
                                           // mixed pixels kept (setMixedPixelThreshold(0))
                                           DfwCase{ 3, CV_8U, 0.5, true, INTER_CUBIC, false, 0.0 },
                                           DfwCase{ 1, CV_32F, 0.3, false, INTER_LINEAR, true, 0.0 }));
