@@ -26,9 +26,10 @@ void fillInvalidDisparities(Mat& D)
 
 //! DisparityFirstWarper::warp() on the host, the widest compiled variant this CPU runs (see
 //! disparity_first_warping.simd.hpp).
-static void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Mat& D1, double s,
-                                  float colorThreshold, float gapThreshold, float mixedPixelThreshold, bool cubic,
-                                  bool photometricHoles, bool fillRightOnly, Mat& view, Mat& H, Mat& Ds)
+static void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Mat& D1,
+                                  const std::vector<double>& s, float colorThreshold, float gapThreshold,
+                                  float mixedPixelThreshold, bool cubic, bool photometricHoles, bool fillRightOnly,
+                                  std::vector<Mat>& view, std::vector<Mat>& H, std::vector<Mat>& Ds)
 {
     CV_CPU_DISPATCH(disparityFirstWarpCpu,
                     (I0, I1, D0, D1, s, colorThreshold, gapThreshold, mixedPixelThreshold, cubic, photometricHoles,
@@ -300,9 +301,10 @@ public:
             if (!D1.empty() && Ds.data == D1.data) D1 = D1.clone();
         }
 
-        detail::disparityFirstWarpCpu(I0, I1, D0, D1, s, (float)colorThreshold_, (float)gapThreshold_,
-                                      (float)mixedPixelThreshold_, interpolation_ == INTER_CUBIC, photometricHoles_,
-                                      fillInvalid_, view, H, Ds);
+        std::vector<Mat> views(1, view), holes(1, H), disparities(1, Ds);
+        detail::disparityFirstWarpCpu(I0, I1, D0, D1, std::vector<double>(1, s), (float)colorThreshold_,
+                                      (float)gapThreshold_, (float)mixedPixelThreshold_, interpolation_ == INTER_CUBIC,
+                                      photometricHoles_, fillInvalid_, views, holes, disparities);
     }
 
     STEREOVIEW_IMPL_PROPERTY_CHECKED(double, ColorThreshold, colorThreshold_, checkColorThreshold(value))
@@ -341,6 +343,38 @@ private:
 };
 
 } // namespace
+
+namespace detail {
+void disparityFirstWarpViews(InputArray left, InputArray right, const Mat& D0, const Mat& D1,
+                             const std::vector<double>& s, const DisparityFirstWarper& w, std::vector<Mat>& views,
+                             std::vector<Mat>& holes, std::vector<Mat>& viewDisparities)
+{
+    const size_t n = s.size();
+    views.resize(n);
+    holes.resize(n);
+    viewDisparities.resize(n);
+    if (w.getFillInvalid() || w.getCrossCheck() || D1.empty() || D0.type() != CV_32FC1 || D1.type() != CV_32FC1)
+    {
+        // maps the warper changes first, or not the checked float pair: one public call per view
+        for (size_t i = 0; i < n; i++)
+            w.warp(left, right, D0, D1, s[i], views[i], holes[i], viewDisparities[i]);
+        return;
+    }
+    checkImagePair(left, right);
+    const Mat I0 = left.getMat(), I1 = right.getMat();
+    CV_Assert(D0.size() == I0.size() && D1.size() == I0.size());
+    for (size_t i = 0; i < n; i++)
+    {
+        checkViewPosition(s[i]);
+        views[i].create(I0.size(), I0.type());
+        holes[i].create(I0.size(), CV_8UC1);
+        viewDisparities[i].create(I0.size(), CV_32FC1);
+    }
+    disparityFirstWarpCpu(I0, I1, D0, D1, s, (float)w.getColorThreshold(), (float)w.getGapThreshold(),
+                          (float)w.getMixedPixelThreshold(), w.getInterpolation() == INTER_CUBIC,
+                          w.getPhotometricHoles(), false, views, holes, viewDisparities);
+}
+} // namespace detail
 
 Ptr<DisparityFirstWarper> DisparityFirstWarper::create(double colorThreshold, double gapThreshold, int interpolation)
 {

@@ -21,14 +21,18 @@ void crossCheckDisparities(Mat& D0, Mat& D1, float gap);
 //! fillInvalidDisparities() (warping.hpp): runs of invalid pixels of a CV_32FC1 map take the background neighbour.
 void fillInvalidDisparities(Mat& D);
 
-/** DisparityFirstWarper::warp() on the host, after the left-right check: view (of I0's type),
-hole mask (CV_8UC1) and, unless Ds is empty, the view's disparity Ds (CV_32FC1) of the pair
-I0, I1 through the CV_32FC1 maps D0 and D1 (D1 empty: D0 projected to the right view), all of
-one size and allocated by the caller. fillRightOnly (D1 empty): the pixels of the right view
-that D0 does not describe take the background neighbour, and the right camera projects them. */
-void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Mat& D1, double s,
+/** DisparityFirstWarper::warp() on the host, after the left-right check, for the views at the
+positions s[i]: view[i] (of I0's type), hole mask H[i] (CV_8UC1) and, unless Ds[i] is empty, the
+view's disparity Ds[i] (CV_32FC1) of the pair I0, I1 through the CV_32FC1 maps D0 and D1 (D1
+empty: D0 projected to the right view), all of one size and allocated by the caller. What does
+not depend on s (the right map from D0, the maps without their mixed pixels, the float planes
+of the images, the maps' window maxima) is made once per row for all the views. fillRightOnly
+(D1 empty): the pixels of the right view that D0 does not describe take the background
+neighbour, and the right camera projects them. */
+void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Mat& D1, const std::vector<double>& s,
                            float colorThreshold, float gapThreshold, float mixedPixelThreshold, bool cubic,
-                           bool photometricHoles, bool fillRightOnly, Mat& view, Mat& H, Mat& Ds);
+                           bool photometricHoles, bool fillRightOnly, std::vector<Mat>& view, std::vector<Mat>& H,
+                           std::vector<Mat>& Ds);
 
 #ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
 namespace {
@@ -572,24 +576,29 @@ void fillInvalidDisparities(Mat& D)
     });
 }
 
-void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Mat& D1, double s,
+void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Mat& D1, const std::vector<double>& s,
                            float colorThreshold, float gapThreshold, float mixedPixelThreshold, bool cubic,
-                           bool photometricHoles, bool fillRightOnly, Mat& view, Mat& H, Mat& Ds)
+                           bool photometricHoles, bool fillRightOnly, std::vector<Mat>& view, std::vector<Mat>& H,
+                           std::vector<Mat>& Ds)
 {
     static const float gray[1] = { 1.f };
     static const float luma[3] = { kLumaB, kLumaG, kLumaR };
-    const int W = I0.cols, type = I0.type();
+    const int W = I0.cols, type = I0.type(), nViews = (int)s.size();
+    CV_Assert(view.size() == s.size() && H.size() == s.size() && Ds.size() == s.size());
     const bool haveD1 = !D1.empty();
     Params p;
     p.W = W;
     p.cn = CV_MAT_CN(type);
-    p.s = (float)s;
+    p.s = 0.f; // per view below
     p.l = colorThreshold;
     p.gap = gapThreshold;
     p.g = p.cn == 1 ? gray : luma;
     p.cubic = cubic;
     p.photometricHoles = photometricHoles;
     const bool is8u = CV_MAT_DEPTH(type) == CV_8U;
+    bool between = false; // a view that is neither camera
+    for (double v : s)
+        between = between || (v != 0.0 && v != 1.0);
 
     const int cn = p.cn;
     // D1 empty: the right camera's disparity is D0 projected to s = 1; with fillRightOnly its
@@ -633,18 +642,21 @@ void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Ma
                     fillInvalidRow(rbuf.data(), unknown.data(), W);
                 d1 = rbuf.data();
             }
-            if (s == 0.0 || s == 1.0)
-            {
-                // the view is one of the cameras: its image, its disparity (exact)
-                const bool l = s == 0.0;
-                const Mat& I = l ? I0 : I1;
-                const float* d = l ? d0 : d1;
-                std::memcpy(view.ptr(y), I.ptr(y), (size_t)W * I.elemSize());
-                std::memset(H.ptr(y), 0, W);
-                if (!Ds.empty())
-                    std::memcpy(Ds.ptr(y), d, W * sizeof(float));
+            for (int v = 0; v < nViews; v++)
+                if (s[v] == 0.0 || s[v] == 1.0)
+                {
+                    // the view is one of the cameras: its image, its disparity (exact)
+                    const bool l = s[v] == 0.0;
+                    const Mat& I = l ? I0 : I1;
+                    const float* d = l ? d0 : d1;
+                    std::memcpy(view[v].ptr(y), I.ptr(y), (size_t)W * I.elemSize());
+                    std::memset(H[v].ptr(y), 0, W);
+                    if (!Ds[v].empty())
+                        std::memcpy(Ds[v].ptr(y), d, W * sizeof(float));
+                }
+            if (!between)
                 continue;
-            }
+            // the row's data of every view between the cameras
             if (mixed)
             {
                 // both cameras' maps without their mixed pixels, for the projection and the texture
@@ -653,12 +665,6 @@ void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Ma
                 d0 = mbuf.data();
                 d1 = mbuf.data() + W;
             }
-            std::fill(zbuf.begin(), zbuf.end(), INVALID_DISPARITY);
-            projectRow(d0, W, -p.s, p.gap, z, proj);
-            if (projectD1)
-                projectRow(d1, W, 1.f - p.s, p.gap, z, proj);
-            closeCracks(z, W, p.gap);
-            int x0 = 0;
 #if CV_SIMD
             if (is8u)
             {
@@ -672,20 +678,34 @@ void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Ma
             }
             windowMax(d0, W, mx0);
             windowMax(d1, W, mx1);
-            x0 = textureRowSimd(p, Lp, Rp, d0, d1, mx0, mx1, z, Op, H.ptr<uchar>(y));
-            if (is8u)
-                storePlanes(Op, cn, x0, view.ptr<uchar>(y));
-            else
-                storePlanes(Op, cn, x0, view.ptr<float>(y));
 #endif
-            if (is8u)
-                textureRow<uchar>(p, I0.ptr<uchar>(y), I1.ptr<uchar>(y), d0, d1, z, view.ptr<uchar>(y),
-                                  H.ptr<uchar>(y), x0);
-            else
-                textureRow<float>(p, I0.ptr<float>(y), I1.ptr<float>(y), d0, d1, z, view.ptr<float>(y),
-                                  H.ptr<uchar>(y), x0);
-            if (!Ds.empty())
-                std::memcpy(Ds.ptr(y), z, W * sizeof(float));
+            for (int v = 0; v < nViews; v++)
+            {
+                if (s[v] == 0.0 || s[v] == 1.0)
+                    continue;
+                Params pv = p;
+                pv.s = (float)s[v];
+                uchar* h = H[v].ptr<uchar>(y);
+                std::fill(zbuf.begin(), zbuf.end(), INVALID_DISPARITY);
+                projectRow(d0, W, -pv.s, pv.gap, z, proj);
+                if (projectD1)
+                    projectRow(d1, W, 1.f - pv.s, pv.gap, z, proj);
+                closeCracks(z, W, pv.gap);
+                int x0 = 0;
+#if CV_SIMD
+                x0 = textureRowSimd(pv, Lp, Rp, d0, d1, mx0, mx1, z, Op, h);
+                if (is8u)
+                    storePlanes(Op, cn, x0, view[v].ptr<uchar>(y));
+                else
+                    storePlanes(Op, cn, x0, view[v].ptr<float>(y));
+#endif
+                if (is8u)
+                    textureRow<uchar>(pv, I0.ptr<uchar>(y), I1.ptr<uchar>(y), d0, d1, z, view[v].ptr<uchar>(y), h, x0);
+                else
+                    textureRow<float>(pv, I0.ptr<float>(y), I1.ptr<float>(y), d0, d1, z, view[v].ptr<float>(y), h, x0);
+                if (!Ds[v].empty())
+                    std::memcpy(Ds[v].ptr(y), z, W * sizeof(float));
+            }
         }
     });
 }

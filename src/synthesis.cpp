@@ -90,7 +90,7 @@ public:
                 return true;
             }))
         {
-            CpuPath path(*this, left, right, 1, holeMask);
+            CpuPath path(*this, left, right, positions, holeMask);
             runChain(path, positions, reusesDisparity());
             path.views[0].copyTo(view);
             if (disparity.needed())
@@ -132,7 +132,7 @@ public:
                 return true;
             }))
         {
-            CpuPath path(*this, left, right, (int)positions.size(), noArray());
+            CpuPath path(*this, left, right, positions, noArray());
             runChain(path, positions, reusesDisparity());
             views.create((int)positions.size(), 1, left.type());
             views.assign(path.views); // copies into a std::vector<Mat> or std::vector<UMat>
@@ -227,6 +227,7 @@ private:
         Mat checkedD0, checkedD1; // disparity-first mode: D, D1 after the left-right check
         Mat hole, viewDisparity;
         std::vector<Mat> views;
+        std::vector<Mat> holes, viewDisparities; // disparity-first mode: every view's, warped at once
     };
     /** The CPU path: the stages through their objects on Mat, the times summed into the
     synthesizer's. Views are kept (in CpuBuffers) until the caller copies them out. */
@@ -239,12 +240,15 @@ private:
         std::vector<Mat>& views;
         int guide = -1; // the image whose guide data the aggregator holds (FrontEndGuide), -1 none
 
-        CpuPath(ViewSynthesizerImpl& owner, InputArray l, InputArray r, int n, OutputArray holes)
+        const std::vector<double>& positions;
+
+        CpuPath(ViewSynthesizerImpl& owner, InputArray l, InputArray r, const std::vector<double>& pos,
+                OutputArray holes)
             : vs(owner), left(l), right(r), holesBefore(holes), D(owner.cpu_.D), D1(owner.cpu_.D1),
               checkedD0(owner.cpu_.checkedD0), checkedD1(owner.cpu_.checkedD1), hole(owner.cpu_.hole),
-              viewDisparity(owner.cpu_.viewDisparity), views(owner.cpu_.views)
+              viewDisparity(owner.cpu_.viewDisparity), views(owner.cpu_.views), positions(pos)
         {
-            views.resize(n);
+            views.resize(pos.size());
         }
         bool frontEnd(double s)
         {
@@ -270,17 +274,29 @@ private:
         bool render(int i, double s)
         {
             int64 t = getTickCount();
+            Mat* h = &hole;
+            Mat* vd = &viewDisparity;
             if (vs.mode_ == FORWARD_WARPING)
                 vs.forward_->warp(left, right, D, s, views[i], hole, viewDisparity);
             else if (vs.mode_ == DISPARITY_FIRST_WARPING)
-                vs.twoSided_->warp(left, right, checkedD0, checkedD1, s, views[i], hole, viewDisparity);
+            {
+                // every view in one pass over the rows (the row data that does not depend on s
+                // once per frame), then hole handling view by view
+                std::vector<Mat>& holes = vs.cpu_.holes;
+                std::vector<Mat>& disparities = vs.cpu_.viewDisparities;
+                if (i == 0)
+                    disparityFirstWarpViews(left, right, checkedD0, checkedD1, positions, *vs.twoSided_, views, holes,
+                                            disparities);
+                h = &holes[i];
+                vd = &disparities[i];
+            }
             else
                 vs.inverse_->warp(left, right, D, s, views[i], hole, viewDisparity);
             vs.times_.warping += elapsedMs(t);
             t = getTickCount();
             if (i == 0 && holesBefore.needed())
-                hole.copyTo(holesBefore);
-            vs.holes_->handle(left, right, s, views[i], hole, viewDisparity); // fills viewDisparity too
+                h->copyTo(holesBefore);
+            vs.holes_->handle(left, right, s, views[i], *h, *vd); // fills the view's disparity too
             vs.times_.holeHandling += elapsedMs(t);
             return true;
         }

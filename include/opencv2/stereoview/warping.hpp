@@ -117,7 +117,9 @@ OpenCL: with `UMat` images, disparities (`CV_32FC1`) and view, and cv::ocl::useO
 warp() runs on the device (src/opencl/disparity_first_warping.cl: the check and the projection a
 row per work-item, the CPU's row code; the texture a pixel per work-item); `CV_16SC1` maps take
 the CPU path. ViewSynthesizer's #DISPARITY_FIRST_WARPING on `UMat` estimates D0 and D1, checks
-them and renders every view on the device. */
+them and renders every view on the device; on the CPU its synthesizeViews() renders all the views
+in one pass over the rows, so that what does not depend on s (the maps without their mixed
+pixels, the images as float rows) is made once per frame. */
 class CV_EXPORTS_W DisparityFirstWarper : public Warper
 {
 public:
