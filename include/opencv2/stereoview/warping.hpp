@@ -119,7 +119,9 @@ row per work-item, the CPU's row code; the texture a pixel per work-item); `CV_1
 the CPU path. ViewSynthesizer's #DISPARITY_FIRST_WARPING on `UMat` estimates D0 and D1, checks
 them and renders every view on the device; on the CPU its synthesizeViews() renders all the views
 in one pass over the rows, so that what does not depend on s (the maps without their mixed
-pixels, the images as float rows) is made once per frame. */
+pixels, the images as float rows) is made once per frame; it then holds every view's hole mask
+and disparity until that view's hole handling (5 bytes per pixel and view: 10 MiB a view at
+1920x1080). */
 class CV_EXPORTS_W DisparityFirstWarper : public Warper
 {
 public:
