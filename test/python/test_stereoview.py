@@ -109,6 +109,13 @@ class StereoviewTest(unittest.TestCase):
         self.assertTrue(w.getFillInvalid())
         w.setPhotometricHoles(True)
         self.assertTrue(w.getPhotometricHoles())
+        self.assertEqual(w.getMixedPixelThreshold(), 6.0)  # mixed pixels at depth edges dropped
+        w.setMixedPixelThreshold(0.0)
+        self.assertEqual(w.getMixedPixelThreshold(), 0.0)
+        with self.assertRaises(cv.error) as ctx:
+            w.setMixedPixelThreshold(-1.0)
+        self.assertIn('mixedPixelThreshold', str(ctx.exception))
+        w.setMixedPixelThreshold(6.0)
         view, holes, vd = w.warp(self.small_left, self.small_right, d, d, 0.5)
         self.assertEqual(view.shape, self.small_left.shape)
         self.assertGreater(np.count_nonzero(holes), 0)  # a wrong disparity: photometric holes
