@@ -157,8 +157,8 @@ bool disparityFirstWarpDevice(const DeviceImages& im, const UMat& D0, const UMat
 static bool ocl_disparityFirstWarp(InputArray left, InputArray right, InputArray leftDisparity,
                                    InputArray rightDisparity, double s, double l, double gap,
                                    double mixedPixelThreshold, int interpolation, bool fillInvalid, bool crossCheck,
-                                   bool photometricHoles, OutputArray _view,
-                                   OutputArray _holeMask, OutputArray _viewDisparity)
+                                   bool photometricHoles, OutputArray _view, OutputArray _holeMask,
+                                   OutputArray _viewDisparity)
 {
     const UMat D0 = leftDisparity.getUMat(), D1 = rightDisparity.empty() ? UMat() : rightDisparity.getUMat();
     if (!deviceDisparityLooksValid(D0, left.cols()) || (!D1.empty() && !deviceDisparityLooksValid(D1, left.cols())))
@@ -263,8 +263,7 @@ public:
                        leftDisparity.size() == size && (!haveD1 || rightDisparity.size() == size),
                    detail::ocl_disparityFirstWarp(left, right, leftDisparity, rightDisparity, s, colorThreshold_,
                                                   gapThreshold_, mixedPixelThreshold_, interpolation_, fillInvalid_,
-                                                  crossCheck_,
-                                                  photometricHoles_, _view, _holeMask, _viewDisparity))
+                                                  crossCheck_, photometricHoles_, _view, _holeMask, _viewDisparity))
         // float copies kept per thread between calls: a fresh 0.7 MiB map per call and view cost
         // ~1.5 ms of page faults at Teddy size on the 2-core VM
         // (disparityFirstWarpCpu reads them on other threads: it gets the headers D0, D1, not these)

@@ -381,7 +381,9 @@ void dropMixedPixels(const float* D, int W, float jump, float* out)
     for (; x + VL + kEdgeRadius <= W; x += VL)
     {
         const v_float32 d = vx_load(D + x);
-        const v_float32 m = v_max(v_max(v_max(vx_load(D + x - 2), vx_load(D + x - 1)), v_max(vx_load(D + x + 1), vx_load(D + x + 2))), d);
+        const v_float32 m = v_max(v_max(v_max(vx_load(D + x - 2), vx_load(D + x - 1)),
+                                        v_max(vx_load(D + x + 1), vx_load(D + x + 2))),
+                                  d);
         v_store(out + x, v_select((d >= vzero) & (m - d > vjump), vinv, d));
     }
 #endif
