@@ -71,8 +71,7 @@ bool crossCheckDisparitiesDevice(const UMat& D0, const UMat& D1, float gap, UMat
         .run(D0.rows, 0); // a row per work-item
 }
 
-//! m = D without its mixed pixels (setMixedPixelThreshold), a pixel per work-item.
-static bool dropMixedPixelsDevice(const UMat& D, float jump, UMat& m)
+bool dropMixedPixelsDevice(const UMat& D, float jump, UMat& m)
 {
     m.create(D.size(), CV_32FC1);
     Launch l("dfw_mixed_pixels", ocl::stereoview::disparity_first_warping_oclsrc, disparityFirstOpts(1, CV_32F, INTER_LINEAR));

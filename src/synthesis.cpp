@@ -307,6 +307,7 @@ private:
     {
         UMat D, hole, viewDisparity;
         UMat D1, checkedD0, checkedD1; // disparity-first mode
+        UMat mixedD0, mixedD1;         // disparity-first mode: the checked maps without their mixed pixels
     };
 
     /** The device path: the pair converted once, the stages' device functions on buffers kept
@@ -360,6 +361,11 @@ private:
                 if (!crossCheckDisparitiesDevice(buf.D, buf.D1, (float)vs.twoSided_->getGapThreshold(), buf.checkedD0,
                                                  buf.checkedD1))
                     return false;
+                // the maps without their mixed pixels once per frame, not once per view
+                const float jump = (float)vs.twoSided_->getMixedPixelThreshold();
+                if (jump > 0.f && (!dropMixedPixelsDevice(buf.checkedD0, jump, buf.mixedD0) ||
+                                   !dropMixedPixelsDevice(buf.checkedD1, jump, buf.mixedD1)))
+                    return false;
                 ocl::finish();
                 st.refinement += elapsedMs(t);
             }
@@ -378,10 +384,14 @@ private:
             else if (vs.mode_ == DISPARITY_FIRST_WARPING)
             {
                 const DisparityFirstWarper& w = *vs.twoSided_;
-                if (!disparityFirstWarpDevice(im, buf.checkedD0, buf.checkedD1, s, w.getColorThreshold(),
-                                              w.getGapThreshold(), w.getMixedPixelThreshold(), w.getInterpolation(),
-                                              w.getPhotometricHoles(),
-                                              w.getFillInvalid(), view, buf.hole, buf.viewDisparity))
+                // between the cameras the frame's maps without their mixed pixels (the same maps the
+                // warper would make); at s = 0, 1 the checked maps, which that view returns
+                const bool premixed = w.getMixedPixelThreshold() > 0.0 && s > 0.0 && s < 1.0;
+                if (!disparityFirstWarpDevice(im, premixed ? buf.mixedD0 : buf.checkedD0,
+                                              premixed ? buf.mixedD1 : buf.checkedD1, s, w.getColorThreshold(),
+                                              w.getGapThreshold(), premixed ? 0.0 : w.getMixedPixelThreshold(),
+                                              w.getInterpolation(), w.getPhotometricHoles(), w.getFillInvalid(), view,
+                                              buf.hole, buf.viewDisparity))
                     return false;
             }
             else

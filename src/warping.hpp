@@ -41,6 +41,9 @@ CV_EXPORTS bool fillInvalidDisparitiesDevice(const UMat& D, UMat& f);
 //! crossCheckDisparities() on the device: c0, c1 = the checked D0, D1 (CV_32FC1, validated).
 CV_EXPORTS bool crossCheckDisparitiesDevice(const UMat& D0, const UMat& D1, float gap, UMat& c0, UMat& c1);
 
+//! m = the CV_32FC1 map D without its mixed pixels (DisparityFirstWarper::setMixedPixelThreshold), on the device.
+bool dropMixedPixelsDevice(const UMat& D, float jump, UMat& m);
+
 /** DisparityFirstWarper::warp() of the pair `im` on the device, without the left-right check
 (the caller runs crossCheckDisparitiesDevice() once per pair of maps): D0, D1 validated
 CV_32FC1 (D1 empty: D0 projected to the right view); view, hole mask and the view's
