@@ -132,10 +132,36 @@ public:
                 return true;
             }))
         {
-            CpuPath path(*this, left, right, positions, noArray());
+            // a std::vector<Mat> whose views alias no input is rendered into directly; anything
+            // else gets the synthesizer's buffers copied in
+            const int n = (int)positions.size();
+            std::vector<Mat> out; // headers of the caller's views (their buffers)
+            bool direct = views.kind() == _InputArray::STD_VECTOR_MAT;
+            if (direct)
+            {
+                const Mat L = left.getMat(), R = right.getMat();
+                views.create(n, 1, left.type());
+                for (int i = 0; i < n; i++)
+                {
+                    views.create(L.size(), L.type(), i);
+                    out.push_back(views.getMatRef(i));
+                    direct = direct && out[i].data != L.data && out[i].data != R.data;
+                }
+            }
+            CpuPath path(*this, left, right, positions, noArray(), direct ? &out : nullptr);
             runChain(path, positions, reusesDisparity());
-            views.create((int)positions.size(), 1, left.type());
-            views.assign(path.views); // copies into a std::vector<Mat> or std::vector<UMat>
+            if (direct)
+            {
+                // the stages write in place; a view they had to reallocate is copied over
+                for (int i = 0; i < n; i++)
+                    if (out[i].data != views.getMatRef(i).data)
+                        out[i].copyTo(views.getMatRef(i));
+            }
+            else
+            {
+                views.create(n, 1, left.type());
+                views.assign(path.views); // copies into a std::vector<Mat> or std::vector<UMat>
+            }
         }
         times_.total = elapsedMs(t0);
     }
@@ -242,11 +268,13 @@ private:
 
         const std::vector<double>& positions;
 
+        /** `out`: the views' storage, the synthesizer's own buffers by default (copied out by the
+        caller), or the caller's std::vector<Mat> when no view aliases an input. */
         CpuPath(ViewSynthesizerImpl& owner, InputArray l, InputArray r, const std::vector<double>& pos,
-                OutputArray holes)
+                OutputArray holes, std::vector<Mat>* out = nullptr)
             : vs(owner), left(l), right(r), holesBefore(holes), D(owner.cpu_.D), D1(owner.cpu_.D1),
               checkedD0(owner.cpu_.checkedD0), checkedD1(owner.cpu_.checkedD1), hole(owner.cpu_.hole),
-              viewDisparity(owner.cpu_.viewDisparity), views(owner.cpu_.views), positions(pos)
+              viewDisparity(owner.cpu_.viewDisparity), views(out ? *out : owner.cpu_.views), positions(pos)
         {
             views.resize(pos.size());
         }

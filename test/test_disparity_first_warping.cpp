@@ -714,6 +714,20 @@ TEST(DisparityFirstWarping, SynthesizerModeRendersManyViews)
         vs->synthesize(in.I0, in.I1, pos[i], one, d, h);
         EXPECT_EQ(norm(one, views[i], NORM_INF), 0.0) << "s = " << pos[i];
     }
+    // the caller's views of the right size are written in place (no copy out), with the same pictures
+    std::vector<const uchar*> buffers;
+    std::vector<Mat> before;
+    for (const Mat& v : views)
+    {
+        buffers.push_back(v.data);
+        before.push_back(v.clone());
+    }
+    vs->synthesizeViews(in.I0, in.I1, pos, views);
+    for (size_t i = 0; i < pos.size(); i++)
+    {
+        EXPECT_EQ(views[i].data, buffers[i]) << "s = " << pos[i];
+        EXPECT_EQ(norm(views[i], before[i], NORM_INF), 0.0) << "s = " << pos[i];
+    }
     Mat a, b;
     vs->synthesize(in.I0, in.I1, 0.5, a);
     splat->synthesize(in.I0, in.I1, 0.5, b);
