@@ -453,13 +453,8 @@ private:
    box_horizontal (src/opencl/aggregation_square.cl): the same floats. SGM's windows are small
    (3x3 by default), where the 2R + 1 taps cost less than boxAggregateBand()'s running sums; the
    running sums take R > kDirectWindowRadius. colsum: W floats of scratch; invX: the reciprocal
-   horizontal counts (windowCounts()). */
+   horizontal counts (clippedWindowCounts()). */
 const int kDirectWindowRadius = 3;
-void windowCounts(int W, int R, float* invX)
-{
-    for (int x = 0; x < W; x++)
-        invX[x] = 1.f / (float)(std::min(W - 1, x + R) - std::max(0, x - R) + 1);
-}
 void directWindowBand(const Mat& cost, int costRow0, int y0, int y1, int R, Mat& out, float* colsum,
                       const float* invX)
 {
@@ -566,7 +561,7 @@ void sgmCostBlock(const SgmCostInputs& in, int B, int k, int part, Mat& buffer)
     float* colsum = direct ? scratch.get(0, 1, W).ptr<float>() : nullptr;
     float* invX = direct ? scratch.get(1, 1, W).ptr<float>() : nullptr;
     if (direct)
-        windowCounts(W, R, invX); // once for the block's planes
+        clippedWindowCounts(W, R, invX); // once for the block's planes
     for (int j = 0; j < nd; j++)
     {
         Mat fc = R > 0 ? fcost.rowRange(0, c1 - c0) : fcost.rowRange(j * B, j * B + (c1 - c0));

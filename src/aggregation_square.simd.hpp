@@ -20,8 +20,7 @@ void boxAggregateBand(const Mat& cost, int costRow0, int y0, int y1, int R, Mat&
     float* colsum = scratch.get(scratchBase, 1, W).ptr<float>();
     float* rowsum = scratch.get(scratchBase + 1, 1, W).ptr<float>();
     float* invCountX = scratch.get(scratchBase + 2, 1, W).ptr<float>();
-    for (int x = 0; x < W; x++)
-        invCountX[x] = 1.f / (float)(std::min(W - 1, x + R) - std::max(0, x - R) + 1);
+    clippedWindowCounts(W, R, invCountX);
 
     int top = -1, bottom = -1; // rows of cost summed in colsum, inclusive image rows
     for (int y = y0; y < y1; y++)

@@ -347,23 +347,17 @@ void disparityFirstWarpViews(InputArray left, InputArray right, const Mat& D0, c
                              const std::vector<double>& s, const DisparityFirstWarper& w, std::vector<Mat>& views,
                              std::vector<Mat>& holes, std::vector<Mat>& viewDisparities)
 {
+    // the synthesizer's checked pair and its renderer (no fill, no check of its own); the images
+    // and positions are validated by the synthesizer
+    CV_Assert(!w.getFillInvalid() && !w.getCrossCheck());
+    const Mat I0 = left.getMat(), I1 = right.getMat();
+    CV_Assert(D0.type() == CV_32FC1 && D1.type() == CV_32FC1 && D0.size() == I0.size() && D1.size() == I0.size());
     const size_t n = s.size();
     views.resize(n);
     holes.resize(n);
     viewDisparities.resize(n);
-    if (w.getFillInvalid() || w.getCrossCheck() || D1.empty() || D0.type() != CV_32FC1 || D1.type() != CV_32FC1)
-    {
-        // maps the warper changes first, or not the checked float pair: one public call per view
-        for (size_t i = 0; i < n; i++)
-            w.warp(left, right, D0, D1, s[i], views[i], holes[i], viewDisparities[i]);
-        return;
-    }
-    checkImagePair(left, right);
-    const Mat I0 = left.getMat(), I1 = right.getMat();
-    CV_Assert(D0.size() == I0.size() && D1.size() == I0.size());
     for (size_t i = 0; i < n; i++)
     {
-        checkViewPosition(s[i]);
         views[i].create(I0.size(), I0.type());
         holes[i].create(I0.size(), CV_8UC1);
         viewDisparities[i].create(I0.size(), CV_32FC1);

@@ -79,8 +79,7 @@ struct CoarseMatcher
         const size_t n = (size_t)S * W;
         std::vector<float> C(n), A(n);
         std::vector<float> invX(W), bestL(W), secL(W), bestR(W), secR(W), dL(W), dR(W);
-        for (int x = 0; x < W; x++)
-            invX[x] = 1.f / (float)(std::min(W - 1, x + rh) - std::max(0, x - rh) + 1);
+        detail::clippedWindowCounts(W, rh, invX.data());
         const float keep = (float)(1.0 - kUniqueness);
 #if CV_SIMD
         const int VL = v_float32::nlanes;

@@ -136,8 +136,7 @@ bool fusedBoxSweep(int R, const Mat& leftImage, const Mat& rightImage, int pad, 
         ringBuf.resize((size_t)RING * W * K + 16);
         V.resize((size_t)W * K + 16);
         invX.resize(W);
-        for (int x = 0; x < W; x++)
-            invX[x] = 1.f / (float)(std::min(W - 1, x + R) - std::max(0, x - R) + 1);
+        clippedWindowCounts(W, R, invX.data());
         for (int band = range.start; band < range.end; band++)
         {
             const int y0 = band * bh, y1 = std::min(H, y0 + bh);

@@ -85,6 +85,14 @@ inline void readParam(const FileNode& fn, const char* key, Obj& obj, void (Base:
     (obj.*set)(value);
 }
 
+//! inv[x] = 1 / the number of columns of [x - R, x + R] inside [0, W): the renormalisation of a
+//! border-clipped window (box sums, the range estimate's window).
+inline void clippedWindowCounts(int W, int R, float* inv)
+{
+    for (int x = 0; x < W; x++)
+        inv[x] = 1.f / (float)(std::min(W - 1, x + R) - std::max(0, x - R) + 1);
+}
+
 //! Luma weights g of eq. 6, in OpenCV's B, G, R channel order.
 static const float kLumaB = 0.114f, kLumaG = 0.587f, kLumaR = 0.299f;
 

@@ -53,11 +53,10 @@ bool disparityFirstWarpDevice(const DeviceImages& im, const UMat& D0, const UMat
                               bool photometricHoles, bool fillInvalid, UMat& view, UMat& hole, UMat& viewDisparity);
 
 /** The views at the positions s of DisparityFirstWarper `w` on the host, from the checked maps of
-ViewSynthesizer's CPU path (validated CV_32FC1 D0 and D1 of the image size): one pass over the
-rows for all the views, so that what does not depend on s is made once (see
-disparityFirstWarpCpu()). With maps the warper itself would change first (setFillInvalid,
-setCrossCheck) or without D1: one DisparityFirstWarper::warp() per view. views, holes and
-viewDisparities are resized and allocated here. */
+ViewSynthesizer's CPU path (CV_32FC1 D0 and D1 of the image size; images and positions validated
+by the synthesizer; `w` without fill or check of its own): one pass over the rows for all the
+views, so that what does not depend on s is made once (see disparityFirstWarpCpu()). views,
+holes and viewDisparities are resized and allocated here. */
 void disparityFirstWarpViews(InputArray left, InputArray right, const Mat& D0, const Mat& D1,
                              const std::vector<double>& s, const DisparityFirstWarper& w, std::vector<Mat>& views,
                              std::vector<Mat>& holes, std::vector<Mat>& viewDisparities);
