@@ -19,7 +19,7 @@ CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN
 void crossCheckDisparities(Mat& D0, Mat& D1, float gap);
 
 //! fillInvalidDisparities() (warping.hpp): runs of invalid pixels of a CV_32FC1 map take the background neighbour.
-void fillInvalidDisparities(Mat& D);
+void fillInvalidDisparities(Mat& D, bool rightCamera, float edgeJump);
 
 /** DisparityFirstWarper::warp() on the host, after the left-right check, for the views at the
 positions s[i]: view[i] (of I0's type), hole mask H[i] (CV_8UC1) and, unless Ds[i] is empty, the
@@ -325,8 +325,12 @@ void textureRow(const Params& p, const T* I0, const T* I1, const float* D0, cons
     }
 }
 
-//! Runs of flagged pixels take the smaller (background) of the valid disparities on their two ends.
-void fillBackground(float* d, const uchar* flag, int W)
+/* Runs of flagged pixels take the smaller (background) of the valid disparities on their two ends.
+   With edgeJump > 0, a run that lies on the side of a depth edge where no half-occlusion of its
+   camera can be stays invalid: the end on that side nearer than the other end by more than
+   edgeJump (the left camera, `rightCamera` false: the nearer end on the left; the right camera:
+   on the right). */
+void fillBackground(float* d, const uchar* flag, int W, bool rightCamera = false, float edgeJump = 0.f)
 {
     int x = 0;
     while (x < W)
@@ -340,18 +344,20 @@ void fillBackground(float* d, const uchar* flag, int W)
         while (x < W && flag[x])
             x++;
         const float l = a > 0 ? d[a - 1] : -1.f, r = x < W ? d[x] : -1.f;
-        const float v = l >= 0.f && r >= 0.f ? std::min(l, r) : std::max(l, r);
+        float v = l >= 0.f && r >= 0.f ? std::min(l, r) : std::max(l, r);
+        if (edgeJump > 0.f && l >= 0.f && r >= 0.f && (rightCamera ? r - l : l - r) > edgeJump)
+            v = INVALID_DISPARITY;
         for (int k = a; k < x; k++)
             d[k] = v >= 0.f ? v : INVALID_DISPARITY;
     }
 }
 
 //! The runs of invalid pixels of row d take the background neighbour (flag: W bytes of scratch).
-void fillInvalidRow(float* d, uchar* flag, int W)
+void fillInvalidRow(float* d, uchar* flag, int W, bool rightCamera, float edgeJump)
 {
     for (int x = 0; x < W; x++)
         flag[x] = d[x] < 0.f;
-    fillBackground(d, flag, W);
+    fillBackground(d, flag, W, rightCamera, edgeJump);
 }
 
 /* Mixed pixels (DisparityFirstWarper::setMixedPixelThreshold): out = the row D with every valid
@@ -566,14 +572,14 @@ void crossCheckDisparities(Mat& D0, Mat& D1, float gap)
    takes the smaller of the valid disparities on its two ends (the one end there is, at the
    image border; a row without any stays invalid), as DIBR renderers fill the invalid pixels
    of StereoSGBM and of ground truth before projecting. */
-void fillInvalidDisparities(Mat& D)
+void fillInvalidDisparities(Mat& D, bool rightCamera, float edgeJump)
 {
     const int W = D.cols;
     parallel_for_(Range(0, D.rows), [&](const Range& r) {
         std::vector<uchar> bad(W);
         for (int y = r.start; y < r.end; y++)
         {
-            fillInvalidRow(D.ptr<float>(y), bad.data(), W);
+            fillInvalidRow(D.ptr<float>(y), bad.data(), W, rightCamera, edgeJump);
         }
     });
 }
@@ -641,7 +647,7 @@ void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Ma
                 projectRow(d0, W, -1.f, p.gap, rbuf.data(), proj);
                 closeCracks(rbuf.data(), W, p.gap);
                 if (fillRightOnly)
-                    fillInvalidRow(rbuf.data(), unknown.data(), W);
+                    fillInvalidRow(rbuf.data(), unknown.data(), W, true, p.gap);
                 d1 = rbuf.data();
             }
             for (int v = 0; v < nViews; v++)

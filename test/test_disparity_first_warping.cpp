@@ -2,6 +2,7 @@
 // disparities (fronto-parallel and slanted), crack closing vs depth gaps, StereoSGBM input,
 // validation, persistence, and the synthesizer mode built on it.
 #include "test_common.hpp"
+#include "warping.hpp" // detail::fillInvalidDisparities
 
 #include <opencv2/calib3d.hpp>
 
@@ -342,8 +343,10 @@ TEST(DisparityFirstWarping, MixedPixelsAreNeitherProjectedNorSeen)
 
 /* The true D0, D1 of the six 2005 scenes (unknown truth invalid, the default fill) through
    DisparityFirstWarper + HoleHandler (FILL_FROM_VIEW_BACKGROUND), centre view: NRMSE all per
-   scene at most the measured value + 3 %, and the mixed-pixel rule is what brings the mean
-   from 1.113 (off) to 0.912 (doc/evaluation.md, "True disparities + our back end"). */
+   scene at most the measured value + 3 %. The mixed-pixel rule is what brings the mean from
+   1.088 (off) to 0.890, and leaving the unknown runs on a depth edge's occluding side unfilled
+   from 0.912 (every run filled: the maps filled beforehand, setFillInvalid(false)) to 0.890
+   (doc/evaluation.md, "True disparities + our back end"). */
 TEST(DisparityFirstWarping, TrueMapsOfTheMiddleburyScenes)
 {
     SKIP_WITHOUT_MIDDLEBURY("Art/view3.png");
@@ -352,13 +355,13 @@ TEST(DisparityFirstWarping, TrueMapsOfTheMiddleburyScenes)
         const char *name, *d0, *d1;
         double nrmseOn, nrmseOff; // measured, mixedPixelThreshold 6 and 0
     };
-    const TrueScene scenes[] = { { "Art", "disp1.png", "disp5.png", 1.2131, 1.9781 },
-                                 { "Books", "disp1.png", "disp5.png", 0.7011, 0.7062 },
-                                 { "Dolls", "disp1.png", "disp5.png", 0.6718, 0.7509 },
-                                 { "Laundry", "disp1_.png", "disp5_.png", 1.2374, 1.2529 },
-                                 { "Moebius", "disp1.png", "disp5.png", 0.7619, 0.7607 },
-                                 { "Reindeer", "disp1.png", "disp5.png", 0.8843, 1.2283 } };
-    double meanOn = 0, meanOff = 0;
+    const TrueScene scenes[] = { { "Art", "disp1.png", "disp5.png", 1.1677, 1.9465 },
+                                 { "Books", "disp1.png", "disp5.png", 0.6929, 0.6981 },
+                                 { "Dolls", "disp1.png", "disp5.png", 0.6710, 0.7394 },
+                                 { "Laundry", "disp1_.png", "disp5_.png", 1.1665, 1.1799 },
+                                 { "Moebius", "disp1.png", "disp5.png", 0.7495, 0.7466 },
+                                 { "Reindeer", "disp1.png", "disp5.png", 0.8926, 1.2167 } };
+    double meanOn = 0, meanOff = 0, meanFilled = 0;
     for (const TrueScene& sc : scenes)
     {
         const std::string dir = stereoview_test::middleburyDir() + "/" + sc.name + "/";
@@ -381,20 +384,34 @@ TEST(DisparityFirstWarping, TrueMapsOfTheMiddleburyScenes)
             hh->handle(L, R, 0.5, view, holes, Ds);
             e[on] = computeNRMSE(view, C);
         }
-        std::printf("true D0, D1 %-8s NRMSE all: mixed pixels kept %.4f, dropped %.4f\n", sc.name, e[0], e[1]);
+        // every unknown run filled from the background (the rule before 2026-12-20)
+        Mat f0 = D0.clone(), f1 = D1.clone();
+        cv::stereoview::detail::fillInvalidDisparities(f0, false, 0.f);
+        cv::stereoview::detail::fillInvalidDisparities(f1, true, 0.f);
+        w->setFillInvalid(false);
+        Mat view, holes, Ds;
+        w->warp(L, R, f0, f1, 0.5, view, holes, Ds);
+        hh->handle(L, R, 0.5, view, holes, Ds);
+        const double filled = computeNRMSE(view, C);
+        std::printf("true D0, D1 %-8s NRMSE all: mixed pixels kept %.4f, dropped %.4f; every unknown run filled %.4f\n",
+                    sc.name, e[0], e[1], filled);
         EXPECT_LE(e[1], sc.nrmseOn * 1.03) << sc.name;
         EXPECT_LE(e[0], sc.nrmseOff * 1.03) << sc.name;
         meanOn += e[1] / 6;
         meanOff += e[0] / 6;
+        meanFilled += filled / 6;
     }
-    EXPECT_LE(meanOn, 0.9116 * 1.03);
-    EXPECT_GT(meanOff - meanOn, 0.15) << "the mixed-pixel rule no longer pays (measured 1.113 -> 0.912)";
+    EXPECT_LE(meanOn, 0.8900 * 1.03);
+    EXPECT_GT(meanOff - meanOn, 0.15) << "the mixed-pixel rule no longer pays (measured 1.088 -> 0.890)";
+    EXPECT_GT(meanFilled - meanOn, 0.012) << "the edge runs' rule no longer pays (measured 0.912 -> 0.890)";
 }
 
 /* setFillInvalid (default on): a run of invalid pixels takes the smaller of the valid
    disparities at its two ends, the one end at the image border; a row without any valid pixel
-   stays invalid. At s = 0 the view's disparity is D0 as projected, so it shows the fill. The
-   same holds for D1, and the UMat path (test/ocl) agrees. */
+   stays invalid, and so does a run on the side of a depth step (ends differing by more than
+   gapThreshold) where its camera has no half-occlusions: right of the nearer surface in D0,
+   left of it in D1. At s = 0 the view's disparity is D0 as projected, so it shows the fill; at
+   s = 1 D1's. The UMat path (test/ocl) agrees. */
 TEST(DisparityFirstWarping, InvalidRunsTakeTheBackgroundNeighbour)
 {
     const Size size(48, 3);
@@ -412,13 +429,24 @@ TEST(DisparityFirstWarping, InvalidRunsTakeTheBackgroundNeighbour)
     Mat view, holes, Ds;
     w->warp(I, I, D0, D0, 0.0, view, holes, Ds);
     Mat expect = D0.clone();
-    expect.row(0).colRange(30, 36).setTo(4.f);
-    expect.row(0).colRange(14, 20).setTo(4.f);
     expect.row(0).colRange(0, 3).setTo(4.f);
     expect.row(1).colRange(40, 48).setTo(9.f);
-    EXPECT_EQ(norm(Ds, expect, NORM_INF), 0.0);
+    // the left camera's half-occlusion (left of the nearer surface) takes the background; the
+    // run right of it, where the left camera has none, is the edge and stays unknown
+    Mat expectLeft = expect.clone();
+    expectLeft.row(0).colRange(14, 20).setTo(4.f);
+    EXPECT_EQ(norm(Ds, expectLeft, NORM_INF), 0.0);
     w->warp(I, I, D0, D0, 1.0, view, holes, Ds); // the view's disparity is D1 at s = 1
+    Mat expectRight = expect.clone(); // mirrored for the right camera
+    expectRight.row(0).colRange(30, 36).setTo(4.f);
+    EXPECT_EQ(norm(Ds, expectRight, NORM_INF), 0.0);
+    // a step within gapThreshold is one surface: both runs filled
+    w->setGapThreshold(8.5);
+    w->warp(I, I, D0, D0, 0.0, view, holes, Ds);
+    expect.row(0).colRange(14, 20).setTo(4.f);
+    expect.row(0).colRange(30, 36).setTo(4.f);
     EXPECT_EQ(norm(Ds, expect, NORM_INF), 0.0);
+    w->setGapThreshold(2.0);
     w->setFillInvalid(false);
     w->warp(I, I, D0, D0, 0.0, view, holes, Ds);
     EXPECT_EQ(norm(Ds, D0, NORM_INF), 0.0);

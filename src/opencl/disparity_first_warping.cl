@@ -14,8 +14,10 @@
 // ---- left-right check -------------------------------------------------------------------
 
 // Runs of FLAGGED pixels take the smaller (background) of the valid disparities on their two
-// ends (fillBackground() of the CPU path).
-inline void fill_background(__global float* d, int W)
+// ends; with edge_jump > 0 a run whose end on the occluding side (the left end for the left
+// camera, right_camera 0; the right end for the right camera) is nearer than the other by more
+// than edge_jump stays INVALID (fillBackground() of the CPU path).
+inline void fill_background(__global float* d, int W, int right_camera, float edge_jump)
 {
     int x = 0;
     while (x < W)
@@ -29,16 +31,18 @@ inline void fill_background(__global float* d, int W)
         while (x < W && d[x] == FLAGGED)
             x++;
         const float l = a > 0 ? d[a - 1] : -1.f, r = x < W ? d[x] : -1.f;
-        const float v = l >= 0.f && r >= 0.f ? min(l, r) : max(l, r);
+        float v = l >= 0.f && r >= 0.f ? min(l, r) : max(l, r);
+        if (edge_jump > 0.f && l >= 0.f && r >= 0.f && (right_camera ? r - l : l - r) > edge_jump)
+            v = INVALID;
         for (int k = a; k < x; k++)
             d[k] = v >= 0.f ? v : INVALID;
     }
 }
 
 // One row per work-item: f = D with each run of invalid pixels filled from the background
-// neighbour (fillInvalidDisparities() of the CPU path).
+// neighbour, except on the occluding side of a depth edge (fillInvalidDisparities() of the CPU path).
 __kernel void dfw_fill_invalid(__global const uchar* d, int d_step, int d_offset, __global uchar* f, int f_step,
-                               int f_offset, int rows, int cols)
+                               int f_offset, int rows, int cols, int right_camera, float edge_jump)
 {
     const int y = get_global_id(0), W = cols;
     if (y >= rows)
@@ -47,7 +51,7 @@ __kernel void dfw_fill_invalid(__global const uchar* d, int d_step, int d_offset
     __global float* o = DROW(f, f_step, f_offset, y);
     for (int x = 0; x < W; x++)
         o[x] = a[x] < 0.f ? FLAGGED : a[x];
-    fill_background(o, W);
+    fill_background(o, W, right_camera, edge_jump);
 }
 
 // One row per work-item: c0, c1 = D0, D1 with the inconsistent pixels flagged, then filled.
@@ -72,8 +76,8 @@ __kernel void dfw_cross_check(__global const uchar* d0, int d0_step, int d0_offs
         o0[x] = bad0 ? FLAGGED : a;
         o1[x] = bad1 ? FLAGGED : b;
     }
-    fill_background(o0, W);
-    fill_background(o1, W);
+    fill_background(o0, W, 0, 0.f);
+    fill_background(o1, W, 1, 0.f);
 }
 
 // ---- mixed pixels -----------------------------------------------------------------------------

@@ -136,13 +136,41 @@ TEST(OCL_DisparityFirstWarping, FillInvalidMatchesCpu)
         const Rect in = r & Rect(0, 0, D0.cols, D0.rows);
         (i % 2 ? D0 : D1)(in).setTo(INVALID_DISPARITY);
     }
+    // unknown runs on the occluding side of each depth step (D0: right of a nearer surface, D1:
+    // left of it), which the edge rule leaves invalid
+    int edgeRuns = 0;
+    for (int y = 20; y < D0.rows; y += 9)
+        for (int x = 1; x + 4 < D0.cols; x++)
+        {
+            float* d0 = D0.ptr<float>(y);
+            float* d1 = D1.ptr<float>(y);
+            if (d0[x - 1] >= 0.f && d0[x] >= 0.f && d0[x - 1] - d0[x] > 3.f)
+            {
+                std::fill(d0 + x, d0 + x + 3, INVALID_DISPARITY);
+                edgeRuns++;
+            }
+            if (d1[x + 3] >= 0.f && d1[x + 2] >= 0.f && d1[x + 3] - d1[x + 2] > 3.f)
+                std::fill(d1 + x, d1 + x + 3, INVALID_DISPARITY);
+        }
+    ASSERT_GT(edgeRuns, 5) << "the scene has no depth steps";
     D0.row(7).setTo(INVALID_DISPARITY); // a row with nothing valid stays invalid
     Mat f0 = D0.clone();
-    cv::stereoview::detail::fillInvalidDisparities(f0);
+    cv::stereoview::detail::fillInvalidDisparities(f0, false, 0.f);
     ASSERT_EQ(countNonZero(f0 < 0), D0.cols) << "only row 7 stays invalid";
     UMat uf0;
-    ASSERT_TRUE(cv::stereoview::detail::fillInvalidDisparitiesDevice(D0.getUMat(ACCESS_READ), uf0));
+    ASSERT_TRUE(cv::stereoview::detail::fillInvalidDisparitiesDevice(D0.getUMat(ACCESS_READ), false, 0.f, uf0));
     EXPECT_EQ(maxAbsDiff(uf0.getMat(ACCESS_READ), f0), 0.0);
+    // runs on the occluding side of a depth edge stay invalid, for each camera its own side
+    for (int right = 0; right < 2; right++)
+    {
+        const Mat& D = right ? D1 : D0;
+        Mat f = D.clone();
+        cv::stereoview::detail::fillInvalidDisparities(f, right != 0, 2.f);
+        EXPECT_GT(countNonZero(f < 0), D.cols * (right ? 0 : 1)) << "no run lay on an edge: the test shows nothing";
+        UMat uf;
+        ASSERT_TRUE(cv::stereoview::detail::fillInvalidDisparitiesDevice(D.getUMat(ACCESS_READ), right != 0, 2.f, uf));
+        EXPECT_EQ(maxAbsDiff(uf.getMat(ACCESS_READ), f), 0.0) << "camera " << right;
+    }
 
     Ptr<DisparityFirstWarper> w = DisparityFirstWarper::create();
     Mat v, h, ds;

@@ -171,7 +171,15 @@ public:
     describe (see the class description). Off: invalid pixels project nothing. Measured with
     the true D0, D1 of the six 2005 scenes, whose unknown truth is invalid, and
     HoleHandler::FILL_FROM_VIEW_BACKGROUND: mean NRMSE all 1.16 off, 1.11 on (Teddy 1.13 and
-    0.75); with the true D0 alone 1.82 off (cameras' fill), 1.60 on (view fill). */
+    0.75); with the true D0 alone 1.82 off (cameras' fill), 1.60 on (view fill).
+    The background is right only for a half-occlusion, and a camera's half-occlusions lie on one
+    side of a depth edge: left of the nearer surface in the left camera, right of it in the right
+    one. A run on the other side (for D0: its left end nearer than its right end by more than
+    `gapThreshold`; mirrored for D1 and for the right view's pixels without D1) is the edge
+    itself, its colour partly the foreground's: it stays invalid, so that the other camera, which
+    sees that place, or the hole handling renders it. Measured (2026-12-20, fourth session, same protocol, with
+    the mixed-pixel rule): true D0, D1 0.912 -> 0.890 (Laundry 1.237 -> 1.167, the red streaks
+    of its bottle's edge on the wood behind); true D0 alone 1.526 -> 1.486. */
     CV_WRAP virtual bool getFillInvalid() const = 0;
     CV_WRAP virtual void setFillInvalid(bool fillInvalid) = 0;
     /** Photometric holes (default off): a rendered view pixel whose two samples (I0 at
