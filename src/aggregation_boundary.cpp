@@ -15,11 +15,10 @@ namespace {
 //! Kernel choice codes; the weights of tap offsets -2..+2 are (a, a, 1, 2-a, 2-a) / 5.
 enum KernelCode : uchar { KERNEL_LEFT_EDGE = 0 /* wl */, KERNEL_FULL = 1 /* wf */, KERNEL_RIGHT_EDGE = 2 /* wr */ };
 
-//! Kernel code of a tap line: an edge "left" when a boundary pixel is at offset -1 or -2.
-inline uchar kernelCode(bool edgeBefore, bool edgeAfter)
-{
-    return edgeBefore == edgeAfter ? KERNEL_FULL : (edgeBefore ? KERNEL_LEFT_EDGE : KERNEL_RIGHT_EDGE);
-}
+// Kernel code of a tap line, with an edge "before" when a boundary pixel is at offset -1 or -2
+// and "after" at +1 or +2: FULL when both or neither, LEFT_EDGE before only, RIGHT_EDGE after
+// only, i.e. 1 - before + after (updateBoundaryMap()).
+CV_StaticAssert(KERNEL_LEFT_EDGE == 0 && KERNEL_FULL == 1 && KERNEL_RIGHT_EDGE == 2, "code = 1 - before + after");
 
 // ---- the CPU boundary map and passes: src/aggregation_boundary.simd.hpp ----------------------
 
@@ -253,29 +252,38 @@ private:
         codeV_.create(H, W, CV_8U);
         coefH_.create(H, W, CV_32F);
         coefV_.create(H, W, CV_32F);
-        for (int y = 0; y < H; y++)
+        // code = 1 - edgeBefore + edgeAfter (kernelCode()), branch-free so that it vectorises;
+        // rows outside the image read a zero row
+        const std::vector<uchar> zeros(W, 0);
+        parallel_for_(Range(0, H), [&](const Range& rows) {
+        for (int y = rows.start; y < rows.end; y++)
         {
             const uchar* b = boundary_.ptr<uchar>(y);
-            const uchar* um2 = y >= 2 ? boundary_.ptr<uchar>(y - 2) : nullptr;
-            const uchar* um1 = y >= 1 ? boundary_.ptr<uchar>(y - 1) : nullptr;
-            const uchar* dp1 = y + 1 < H ? boundary_.ptr<uchar>(y + 1) : nullptr;
-            const uchar* dp2 = y + 2 < H ? boundary_.ptr<uchar>(y + 2) : nullptr;
+            const uchar* um2 = y >= 2 ? boundary_.ptr<uchar>(y - 2) : zeros.data();
+            const uchar* um1 = y >= 1 ? boundary_.ptr<uchar>(y - 1) : zeros.data();
+            const uchar* dp1 = y + 1 < H ? boundary_.ptr<uchar>(y + 1) : zeros.data();
+            const uchar* dp2 = y + 2 < H ? boundary_.ptr<uchar>(y + 2) : zeros.data();
             uchar* ch = codeH_.ptr<uchar>(y);
             uchar* cv = codeV_.ptr<uchar>(y);
             float* fh = coefH_.ptr<float>(y);
             float* fv = coefV_.ptr<float>(y);
-            for (int x = 0; x < W; x++)
-            {
-                const bool left = (x >= 1 && b[x - 1]) || (x >= 2 && b[x - 2]);
-                const bool right = (x + 1 < W && b[x + 1]) || (x + 2 < W && b[x + 2]);
-                const bool up = (um1 && um1[x]) || (um2 && um2[x]);
-                const bool down = (dp1 && dp1[x]) || (dp2 && dp2[x]);
-                ch[x] = kernelCode(left, right);
-                cv[x] = kernelCode(up, down);
-                fh[x] = 0.2f * ch[x];
-                fv[x] = 0.2f * cv[x];
-            }
+            auto at = [&](int x) { return x >= 0 && x < W && b[x] != 0; };
+            auto put = [&](int x, int left, int right) {
+                const int h = 1 - left + right, v = 1 - ((um1[x] | um2[x]) != 0) + ((dp1[x] | dp2[x]) != 0);
+                ch[x] = (uchar)h;
+                cv[x] = (uchar)v;
+                fh[x] = 0.2f * (float)h;
+                fv[x] = 0.2f * (float)v;
+            };
+            const int xb = std::min(2, W), xe = std::max(xb, W - 2);
+            for (int x = 0; x < xb; x++)
+                put(x, at(x - 1) || at(x - 2), at(x + 1) || at(x + 2));
+            for (int x = xb; x < xe; x++)
+                put(x, (b[x - 1] | b[x - 2]) != 0, (b[x + 1] | b[x + 2]) != 0);
+            for (int x = xe; x < W; x++)
+                put(x, at(x - 1) || at(x - 2), at(x + 1) || at(x + 2));
         }
+        });
     }
 
     double edgeThreshold_ = 16.0;

@@ -143,7 +143,9 @@ void symmetricNeighbourhoodFilter(const Mat& src, Mat& dst)
     copyMakeBorder(src, padded, 1, 1, 1, 1, BORDER_REPLICATE);
     dst.create(src.size(), CV_32F);
     const int W = src.cols;
-    for (int y = 0; y < src.rows; y++)
+    // rows in parallel (a guide is made once per frame, on the frame's critical path)
+    parallel_for_(Range(0, src.rows), [&](const Range& rows) {
+    for (int y = rows.start; y < rows.end; y++)
     {
         const float* p0 = padded.ptr<float>(y) + 1;  // row above, p0[x] is (x, y-1)
         const float* p1 = padded.ptr<float>(y + 1) + 1;
@@ -170,6 +172,7 @@ void symmetricNeighbourhoodFilter(const Mat& src, Mat& dst)
                             snnPick(p0[x - 1], p2[x + 1], c) + snnPick(p0[x + 1], p2[x - 1], c));
         }
     }
+    });
 }
 
 void boundaryFromGradients(const Mat& smooth, double threshold, Mat& boundary)
@@ -177,7 +180,8 @@ void boundaryFromGradients(const Mat& smooth, double threshold, Mat& boundary)
     const int W = smooth.cols, H = smooth.rows;
     Mat padded, gx(H, W, CV_32F), gy(H, W, CV_32F), mag(H + 2, W + 2, CV_32F, Scalar(0));
     copyMakeBorder(smooth, padded, 1, 1, 1, 1, BORDER_REPLICATE);
-    for (int y = 0; y < H; y++)
+    parallel_for_(Range(0, H), [&](const Range& rows) {
+    for (int y = rows.start; y < rows.end; y++)
     {
         const float* p0 = padded.ptr<float>(y) + 1;
         const float* p1 = padded.ptr<float>(y + 1) + 1;
@@ -206,11 +210,13 @@ void boundaryFromGradients(const Mat& smooth, double threshold, Mat& boundary)
             om[x] = std::sqrt(dx * dx + dy * dy);
         }
     }
+    });
     const float thr = (float)threshold;
     const float tan22 = 0.41421356f, tan67 = 2.41421356f;
     const int step = (int)(mag.step / sizeof(float));
     boundary.create(H, W, CV_8U);
-    for (int y = 0; y < H; y++)
+    parallel_for_(Range(0, H), [&](const Range& rows) {
+    for (int y = rows.start; y < rows.end; y++)
     {
         const float* ox = gx.ptr<float>(y);
         const float* oy = gy.ptr<float>(y);
@@ -235,6 +241,7 @@ void boundaryFromGradients(const Mat& smooth, double threshold, Mat& boundary)
             b[x] = (v > m[x - off] && v >= m[x + off]) ? 255 : 0;
         }
     }
+    });
 }
 
 void boundaryGuidedBand(const Mat& cost, int costRow0, int y0, int y1, int k, const Mat& codeH, const Mat& coefH,
