@@ -45,19 +45,13 @@ inline v_float32 snnPick(const v_float32& a, const v_float32& b, const v_float32
 }
 #endif
 
-/** One 5-tap pass on the in-image taps of a line, renormalised: `c[k]` is the tap at offset
-k - 2, `inside[k]` whether it lies in the image. */
-inline float clippedTaps(const float* c, const bool* inside, uchar code)
+/** One 5-tap pass at a border, on the in-image taps only, renormalised (the kernel's weights are
+a, a, 1, 2 - a, 2 - a for the code a; the centre tap is always inside): `before` and `after` the
+sums of the in-image taps on each side (nb and na of them), `centre` the centre tap:
+(a before + centre + (2 - a) after) / (a nb + 1 + (2 - a) na). */
+inline float clippedSums(float before, float centre, float after, float a, float nb, float na)
 {
-    const float a = (float)code, w[5] = { a, a, 1.f, 2.f - a, 2.f - a };
-    float s = 0.f, n = 0.f;
-    for (int k = 0; k < 5; k++)
-        if (inside[k])
-        {
-            s += w[k] * c[k];
-            n += w[k];
-        }
-    return s / n; // the centre tap (weight 1) is always inside
+    return (a * before + centre + (2.f - a) * after) / (a * nb + 1.f + (2.f - a) * na);
 }
 
 /** Horizontal pass of one row: o[x] = sum of the chosen kernel over in[x-2..x+2].
@@ -65,15 +59,21 @@ inline float clippedTaps(const float* c, const bool* inside, uchar code)
 void horizontalPass(const float* in, float* o, const float* coef, const uchar* code, int W)
 {
     auto border = [&](int x) {
-        float c[5];
-        bool inside[5];
-        for (int k = 0; k < 5; k++)
+        float before = 0.f, after = 0.f, nb = 0.f, na = 0.f;
+        for (int k = 1; k <= 2; k++)
         {
-            const int xx = x + k - 2;
-            inside[k] = xx >= 0 && xx < W;
-            c[k] = inside[k] ? in[xx] : 0.f;
+            if (x - k >= 0)
+            {
+                before += in[x - k];
+                nb += 1.f;
+            }
+            if (x + k < W)
+            {
+                after += in[x + k];
+                na += 1.f;
+            }
         }
-        o[x] = clippedTaps(c, inside, code[x]);
+        o[x] = clippedSums(before, in[x], after, (float)code[x], nb, na);
     };
     const int xb = std::min(W, 2), xe = std::max(xb, W - 2);
     for (int x = 0; x < xb; x++)
@@ -104,15 +104,42 @@ void verticalPass(const float* const r[5], float* o, const float* coef, const uc
 {
     if (!r[0] || !r[1] || !r[3] || !r[4])
     {
-        bool inside[5];
-        for (int k = 0; k < 5; k++)
-            inside[k] = r[k] != nullptr;
-        for (int x = 0; x < W; x++)
+        // a row within 2 of the top or bottom: the same in-image taps for the whole row
+        const float* bt[2];
+        const float* at[2];
+        int nb = 0, na = 0;
+        for (int k = 0; k < 2; k++)
         {
-            float c[5];
-            for (int k = 0; k < 5; k++)
-                c[k] = inside[k] ? r[k][x] : 0.f;
-            o[x] = clippedTaps(c, inside, code[x]);
+            if (r[k])
+                bt[nb++] = r[k];
+            if (r[3 + k])
+                at[na++] = r[3 + k];
+        }
+        int x = 0;
+#if CV_SIMD
+        const int VL = v_float32::nlanes;
+        const v_float32 vnb = vx_setall_f32((float)nb), vna = vx_setall_f32((float)na), one = vx_setall_f32(1.f),
+                        two = vx_setall_f32(2.f), five = vx_setall_f32(5.f);
+        for (; x <= W - VL; x += VL)
+        {
+            v_float32 before = vx_setzero_f32(), after = vx_setzero_f32();
+            for (int k = 0; k < nb; k++)
+                before += vx_load(bt[k] + x);
+            for (int k = 0; k < na; k++)
+                after += vx_load(at[k] + x);
+            const v_float32 a = v_cvt_f32(v_round(vx_load(coef + x) * five)); // the code: coef = code / 5
+            const v_float32 b = two - a;
+            v_store(o + x, (a * before + vx_load(r[2] + x) + b * after) / (a * vnb + one + b * vna));
+        }
+#endif
+        for (; x < W; x++)
+        {
+            float before = 0.f, after = 0.f;
+            for (int k = 0; k < nb; k++)
+                before += bt[k][x];
+            for (int k = 0; k < na; k++)
+                after += at[k][x];
+            o[x] = clippedSums(before, r[2][x], after, (float)code[x], (float)nb, (float)na);
         }
         return;
     }
