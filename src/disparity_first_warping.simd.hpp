@@ -174,8 +174,25 @@ void projectRow(const float* D, int W, float kd, float gap, float* z, ProjectScr
    Longer runs and runs between neighbours further apart (a depth gap) are left as they are. */
 void closeCracks(float* z, int W, float gap)
 {
+#if CV_SIMD
+    const int VL = v_float32::nlanes;
+    const v_float32 vgap = vx_setall_f32(gap), vzero = vx_setzero_f32();
+#endif
     for (int a = 1; a < W - 1; a++)
     {
+#if CV_SIMD
+        // VL pixels at a time where none is behind its left neighbour (most of a row): no crack
+        // starts there and nothing is written, so skipping them changes nothing
+        while (a + VL <= W - 1)
+        {
+            const v_float32 zl = vx_load(z + a - 1);
+            if (v_check_any((zl >= vzero) & (vx_load(z + a) < zl - vgap)))
+                break;
+            a += VL;
+        }
+        if (a >= W - 1)
+            break;
+#endif
         const float zl = z[a - 1];
         if (!(zl >= 0.f) || z[a] >= zl - gap)
             continue; // z[a] is not behind its left neighbour: no crack starts here
