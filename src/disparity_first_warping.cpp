@@ -19,9 +19,9 @@ void crossCheckDisparities(Mat& D0, Mat& D1, float gap)
     CV_CPU_DISPATCH(crossCheckDisparities, (D0, D1, gap), CV_CPU_DISPATCH_MODES_ALL);
 }
 
-void fillInvalidDisparities(Mat& D, bool rightCamera, float edgeJump)
+void fillInvalidDisparities(Mat& D, const Mat& I, bool rightCamera, float edgeJump)
 {
-    CV_CPU_DISPATCH(fillInvalidDisparities, (D, rightCamera, edgeJump), CV_CPU_DISPATCH_MODES_ALL);
+    CV_CPU_DISPATCH(fillInvalidDisparities, (D, I, rightCamera, edgeJump), CV_CPU_DISPATCH_MODES_ALL);
 }
 
 //! DisparityFirstWarper::warp() on the host, the widest compiled variant this CPU runs (see
@@ -54,11 +54,14 @@ String disparityFirstOpts(int cn, int depth, int interpolation)
 }
 } // namespace
 
-bool fillInvalidDisparitiesDevice(const UMat& D, bool rightCamera, float edgeJump, UMat& f)
+bool fillInvalidDisparitiesDevice(const UMat& D, const UMat& pix, bool rightCamera, float edgeJump, UMat& f)
 {
+    CV_Assert(pix.size() == D.size() && (pix.type() == CV_32FC1 || pix.type() == CV_32FC4));
     f.create(D.size(), CV_32FC1);
-    Launch l("dfw_fill_invalid", ocl::stereoview::disparity_first_warping_oclsrc, disparityFirstOpts(1, CV_32F, INTER_LINEAR));
-    return l.args(KA::ReadOnlyNoSize(D), KA::WriteOnlyNoSize(f), D.rows, D.cols, (int)rightCamera, edgeJump)
+    const int cn = pix.channels() == 4 ? 3 : 1; // to_pixels(): float, or float4 B, G, R, 0
+    Launch l("dfw_fill_invalid", ocl::stereoview::disparity_first_warping_oclsrc, disparityFirstOpts(cn, CV_32F, INTER_LINEAR));
+    return l.args(KA::ReadOnlyNoSize(D), KA::WriteOnlyNoSize(f), KA::ReadOnlyNoSize(pix), D.rows, D.cols,
+                  (int)rightCamera, edgeJump)
         .run(D.rows, 0); // a row per work-item
 }
 
@@ -116,7 +119,7 @@ bool disparityFirstWarpDevice(const DeviceImages& im, const UMat& D0, const UMat
             // the right camera's own pixels (D0 does not describe them): the background
             // neighbour, projected like a given D1 (the CPU path's fillRightOnly)
             UMat& p1 = deviceScratch<DisparityFirstDeviceBuffers>().p1;
-            if (!fillInvalidDisparitiesDevice(d1, true, fgap, p1))
+            if (!fillInvalidDisparitiesDevice(d1, im.rightPix, true, fgap, p1))
                 return false;
             right = &p1;
             projectRight = true;
@@ -170,8 +173,8 @@ static bool ocl_disparityFirstWarp(InputArray left, InputArray right, InputArray
     const UMat *a0 = &D0, *a1 = &D1;
     if (fillInvalid)
     {
-        if (!fillInvalidDisparitiesDevice(D0, false, (float)gap, b.f0) ||
-            (!D1.empty() && !fillInvalidDisparitiesDevice(D1, true, (float)gap, b.f1)))
+        if (!fillInvalidDisparitiesDevice(D0, im.leftPix, false, (float)gap, b.f0) ||
+            (!D1.empty() && !fillInvalidDisparitiesDevice(D1, im.rightPix, true, (float)gap, b.f1)))
             return false;
         a0 = &b.f0;
         a1 = D1.empty() ? &D1 : &b.f1;
@@ -277,9 +280,9 @@ public:
                         : Mat();
         if (fillInvalid_)
         {
-            detail::fillInvalidDisparities(D0, false, (float)gapThreshold_);
+            detail::fillInvalidDisparities(D0, left.getMat(), false, (float)gapThreshold_);
             if (haveD1)
-                detail::fillInvalidDisparities(D1, true, (float)gapThreshold_);
+                detail::fillInvalidDisparities(D1, right.getMat(), true, (float)gapThreshold_);
         }
         if (haveD1 && crossCheck_)
             detail::crossCheckDisparities(D0, D1, (float)gapThreshold_);

@@ -19,7 +19,7 @@ CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN
 void crossCheckDisparities(Mat& D0, Mat& D1, float gap);
 
 //! fillInvalidDisparities() (warping.hpp): runs of invalid pixels of a CV_32FC1 map take the background neighbour.
-void fillInvalidDisparities(Mat& D, bool rightCamera, float edgeJump);
+void fillInvalidDisparities(Mat& D, const Mat& I, bool rightCamera, float edgeJump);
 
 /** DisparityFirstWarper::warp() on the host, after the left-right check, for the views at the
 positions s[i]: view[i] (of I0's type), hole mask H[i] (CV_8UC1) and, unless Ds[i] is empty, the
@@ -342,12 +342,31 @@ void textureRow(const Params& p, const T* I0, const T* I1, const float* D0, cons
     }
 }
 
-/* Runs of flagged pixels take the smaller (background) of the valid disparities on their two ends.
-   With edgeJump > 0, a run that lies on the side of a depth edge where no half-occlusion of its
-   camera can be stays invalid: the end on that side nearer than the other end by more than
-   edgeJump (the left camera, `rightCamera` false: the nearer end on the left; the right camera:
-   on the right). */
-void fillBackground(float* d, const uchar* flag, int W, bool rightCamera = false, float edgeJump = 0.f)
+//! One row of a camera's image for the fill of unknown disparities: CV_8U or CV_32F, cn channels.
+struct FillColours
+{
+    const uchar* row;
+    int depth, cn;
+    //! Sum over the channels of |I(i) - I(j)|, in float (exact for 8-bit images).
+    float distance(int i, int j) const
+    {
+        float s = 0.f;
+        for (int c = 0; c < cn; c++)
+            s += depth == CV_8U ? std::abs((float)row[i * cn + c] - (float)row[j * cn + c])
+                                : std::abs(((const float*)row)[i * cn + c] - ((const float*)row)[j * cn + c]);
+        return s;
+    }
+};
+
+/* Runs of flagged pixels take the smaller (background) of the valid disparities on their two
+   ends. With edgeJump > 0 and the camera's image row, a run on the side of a depth edge where its
+   camera has no half-occlusions (its end on that side nearer than the other end by more than
+   edgeJump: the left end for the left camera, `rightCamera` false; the right end for the right
+   camera) is the nearer surface's silhouette first: from that end inwards, its pixels take the
+   nearer disparity while their colour is at least as close to the nearer end's pixel as to the
+   farther end's, and the rest of the run the farther one. */
+void fillBackground(float* d, const uchar* flag, int W, bool rightCamera = false, float edgeJump = 0.f,
+                    const FillColours* colours = nullptr)
 {
     int x = 0;
     while (x < W)
@@ -361,20 +380,30 @@ void fillBackground(float* d, const uchar* flag, int W, bool rightCamera = false
         while (x < W && flag[x])
             x++;
         const float l = a > 0 ? d[a - 1] : -1.f, r = x < W ? d[x] : -1.f;
-        float v = l >= 0.f && r >= 0.f ? std::min(l, r) : std::max(l, r);
-        if (edgeJump > 0.f && l >= 0.f && r >= 0.f && (rightCamera ? r - l : l - r) > edgeJump)
-            v = INVALID_DISPARITY;
-        for (int k = a; k < x; k++)
+        const float v = l >= 0.f && r >= 0.f ? std::min(l, r) : std::max(l, r);
+        int k0 = a, k1 = x; // the pixels [k0, k1) take v
+        if (colours && edgeJump > 0.f && l >= 0.f && r >= 0.f && (rightCamera ? r - l : l - r) > edgeJump)
+        {
+            const float fg = std::max(l, r);
+            const int near = rightCamera ? x : a - 1, far = rightCamera ? a - 1 : x;
+            if (!rightCamera)
+                for (; k0 < x && colours->distance(k0, near) <= colours->distance(k0, far); k0++)
+                    d[k0] = fg;
+            else
+                for (; k1 > a && colours->distance(k1 - 1, near) <= colours->distance(k1 - 1, far); k1--)
+                    d[k1 - 1] = fg;
+        }
+        for (int k = k0; k < k1; k++)
             d[k] = v >= 0.f ? v : INVALID_DISPARITY;
     }
 }
 
 //! The runs of invalid pixels of row d take the background neighbour (flag: W bytes of scratch).
-void fillInvalidRow(float* d, uchar* flag, int W, bool rightCamera, float edgeJump)
+void fillInvalidRow(float* d, uchar* flag, int W, bool rightCamera, float edgeJump, const FillColours* colours)
 {
     for (int x = 0; x < W; x++)
         flag[x] = d[x] < 0.f;
-    fillBackground(d, flag, W, rightCamera, edgeJump);
+    fillBackground(d, flag, W, rightCamera, edgeJump, colours);
 }
 
 /* Mixed pixels (DisparityFirstWarper::setMixedPixelThreshold): out = the row D with every valid
@@ -589,14 +618,16 @@ void crossCheckDisparities(Mat& D0, Mat& D1, float gap)
    takes the smaller of the valid disparities on its two ends (the one end there is, at the
    image border; a row without any stays invalid), as DIBR renderers fill the invalid pixels
    of StereoSGBM and of ground truth before projecting. */
-void fillInvalidDisparities(Mat& D, bool rightCamera, float edgeJump)
+void fillInvalidDisparities(Mat& D, const Mat& I, bool rightCamera, float edgeJump)
 {
     const int W = D.cols;
+    CV_Assert(I.empty() || (I.size() == D.size() && (I.depth() == CV_8U || I.depth() == CV_32F)));
     parallel_for_(Range(0, D.rows), [&](const Range& r) {
         std::vector<uchar> bad(W);
         for (int y = r.start; y < r.end; y++)
         {
-            fillInvalidRow(D.ptr<float>(y), bad.data(), W, rightCamera, edgeJump);
+            const FillColours c = { I.empty() ? nullptr : I.ptr(y), I.depth(), I.channels() };
+            fillInvalidRow(D.ptr<float>(y), bad.data(), W, rightCamera, edgeJump, I.empty() ? nullptr : &c);
         }
     });
 }
@@ -664,7 +695,10 @@ void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Ma
                 projectRow(d0, W, -1.f, p.gap, rbuf.data(), proj);
                 closeCracks(rbuf.data(), W, p.gap);
                 if (fillRightOnly)
-                    fillInvalidRow(rbuf.data(), unknown.data(), W, true, p.gap);
+                {
+                    const FillColours c = { I1.ptr(y), I1.depth(), I1.channels() };
+                    fillInvalidRow(rbuf.data(), unknown.data(), W, true, p.gap, &c);
+                }
                 d1 = rbuf.data();
             }
             for (int v = 0; v < nViews; v++)

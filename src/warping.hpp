@@ -32,15 +32,19 @@ several views from one pair of maps and check them once. */
 CV_EXPORTS void crossCheckDisparities(Mat& D0, Mat& D1, float gap);
 
 /** DisparityFirstWarper::setFillInvalid(true) in place on a CV_32FC1 map of the left camera
-(rightCamera false) or the right one: each run of invalid pixels on a row takes the smaller
-(background) of the valid disparities at its two ends, except a run whose end on the side where
-its camera has no half-occlusions (the left end for the left camera, the right end for the right
-one) is nearer than the other end by more than edgeJump: that run lies on a depth edge, its
-disparity and colour are unknown, and it stays invalid (edgeJump <= 0: every run is filled). */
-CV_EXPORTS void fillInvalidDisparities(Mat& D, bool rightCamera, float edgeJump);
+(rightCamera false) or the right one, I that camera's image (CV_8U or CV_32F, 1 or 3 channels,
+the map's size): each run of invalid pixels on a row takes the smaller (background) of the valid
+disparities at its two ends. A run whose end on the side where its camera has no half-occlusions
+(the left end for the left camera, the right end for the right one) is nearer than the other end
+by more than edgeJump lies on a depth edge, and is the nearer surface's silhouette first: from
+that end inwards its pixels take the nearer disparity while their colour (sum of the channels'
+absolute differences) is at least as close to the nearer end's pixel as to the farther end's;
+the rest of the run takes the farther one. I empty or edgeJump <= 0: every run the background. */
+CV_EXPORTS void fillInvalidDisparities(Mat& D, const Mat& I, bool rightCamera, float edgeJump);
 
-//! fillInvalidDisparities() on the device: f = D with its invalid runs filled (CV_32FC1, validated).
-CV_EXPORTS bool fillInvalidDisparitiesDevice(const UMat& D, bool rightCamera, float edgeJump, UMat& f);
+/** fillInvalidDisparities() on the device: f = D with its invalid runs filled (CV_32FC1,
+validated); pix the camera's pixels as DeviceImages holds them (CV_32FC1, or CV_32FC4 B, G, R, 0). */
+CV_EXPORTS bool fillInvalidDisparitiesDevice(const UMat& D, const UMat& pix, bool rightCamera, float edgeJump, UMat& f);
 
 //! crossCheckDisparities() on the device: c0, c1 = the checked D0, D1 (CV_32FC1, validated).
 CV_EXPORTS bool crossCheckDisparitiesDevice(const UMat& D0, const UMat& D1, float gap, UMat& c0, UMat& c1);

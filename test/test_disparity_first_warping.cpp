@@ -344,9 +344,10 @@ TEST(DisparityFirstWarping, MixedPixelsAreNeitherProjectedNorSeen)
 /* The true D0, D1 of the six 2005 scenes (unknown truth invalid, the default fill) through
    DisparityFirstWarper + HoleHandler (FILL_FROM_VIEW_BACKGROUND), centre view: NRMSE all per
    scene at most the measured value + 3 %. The mixed-pixel rule is what brings the mean from
-   1.088 (off) to 0.890, and leaving the unknown runs on a depth edge's occluding side unfilled
-   from 0.912 (every run filled: the maps filled beforehand, setFillInvalid(false)) to 0.890
-   (doc/evaluation.md, "True disparities + our back end"). */
+   1.047 (off) to 0.847, and filling the unknown runs on a depth edge's occluding side from the
+   nearer surface's silhouette (by colour) instead of the background from 0.912 (every run the
+   background: the maps filled beforehand, setFillInvalid(false)) to 0.847 (doc/evaluation.md,
+   "True disparities + our back end"). */
 TEST(DisparityFirstWarping, TrueMapsOfTheMiddleburyScenes)
 {
     SKIP_WITHOUT_MIDDLEBURY("Art/view3.png");
@@ -355,12 +356,12 @@ TEST(DisparityFirstWarping, TrueMapsOfTheMiddleburyScenes)
         const char *name, *d0, *d1;
         double nrmseOn, nrmseOff; // measured, mixedPixelThreshold 6 and 0
     };
-    const TrueScene scenes[] = { { "Art", "disp1.png", "disp5.png", 1.1677, 1.9465 },
-                                 { "Books", "disp1.png", "disp5.png", 0.6929, 0.6981 },
-                                 { "Dolls", "disp1.png", "disp5.png", 0.6710, 0.7394 },
-                                 { "Laundry", "disp1_.png", "disp5_.png", 1.1665, 1.1799 },
-                                 { "Moebius", "disp1.png", "disp5.png", 0.7495, 0.7466 },
-                                 { "Reindeer", "disp1.png", "disp5.png", 0.8926, 1.2167 } };
+    const TrueScene scenes[] = { { "Art", "disp1.png", "disp5.png", 1.1296, 1.9084 },
+                                 { "Books", "disp1.png", "disp5.png", 0.7020, 0.7109 },
+                                 { "Dolls", "disp1.png", "disp5.png", 0.6754, 0.7461 },
+                                 { "Laundry", "disp1_.png", "disp5_.png", 0.9881, 1.0017 },
+                                 { "Moebius", "disp1.png", "disp5.png", 0.7170, 0.7153 },
+                                 { "Reindeer", "disp1.png", "disp5.png", 0.8667, 1.2001 } };
     double meanOn = 0, meanOff = 0, meanFilled = 0;
     for (const TrueScene& sc : scenes)
     {
@@ -386,8 +387,8 @@ TEST(DisparityFirstWarping, TrueMapsOfTheMiddleburyScenes)
         }
         // every unknown run filled from the background (the rule before 2026-12-20)
         Mat f0 = D0.clone(), f1 = D1.clone();
-        cv::stereoview::detail::fillInvalidDisparities(f0, false, 0.f);
-        cv::stereoview::detail::fillInvalidDisparities(f1, true, 0.f);
+        cv::stereoview::detail::fillInvalidDisparities(f0, Mat(), false, 0.f);
+        cv::stereoview::detail::fillInvalidDisparities(f1, Mat(), true, 0.f);
         w->setFillInvalid(false);
         Mat view, holes, Ds;
         w->warp(L, R, f0, f1, 0.5, view, holes, Ds);
@@ -401,25 +402,32 @@ TEST(DisparityFirstWarping, TrueMapsOfTheMiddleburyScenes)
         meanOff += e[0] / 6;
         meanFilled += filled / 6;
     }
-    EXPECT_LE(meanOn, 0.8900 * 1.03);
-    EXPECT_GT(meanOff - meanOn, 0.15) << "the mixed-pixel rule no longer pays (measured 1.088 -> 0.890)";
-    EXPECT_GT(meanFilled - meanOn, 0.012) << "the edge runs' rule no longer pays (measured 0.912 -> 0.890)";
+    EXPECT_LE(meanOn, 0.8465 * 1.03);
+    EXPECT_GT(meanOff - meanOn, 0.15) << "the mixed-pixel rule no longer pays (measured 1.047 -> 0.847)";
+    EXPECT_GT(meanFilled - meanOn, 0.04) << "the edge runs' rule no longer pays (measured 0.912 -> 0.847)";
 }
 
 /* setFillInvalid (default on): a run of invalid pixels takes the smaller of the valid
    disparities at its two ends, the one end at the image border; a row without any valid pixel
-   stays invalid, and so does a run on the side of a depth step (ends differing by more than
-   gapThreshold) where its camera has no half-occlusions: right of the nearer surface in D0,
-   left of it in D1. At s = 0 the view's disparity is D0 as projected, so it shows the fill; at
-   s = 1 D1's. The UMat path (test/ocl) agrees. */
+   stays invalid. A run on the side of a depth step (ends differing by more than gapThreshold)
+   where its camera has no half-occlusions (right of the nearer surface in D0, left of it in D1)
+   is the nearer surface's silhouette first: from the nearer end inwards, the nearer disparity
+   while the colour is at least as close to the nearer end's pixel as to the farther end's. At
+   s = 0 the view's disparity is D0 as projected, so it shows the fill; at s = 1 D1's. The UMat
+   path (test/ocl) agrees. */
 TEST(DisparityFirstWarping, InvalidRunsTakeTheBackgroundNeighbour)
 {
     const Size size(48, 3);
-    Mat I(size, CV_8UC1, Scalar(50));
+    Mat I(size, CV_8UC1, Scalar(50)); // background grey 50, the nearer surface 200
+    I.row(0).colRange(20, 30).setTo(200);
+    I.row(0).colRange(30, 33).setTo(190); // right of the surface: its silhouette, then background
+    I.row(0).colRange(33, 36).setTo(60);
+    I.row(0).colRange(14, 18).setTo(55);  // left of it: background, then its silhouette
+    I.row(0).colRange(18, 20).setTo(195);
     Mat D0(size, CV_32F, Scalar(4.f));
     D0.row(0).colRange(20, 30).setTo(12.f);          // foreground
-    D0.row(0).colRange(30, 36).setTo(INVALID_DISPARITY); // right of it: background 4
-    D0.row(0).colRange(14, 20).setTo(INVALID_DISPARITY); // left of it: background 4
+    D0.row(0).colRange(30, 36).setTo(INVALID_DISPARITY); // right of it
+    D0.row(0).colRange(14, 20).setTo(INVALID_DISPARITY); // left of it
     D0.row(0).colRange(0, 3).setTo(INVALID_DISPARITY);   // at the border: its one end, 4
     D0.row(1).colRange(40, 48).setTo(INVALID_DISPARITY); // border, after a 9
     D0.row(1).colRange(30, 40).setTo(9.f);
@@ -431,14 +439,19 @@ TEST(DisparityFirstWarping, InvalidRunsTakeTheBackgroundNeighbour)
     Mat expect = D0.clone();
     expect.row(0).colRange(0, 3).setTo(4.f);
     expect.row(1).colRange(40, 48).setTo(9.f);
-    // the left camera's half-occlusion (left of the nearer surface) takes the background; the
-    // run right of it, where the left camera has none, is the edge and stays unknown
+    expect.row(2).setTo(INVALID_DISPARITY);
+    // the left camera: its half-occlusion (left of the nearer surface) takes the background; the
+    // run right of it, where it has none, is the silhouette while the colour says so
     Mat expectLeft = expect.clone();
     expectLeft.row(0).colRange(14, 20).setTo(4.f);
+    expectLeft.row(0).colRange(30, 33).setTo(12.f);
+    expectLeft.row(0).colRange(33, 36).setTo(4.f);
     EXPECT_EQ(norm(Ds, expectLeft, NORM_INF), 0.0);
     w->warp(I, I, D0, D0, 1.0, view, holes, Ds); // the view's disparity is D1 at s = 1
     Mat expectRight = expect.clone(); // mirrored for the right camera
     expectRight.row(0).colRange(30, 36).setTo(4.f);
+    expectRight.row(0).colRange(14, 18).setTo(4.f);
+    expectRight.row(0).colRange(18, 20).setTo(12.f);
     EXPECT_EQ(norm(Ds, expectRight, NORM_INF), 0.0);
     // a step within gapThreshold is one surface: both runs filled
     w->setGapThreshold(8.5);

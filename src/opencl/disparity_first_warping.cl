@@ -13,11 +13,29 @@
 
 // ---- left-right check -------------------------------------------------------------------
 
+#if CN == 3
+#define PS 4
+#else
+#define PS 1
+#endif
+
+// Sum over the channels of |I(i) - I(j)| of a row of pixels (PS floats apart): FillColours of the
+// CPU path, the same additions in the same order.
+inline float colour_distance(__global const float* px, int i, int j)
+{
+    float s = 0.f;
+    for (int c = 0; c < CN; c++)
+        s += fabs(px[i * PS + c] - px[j * PS + c]);
+    return s;
+}
+
 // Runs of FLAGGED pixels take the smaller (background) of the valid disparities on their two
-// ends; with edge_jump > 0 a run whose end on the occluding side (the left end for the left
-// camera, right_camera 0; the right end for the right camera) is nearer than the other by more
-// than edge_jump stays INVALID (fillBackground() of the CPU path).
-inline void fill_background(__global float* d, int W, int right_camera, float edge_jump)
+// ends. With edge_jump > 0 and a pixel row px, a run whose end on the side where its camera has no
+// half-occlusions (the left end for the left camera, right_camera 0; the right end for the right
+// camera) is nearer than the other by more than edge_jump starts with the nearer surface's
+// silhouette: from that end inwards, the nearer disparity while the colour is at least as close
+// to the nearer end's pixel as to the farther end's (fillBackground() of the CPU path).
+inline void fill_background(__global float* d, int W, int right_camera, float edge_jump, __global const float* px)
 {
     int x = 0;
     while (x < W)
@@ -31,18 +49,30 @@ inline void fill_background(__global float* d, int W, int right_camera, float ed
         while (x < W && d[x] == FLAGGED)
             x++;
         const float l = a > 0 ? d[a - 1] : -1.f, r = x < W ? d[x] : -1.f;
-        float v = l >= 0.f && r >= 0.f ? min(l, r) : max(l, r);
-        if (edge_jump > 0.f && l >= 0.f && r >= 0.f && (right_camera ? r - l : l - r) > edge_jump)
-            v = INVALID;
-        for (int k = a; k < x; k++)
+        const float v = l >= 0.f && r >= 0.f ? min(l, r) : max(l, r);
+        int k0 = a, k1 = x;
+        if (px && edge_jump > 0.f && l >= 0.f && r >= 0.f && (right_camera ? r - l : l - r) > edge_jump)
+        {
+            const float fg = max(l, r);
+            const int near = right_camera ? x : a - 1, far = right_camera ? a - 1 : x;
+            if (!right_camera)
+                for (; k0 < x && colour_distance(px, k0, near) <= colour_distance(px, k0, far); k0++)
+                    d[k0] = fg;
+            else
+                for (; k1 > a && colour_distance(px, k1 - 1, near) <= colour_distance(px, k1 - 1, far); k1--)
+                    d[k1 - 1] = fg;
+        }
+        for (int k = k0; k < k1; k++)
             d[k] = v >= 0.f ? v : INVALID;
     }
 }
 
 // One row per work-item: f = D with each run of invalid pixels filled from the background
-// neighbour, except on the occluding side of a depth edge (fillInvalidDisparities() of the CPU path).
+// neighbour, a run on the occluding side of a depth edge from its silhouette first
+// (fillInvalidDisparities() of the CPU path); pix: the camera's pixels (to_pixels()).
 __kernel void dfw_fill_invalid(__global const uchar* d, int d_step, int d_offset, __global uchar* f, int f_step,
-                               int f_offset, int rows, int cols, int right_camera, float edge_jump)
+                               int f_offset, __global const uchar* pix, int pix_step, int pix_offset, int rows,
+                               int cols, int right_camera, float edge_jump)
 {
     const int y = get_global_id(0), W = cols;
     if (y >= rows)
@@ -51,7 +81,7 @@ __kernel void dfw_fill_invalid(__global const uchar* d, int d_step, int d_offset
     __global float* o = DROW(f, f_step, f_offset, y);
     for (int x = 0; x < W; x++)
         o[x] = a[x] < 0.f ? FLAGGED : a[x];
-    fill_background(o, W, right_camera, edge_jump);
+    fill_background(o, W, right_camera, edge_jump, DROW(pix, pix_step, pix_offset, y));
 }
 
 // One row per work-item: c0, c1 = D0, D1 with the inconsistent pixels flagged, then filled.
@@ -76,8 +106,8 @@ __kernel void dfw_cross_check(__global const uchar* d0, int d0_step, int d0_offs
         o0[x] = bad0 ? FLAGGED : a;
         o1[x] = bad1 ? FLAGGED : b;
     }
-    fill_background(o0, W, 0, 0.f);
-    fill_background(o1, W, 1, 0.f);
+    fill_background(o0, W, 0, 0.f, 0);
+    fill_background(o1, W, 1, 0.f, 0);
 }
 
 // ---- mixed pixels -----------------------------------------------------------------------------
@@ -214,12 +244,6 @@ inline int sees(__global const float* D, int W, float p, float d, float gap)
             return 1;
     return 2;
 }
-
-#if CN == 3
-#define PS 4
-#else
-#define PS 1
-#endif
 
 // The sample at p of a row of pixels (PS floats apart), channel c: linear, or cubic
 // convolution (Keys, a = -0.75 as cv::INTER_CUBIC) with a replicated border.

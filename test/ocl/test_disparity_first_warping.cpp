@@ -154,21 +154,35 @@ TEST(OCL_DisparityFirstWarping, FillInvalidMatchesCpu)
         }
     ASSERT_GT(edgeRuns, 5) << "the scene has no depth steps";
     D0.row(7).setTo(INVALID_DISPARITY); // a row with nothing valid stays invalid
+    // the cameras' pixels as the device holds them (to_pixels(): float4 B, G, R, 0 or float)
+    auto devicePixels = [](const Mat& I) {
+        Mat f, p;
+        I.convertTo(f, CV_32F);
+        if (f.channels() == 3)
+            cvtColor(f, p, COLOR_BGR2BGRA);
+        else
+            p = f;
+        return p.getUMat(ACCESS_READ).clone();
+    };
+    const UMat pix0 = devicePixels(I0), pix1 = devicePixels(I1);
     Mat f0 = D0.clone();
-    cv::stereoview::detail::fillInvalidDisparities(f0, false, 0.f);
+    cv::stereoview::detail::fillInvalidDisparities(f0, I0, false, 0.f);
     ASSERT_EQ(countNonZero(f0 < 0), D0.cols) << "only row 7 stays invalid";
     UMat uf0;
-    ASSERT_TRUE(cv::stereoview::detail::fillInvalidDisparitiesDevice(D0.getUMat(ACCESS_READ), false, 0.f, uf0));
+    ASSERT_TRUE(cv::stereoview::detail::fillInvalidDisparitiesDevice(D0.getUMat(ACCESS_READ), pix0, false, 0.f, uf0));
     EXPECT_EQ(maxAbsDiff(uf0.getMat(ACCESS_READ), f0), 0.0);
-    // runs on the occluding side of a depth edge stay invalid, for each camera its own side
+    // runs on the occluding side of a depth edge: the silhouette by colour first, for each
+    // camera its own side
     for (int right = 0; right < 2; right++)
     {
         const Mat& D = right ? D1 : D0;
-        Mat f = D.clone();
-        cv::stereoview::detail::fillInvalidDisparities(f, right != 0, 2.f);
-        EXPECT_GT(countNonZero(f < 0), D.cols * (right ? 0 : 1)) << "no run lay on an edge: the test shows nothing";
+        Mat f = D.clone(), plain = D.clone();
+        cv::stereoview::detail::fillInvalidDisparities(f, right ? I1 : I0, right != 0, 2.f);
+        cv::stereoview::detail::fillInvalidDisparities(plain, Mat(), right != 0, 2.f);
+        EXPECT_GT(countNonZero(f != plain), 0) << "no run lay on an edge: the test shows nothing";
         UMat uf;
-        ASSERT_TRUE(cv::stereoview::detail::fillInvalidDisparitiesDevice(D.getUMat(ACCESS_READ), right != 0, 2.f, uf));
+        ASSERT_TRUE(cv::stereoview::detail::fillInvalidDisparitiesDevice(D.getUMat(ACCESS_READ), right ? pix1 : pix0,
+                                                                         right != 0, 2.f, uf));
         EXPECT_EQ(maxAbsDiff(uf.getMat(ACCESS_READ), f), 0.0) << "camera " << right;
     }
 

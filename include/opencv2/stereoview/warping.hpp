@@ -175,11 +175,14 @@ public:
     The background is right only for a half-occlusion, and a camera's half-occlusions lie on one
     side of a depth edge: left of the nearer surface in the left camera, right of it in the right
     one. A run on the other side (for D0: its left end nearer than its right end by more than
-    `gapThreshold`; mirrored for D1 and for the right view's pixels without D1) is the edge
-    itself, its colour partly the foreground's: it stays invalid, so that the other camera, which
-    sees that place, or the hole handling renders it. Measured (2026-12-20, fourth session, same protocol, with
-    the mixed-pixel rule): true D0, D1 0.912 -> 0.890 (Laundry 1.237 -> 1.167, the red streaks
-    of its bottle's edge on the wood behind); true D0 alone 1.526 -> 1.486. */
+    `gapThreshold`; mirrored for D1 and for the right view's pixels without D1) is where the
+    nearer surface turns away from the camera (its silhouette, unknown in ground truth) and then
+    the background: from the nearer end inwards its pixels take the nearer disparity while their
+    colour (sum of the channels' absolute differences) is at least as close to the nearer end's
+    pixel as to the farther end's, the rest of the run the background. Measured (2026-12-20,
+    fourth session, same protocol, with the mixed-pixel rule): true D0, D1 0.912 -> 0.847
+    (Laundry 1.237 -> 0.988: its red bottle's rim, which had drawn red streaks on the wood
+    behind); true D0 alone 1.526 -> 1.430. */
     CV_WRAP virtual bool getFillInvalid() const = 0;
     CV_WRAP virtual void setFillInvalid(bool fillInvalid) = 0;
     /** Photometric holes (default off): a rendered view pixel whose two samples (I0 at
