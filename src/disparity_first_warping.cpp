@@ -14,9 +14,9 @@ namespace cv {
 namespace stereoview {
 namespace detail {
 
-void crossCheckDisparities(Mat& D0, Mat& D1, float gap)
+void crossCheckDisparities(Mat& D0, Mat& D1, float gap, const Mat& I0, const Mat& I1)
 {
-    CV_CPU_DISPATCH(crossCheckDisparities, (D0, D1, gap), CV_CPU_DISPATCH_MODES_ALL);
+    CV_CPU_DISPATCH(crossCheckDisparities, (D0, D1, gap, I0, I1), CV_CPU_DISPATCH_MODES_ALL);
 }
 
 void fillInvalidDisparities(Mat& D, const Mat& I, bool rightCamera, float edgeJump)
@@ -65,13 +65,17 @@ bool fillInvalidDisparitiesDevice(const UMat& D, const UMat& pix, bool rightCame
         .run(D.rows, 0); // a row per work-item
 }
 
-bool crossCheckDisparitiesDevice(const UMat& D0, const UMat& D1, float gap, UMat& c0, UMat& c1)
+bool crossCheckDisparitiesDevice(const UMat& D0, const UMat& D1, float gap, const UMat& pix0, const UMat& pix1,
+                                 UMat& c0, UMat& c1)
 {
+    CV_Assert(pix0.size() == D0.size() && pix1.size() == D0.size() && pix0.type() == pix1.type() &&
+              (pix0.type() == CV_32FC1 || pix0.type() == CV_32FC4));
     c0.create(D0.size(), CV_32FC1);
     c1.create(D1.size(), CV_32FC1);
-    Launch l("dfw_cross_check", ocl::stereoview::disparity_first_warping_oclsrc, disparityFirstOpts(1, CV_32F, INTER_LINEAR));
+    const int cn = pix0.channels() == 4 ? 3 : 1; // to_pixels(): float, or float4 B, G, R, 0
+    Launch l("dfw_cross_check", ocl::stereoview::disparity_first_warping_oclsrc, disparityFirstOpts(cn, CV_32F, INTER_LINEAR));
     return l.args(KA::ReadOnlyNoSize(D0), KA::ReadOnlyNoSize(D1), KA::WriteOnlyNoSize(c0), KA::WriteOnlyNoSize(c1),
-                  D0.rows, D0.cols, gap)
+                  KA::ReadOnlyNoSize(pix0), KA::ReadOnlyNoSize(pix1), D0.rows, D0.cols, gap)
         .run(D0.rows, 0); // a row per work-item
 }
 
@@ -181,7 +185,7 @@ static bool ocl_disparityFirstWarp(InputArray left, InputArray right, InputArray
     }
     if (!D1.empty() && crossCheck)
     {
-        if (!crossCheckDisparitiesDevice(*a0, *a1, (float)gap, b.c0, b.c1))
+        if (!crossCheckDisparitiesDevice(*a0, *a1, (float)gap, im.leftPix, im.rightPix, b.c0, b.c1))
             return false;
         a0 = &b.c0;
         a1 = &b.c1;
@@ -285,7 +289,7 @@ public:
                 detail::fillInvalidDisparities(D1, right.getMat(), true, (float)gapThreshold_);
         }
         if (haveD1 && crossCheck_)
-            detail::crossCheckDisparities(D0, D1, (float)gapThreshold_);
+            detail::crossCheckDisparities(D0, D1, (float)gapThreshold_, left.getMat(), right.getMat());
 
         Mat I0 = left.getMat(), I1 = right.getMat();
         _view.create(size, type);

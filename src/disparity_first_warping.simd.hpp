@@ -15,8 +15,9 @@ namespace stereoview {
 namespace detail {
 CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN
 
-//! crossCheckDisparities() (warping.hpp): the left-right check in place on CV_32FC1 D0 and D1.
-void crossCheckDisparities(Mat& D0, Mat& D1, float gap);
+//! crossCheckDisparities() (warping.hpp): the left-right check in place on CV_32FC1 D0 and D1
+//! (I0, I1: the images, for the silhouette rule of the rejected runs; empty: the background).
+void crossCheckDisparities(Mat& D0, Mat& D1, float gap, const Mat& I0, const Mat& I1);
 
 //! fillInvalidDisparities() (warping.hpp): runs of invalid pixels of a CV_32FC1 map take the background neighbour.
 void fillInvalidDisparities(Mat& D, const Mat& I, bool rightCamera, float edgeJump);
@@ -584,7 +585,7 @@ int textureRowSimd(const Params& p, const float* const* L, const float* const* R
    is what a half-occlusion shows), as DIBR renderers fill StereoSGBM's rejected pixels.
    Measured (forward, venus/teddy/cones/Books/Moebius/Reindeer x tr/sq/bo, mean NRMSE all /
    nonocc): rejected pixels left as holes 2.571 / 1.717, filled with the background 2.543 / 1.621. */
-void crossCheckDisparities(Mat& D0, Mat& D1, float gap)
+void crossCheckDisparities(Mat& D0, Mat& D1, float gap, const Mat& I0, const Mat& I1)
 {
     const int W = D0.cols;
     parallel_for_(Range(0, D0.rows), [&](const Range& r) {
@@ -607,9 +608,14 @@ void crossCheckDisparities(Mat& D0, Mat& D1, float gap)
                 if (bad1[x])
                     d1[x] = INVALID_DISPARITY;
             }
-            // the rejected runs take the background neighbour (half-occlusions are background)
-            fillBackground(d0, bad0.data(), W);
-            fillBackground(d1, bad1.data(), W);
+            // the rejected runs take the background neighbour (half-occlusions are background),
+            // a run beside a depth step where its camera has no half-occlusions the nearer
+            // surface's silhouette first (fillBackground(); with the images)
+            const bool col = !I0.empty() && !I1.empty();
+            const FillColours c0 = { col ? I0.ptr(y) : nullptr, I0.depth(), I0.channels() };
+            const FillColours c1 = { col ? I1.ptr(y) : nullptr, I1.depth(), I1.channels() };
+            fillBackground(d0, bad0.data(), W, false, col ? gap : 0.f, col ? &c0 : nullptr);
+            fillBackground(d1, bad1.data(), W, true, col ? gap : 0.f, col ? &c1 : nullptr);
         }
     });
 }

@@ -286,7 +286,8 @@ private:
                 estimate(1.0, GUIDE_FROM_RIGHT, D1); // the right view's lattice, guided by I1
                 D.copyTo(checkedD0); // D stays the estimate (the caller's `disparity` output)
                 D1.copyTo(checkedD1);
-                crossCheckDisparities(checkedD0, checkedD1, (float)vs.twoSided_->getGapThreshold());
+                crossCheckDisparities(checkedD0, checkedD1, (float)vs.twoSided_->getGapThreshold(), left.getMat(),
+                                      right.getMat());
             }
             return true;
         }
@@ -386,8 +387,8 @@ private:
                     return false;
                 addFrontEndTimes(ft, st);
                 const int64 t = getTickCount();
-                if (!crossCheckDisparitiesDevice(buf.D, buf.D1, (float)vs.twoSided_->getGapThreshold(), buf.checkedD0,
-                                                 buf.checkedD1))
+                if (!crossCheckDisparitiesDevice(buf.D, buf.D1, (float)vs.twoSided_->getGapThreshold(), im.leftPix,
+                                                 im.rightPix, buf.checkedD0, buf.checkedD1))
                     return false;
                 // the maps without their mixed pixels once per frame, not once per view
                 const float jump = (float)vs.twoSided_->getMixedPixelThreshold();

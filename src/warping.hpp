@@ -27,9 +27,12 @@ inline void sampleLinear(const T* row, int W, int cn, float p, float* out)
 }
 
 /** The left-right check of DisparityFirstWarper (setCrossCheck(true)) in place on CV_32FC1 D0
-and D1: disagreeing pixels take the background neighbour's disparity. For callers that render
-several views from one pair of maps and check them once. */
-CV_EXPORTS void crossCheckDisparities(Mat& D0, Mat& D1, float gap);
+and D1: disagreeing pixels take the background neighbour's disparity, except that a rejected run
+beside a depth step, on the side where its camera has no half-occlusions, is the nearer
+surface's silhouette first (fillInvalidDisparities(), with the images I0, I1; both empty: the
+background throughout). For callers that render several views from one pair of maps and check
+them once. */
+CV_EXPORTS void crossCheckDisparities(Mat& D0, Mat& D1, float gap, const Mat& I0, const Mat& I1);
 
 /** DisparityFirstWarper::setFillInvalid(true) in place on a CV_32FC1 map of the left camera
 (rightCamera false) or the right one, I that camera's image (CV_8U or CV_32F, 1 or 3 channels,
@@ -47,7 +50,8 @@ validated); pix the camera's pixels as DeviceImages holds them (CV_32FC1, or CV_
 CV_EXPORTS bool fillInvalidDisparitiesDevice(const UMat& D, const UMat& pix, bool rightCamera, float edgeJump, UMat& f);
 
 //! crossCheckDisparities() on the device: c0, c1 = the checked D0, D1 (CV_32FC1, validated).
-CV_EXPORTS bool crossCheckDisparitiesDevice(const UMat& D0, const UMat& D1, float gap, UMat& c0, UMat& c1);
+CV_EXPORTS bool crossCheckDisparitiesDevice(const UMat& D0, const UMat& D1, float gap, const UMat& pix0,
+                                            const UMat& pix1, UMat& c0, UMat& c1);
 
 //! m = the CV_32FC1 map D without its mixed pixels (DisparityFirstWarper::setMixedPixelThreshold), on the device.
 bool dropMixedPixelsDevice(const UMat& D, float jump, UMat& m);

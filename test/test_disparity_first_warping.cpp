@@ -16,6 +16,8 @@ namespace {
 // Measured mean absolute errors (grey levels) of the rendered pixels; tests allow +50 %.
 const double kCubicMeanErr = 1.436;                // fronto-parallel, s = 0.5, odd d, cubic
 const double kSlantedMeanErr[2] = { 2.836, 5.562 }; // slanted plane, s = 0.5 and 0.9, linear
+// RejectedRunsTakeTheSilhouetteOnArt, measured NRMSE nonocc: the background throughout, the silhouette first
+const double kArtBackground = 2.0189, kArtSilhouette = 1.3940;
 
 //! A scene of one slanted textured plane over the whole image: d = d0 + slope * x0.
 Scene slantedPlane(double d0, double slope, Size size = Size(192, 96))
@@ -405,6 +407,52 @@ TEST(DisparityFirstWarping, TrueMapsOfTheMiddleburyScenes)
     EXPECT_LE(meanOn, 0.8465 * 1.03);
     EXPECT_GT(meanOff - meanOn, 0.15) << "the mixed-pixel rule no longer pays (measured 1.047 -> 0.847)";
     EXPECT_GT(meanFilled - meanOn, 0.04) << "the edge runs' rule no longer pays (measured 0.912 -> 0.847)";
+}
+
+/* The left-right check's rejected runs of estimated maps (the synthesizer's
+   DISPARITY_FIRST_WARPING): with the images, a run beside a depth step where its camera has no
+   half-occlusions is the nearer surface's silhouette first (detail::crossCheckDisparities). On
+   Art (sq front ends at s = 0 and 1, 128 disparities; the renderer and hole handling with the
+   chain's settings), NRMSE nonocc of the centre view at most the measured value + 3 %, and the rule
+   must beat the background throughout by at least half the measured gain. */
+TEST(DisparityFirstWarping, RejectedRunsTakeTheSilhouetteOnArt)
+{
+    SKIP_WITHOUT_MIDDLEBURY("Art/view3.png");
+    const std::string dir = stereoview_test::middleburyDir() + "/Art/";
+    const Mat L = stereoview_io::readImage(dir + "view1.png"), C = stereoview_io::readImage(dir + "view3.png"),
+              R = stereoview_io::readImage(dir + "view5.png");
+    ASSERT_FALSE(L.empty() || C.empty() || R.empty());
+    const Mat g0 = stereoview_io::readGray(dir + "disp1.png"), g1 = stereoview_io::readGray(dir + "disp5.png");
+    ASSERT_FALSE(g0.empty() || g1.empty());
+    Mat T0 = g0 * 0.5, T1 = g1 * 0.5, nonocc; // half size: stored value / 2
+    T0.setTo(INVALID_DISPARITY, g0 == 0);
+    T1.setTo(INVALID_DISPARITY, g1 == 0);
+    computeNonOccludedMask(T0, T1, 0.5, nonocc);
+    Ptr<DisparityEstimator> est = DisparityEstimator::create(createCostAggregator("sq"), 128);
+    est->setDerivativeWeight(0.5); // the disparity-first mode's front end
+    Mat D0, D1;
+    est->compute(L, R, D0, 0.0);
+    est->compute(L, R, D1, 1.0);
+    double e[2];
+    for (int silhouette = 0; silhouette < 2; silhouette++)
+    {
+        Mat c0 = D0.clone(), c1 = D1.clone();
+        cv::stereoview::detail::crossCheckDisparities(c0, c1, 2.f, silhouette ? L : Mat(), silhouette ? R : Mat());
+        Ptr<DisparityFirstWarper> w = DisparityFirstWarper::create(40.0);
+        w->setFillInvalid(false);
+        w->setPhotometricHoles(true);
+        Ptr<HoleHandler> hh = HoleHandler::create();
+        hh->setFillMethod(HoleHandler::FILL_FROM_VIEW_BACKGROUND);
+        hh->setBoundarySmoothing(true);
+        Mat view, holes, Ds;
+        w->warp(L, R, c0, c1, 0.5, view, holes, Ds);
+        hh->handle(L, R, 0.5, view, holes, Ds);
+        e[silhouette] = computeNRMSE(view, C, nonocc);
+    }
+    std::printf("Art, sq, estimated D0, D1: NRMSE nonocc, rejected runs the background %.4f, the silhouette first "
+                "%.4f\n", e[0], e[1]);
+    EXPECT_LE(e[1], kArtSilhouette * 1.03);
+    EXPECT_GT(e[0] - e[1], 0.5 * (kArtBackground - kArtSilhouette)) << "the silhouette rule no longer pays";
 }
 
 /* setFillInvalid (default on): a run of invalid pixels takes the smaller of the valid

@@ -84,11 +84,14 @@ __kernel void dfw_fill_invalid(__global const uchar* d, int d_step, int d_offset
     fill_background(o, W, right_camera, edge_jump, DROW(pix, pix_step, pix_offset, y));
 }
 
-// One row per work-item: c0, c1 = D0, D1 with the inconsistent pixels flagged, then filled.
+// One row per work-item: c0, c1 = D0, D1 with the inconsistent pixels flagged, then filled
+// (the silhouette rule with the cameras' pixels pix0, pix1).
 __kernel void dfw_cross_check(__global const uchar* d0, int d0_step, int d0_offset,
                               __global const uchar* d1, int d1_step, int d1_offset,
                               __global uchar* c0, int c0_step, int c0_offset,
-                              __global uchar* c1, int c1_step, int c1_offset, int rows, int cols, float gap)
+                              __global uchar* c1, int c1_step, int c1_offset,
+                              __global const uchar* pix0, int pix0_step, int pix0_offset,
+                              __global const uchar* pix1, int pix1_step, int pix1_offset, int rows, int cols, float gap)
 {
     const int y = get_global_id(0), W = cols;
     if (y >= rows)
@@ -106,8 +109,8 @@ __kernel void dfw_cross_check(__global const uchar* d0, int d0_step, int d0_offs
         o0[x] = bad0 ? FLAGGED : a;
         o1[x] = bad1 ? FLAGGED : b;
     }
-    fill_background(o0, W, 0, 0.f, 0);
-    fill_background(o1, W, 1, 0.f, 0);
+    fill_background(o0, W, 0, gap, DROW(pix0, pix0_step, pix0_offset, y));
+    fill_background(o1, W, 1, gap, DROW(pix1, pix1_step, pix1_offset, y));
 }
 
 // ---- mixed pixels -----------------------------------------------------------------------------

@@ -99,8 +99,21 @@ INSTANTIATE_TEST_CASE_P(OCL, OCL_DisparityFirstWarping,
                                           DfwCase{ 3, CV_8U, 0.5, true, INTER_CUBIC, false, 0.0 },
                                           DfwCase{ 1, CV_32F, 0.3, false, INTER_LINEAR, true, 0.0 }));
 
+//! The pixels of an image as the device holds them (to_pixels(): float4 B, G, R, 0, or float).
+static UMat devicePixels(const Mat& I)
+{
+    Mat f, p;
+    I.convertTo(f, CV_32F);
+    if (f.channels() == 3)
+        cvtColor(f, p, COLOR_BGR2BGRA);
+    else
+        p = f;
+    return p.getUMat(ACCESS_READ).clone();
+}
+
 // The left-right check on the device (estimated maps have inconsistent pixels): the checked maps
-// are the CPU's exactly (the same comparisons on the same floats, the same row fill).
+// are the CPU's exactly (the same comparisons on the same floats, the same row fill, the same
+// silhouette rule with the cameras' pixels).
 TEST(OCL_DisparityFirstWarping, CrossCheckExact)
 {
     OCL_REQUIRE_DEVICE();
@@ -109,12 +122,15 @@ TEST(OCL_DisparityFirstWarping, CrossCheckExact)
     Mat D0, D1;
     est->compute(pair.left, pair.right, D0, 0.0);
     est->compute(pair.right, pair.left, D1, 0.0); // a stand-in right map: many inconsistencies
-    Mat c0 = D0.clone(), c1 = D1.clone();
-    cv::stereoview::detail::crossCheckDisparities(c0, c1, 2.f);
+    Mat c0 = D0.clone(), c1 = D1.clone(), b0 = D0.clone(), b1 = D1.clone();
+    cv::stereoview::detail::crossCheckDisparities(c0, c1, 2.f, pair.left, pair.right);
+    cv::stereoview::detail::crossCheckDisparities(b0, b1, 2.f, Mat(), Mat()); // the background throughout
     ASSERT_GT(norm(c0, D0, NORM_INF), 0.0) << "the check rejected nothing: the test shows nothing";
+    ASSERT_GT(norm(c0, b0, NORM_INF) + norm(c1, b1, NORM_INF), 0.0) << "no silhouette: the test shows nothing";
     UMat u0, u1;
     ASSERT_TRUE(cv::stereoview::detail::crossCheckDisparitiesDevice(D0.getUMat(ACCESS_READ), D1.getUMat(ACCESS_READ),
-                                                                    2.f, u0, u1));
+                                                                    2.f, devicePixels(pair.left),
+                                                                    devicePixels(pair.right), u0, u1));
     EXPECT_EQ(maxAbsDiff(u0.getMat(ACCESS_READ), c0), 0.0);
     EXPECT_EQ(maxAbsDiff(u1.getMat(ACCESS_READ), c1), 0.0);
 }
@@ -154,16 +170,6 @@ TEST(OCL_DisparityFirstWarping, FillInvalidMatchesCpu)
         }
     ASSERT_GT(edgeRuns, 5) << "the scene has no depth steps";
     D0.row(7).setTo(INVALID_DISPARITY); // a row with nothing valid stays invalid
-    // the cameras' pixels as the device holds them (to_pixels(): float4 B, G, R, 0 or float)
-    auto devicePixels = [](const Mat& I) {
-        Mat f, p;
-        I.convertTo(f, CV_32F);
-        if (f.channels() == 3)
-            cvtColor(f, p, COLOR_BGR2BGRA);
-        else
-            p = f;
-        return p.getUMat(ACCESS_READ).clone();
-    };
     const UMat pix0 = devicePixels(I0), pix1 = devicePixels(I1);
     Mat f0 = D0.clone();
     cv::stereoview::detail::fillInvalidDisparities(f0, I0, false, 0.f);
