@@ -6,6 +6,7 @@
 #include "plot.hpp"
 #include "sample_common.hpp"
 
+#include <opencv2/calib3d.hpp> // StereoSGBM: its maps through our back end
 #include <opencv2/stereoview.hpp>
 
 #include <algorithm>
@@ -61,6 +62,9 @@ static const char* kUsage =
     "  --sweep-repeat N       runs per sweep combination (default 1)\n"
     "  --true-disparities on|off  the back end alone with the scenes' true D0 (and D1):\n"
     "                         true_disparities.csv and a section of results.md (default on)\n"
+    "  --sgbm-maps on|off     OpenCV StereoSGBM's left and right maps (the peers' settings)\n"
+    "                         through this module's back end: sgbm_maps.csv and a section\n"
+    "                         of results.md (default on)\n"
     "  --help                 this text\n"
     "\n"
     "Columns of results.csv (and of the sweep CSVs):\n"
@@ -384,6 +388,77 @@ std::string truthTable(const std::vector<TruthRow>& rows)
     return os.str();
 }
 
+// --- StereoSGBM's maps + our back end ----------------------------------------------------------
+/** OpenCV's StereoSGBM with the peers' settings (`docs/peers.md` of the shared folder: 3-way,
+block 5, P1 = 8*3*25, P2 = 32*3*25, uniqueness 10, speckle 100 / 2, the scene's range rounded up
+to a power of two) for the left view and, on
+the mirrored pair, the right view, given as CV_16S to DisparityFirstWarper (its fill of the
+unknown pixels, photometric holes at l = 40, no left-right check of its own: SGBM's uniqueness
+test has rejected those pixels already) + HoleHandler (the view's background, boundary
+smoothing as the synthesizer). What a user who glues StereoSGBM to this module's renderer gets,
+beside the peers' StereoSGBM + a standard DIBR renderer. */
+struct SgbmRow
+{
+    std::string scene;
+    int numDisparities = 0;
+    double all = NaN, nonocc = NaN, ms = NaN; //!< ms: the renderer and hole handling, one view
+};
+
+SgbmRow runSgbmMaps(const SceneData& sd)
+{
+    const Scene& sc = sd.scene;
+    SgbmRow r;
+    r.scene = sc.name;
+    const int S = sd.numDisparities > 0 ? sd.numDisparities : sv::estimateDisparityRange(sc.left, sc.right);
+    // the next power of two, at least 16 (StereoSGBM takes multiples of 16): the peers' ranges
+    // (32, 64, 128 on the shared scenes)
+    r.numDisparities = 16;
+    while (r.numDisparities < S)
+        r.numDisparities *= 2;
+    cv::Ptr<cv::StereoSGBM> sgbm = cv::StereoSGBM::create(0, r.numDisparities, 5, 8 * 3 * 25, 32 * 3 * 25, 0, 0, 10, 100,
+                                                          2, cv::StereoSGBM::MODE_SGBM_3WAY);
+    cv::Mat d0, d1, d1m, lm, rm;
+    sgbm->compute(sc.left, sc.right, d0);
+    cv::flip(sc.left, lm, 1);
+    cv::flip(sc.right, rm, 1);
+    sgbm->compute(rm, lm, d1m); // the right view's disparities, mirrored
+    cv::flip(d1m, d1, 1);
+    cv::Ptr<sv::DisparityFirstWarper> dfw = sv::DisparityFirstWarper::create(40.0);
+    dfw->setPhotometricHoles(true);
+    cv::Ptr<sv::HoleHandler> holes = sv::HoleHandler::create();
+    holes->setFillMethod(sv::HoleHandler::FILL_FROM_VIEW_BACKGROUND);
+    holes->setBoundarySmoothing(g_boundarySmoothing != 0);
+    cv::Mat view, mask, vd;
+    const int64 t = cv::getTickCount();
+    dfw->warp(sc.left, sc.right, d0, d1, 0.5, view, mask, vd);
+    holes->handle(sc.left, sc.right, 0.5, view, mask, vd);
+    r.ms = (cv::getTickCount() - t) * 1000.0 / cv::getTickFrequency();
+    r.all = sv::computeNRMSE(view, sc.centre);
+    r.nonocc = sd.nonoccCentre.empty() ? NaN : sv::computeNRMSE(view, sc.centre, sd.nonoccCentre);
+    return r;
+}
+
+std::string sgbmTable(const std::vector<SgbmRow>& rows)
+{
+    std::ostringstream os;
+    os << "| scene | S (SGBM) | NRMSE all | NRMSE nonocc | ms (renderer + holes) |\n| --- | ---: | ---: | ---: | ---: |\n";
+    std::vector<double> a6, n6;
+    for (const auto& r : rows)
+    {
+        os << "| " << r.scene << " | " << r.numDisparities << " | " << mdNum(r.all, 4) << " | " << mdNum(r.nonocc, 4)
+           << " | " << mdNum(r.ms, 1) << " |\n";
+        for (const char* n : { "Art", "Books", "Dolls", "Laundry", "Moebius", "Reindeer" })
+            if (r.scene == n)
+            {
+                a6.push_back(r.all);
+                n6.push_back(r.nonocc);
+            }
+    }
+    if (a6.size() == 6 && rows.size() > 6)
+        os << "| **mean of the six 2005 scenes** | | " << mdNum(meanOf(a6), 4) << " | " << mdNum(meanOf(n6), 4) << " | |\n";
+    return os.str();
+}
+
 // --- plots ----------------------------------------------------------------------------------
 const std::vector<cv::Scalar>& aggColors()
 {
@@ -672,7 +747,7 @@ int main(int argc, char** argv)
     return runSample("stereoview_evaluate", [&]() -> int {
         Args args(argc, argv, {"data", "out", "scenes", "aggregators", "modes", "num-disparities", "truncation", "median", "subpixel",
                                "repeat", "sweeps", "sweep-scenes", "sweep-modes", "truncations", "sweep-repeat", "sgm",
-                               "true-disparities", "derivative", "boundary-smoothing"});
+                               "true-disparities", "sgbm-maps", "derivative", "boundary-smoothing"});
         if (args.help())
         {
             std::printf(kUsage, sceneLayoutsHelp().c_str());
@@ -694,6 +769,7 @@ int main(int argc, char** argv)
         const int repeat = (int)args.integer("repeat", 3, 1, 1000);
         const bool sweeps = args.onOff("sweeps", true);
         const bool trueDisparities = args.onOff("true-disparities", true);
+        const bool sgbmMaps = args.onOff("sgbm-maps", true);
         const std::vector<std::string> sweepModes = parseNameList(args.str("sweep-modes", "inverse"), "sweep-modes", {"splat", "forward", "inverse"});
         if (args.has("sgm"))
             g_sgmParams = splitList(args.str("sgm"));
@@ -831,6 +907,23 @@ int main(int argc, char** argv)
             writeText(outDir / "true_disparities.csv", s);
         }
 
+        // --- StereoSGBM's maps + our back end -------------------------------------------------------
+        std::vector<SgbmRow> sgbmRows;
+        if (sgbmMaps)
+        {
+            std::string s = "scene,num_disparities,nrmse_all,nrmse_nonocc,ms\n";
+            for (const auto& sd : scenes)
+            {
+                const SgbmRow r = runSgbmMaps(sd);
+                sgbmRows.push_back(r);
+                std::printf("[sgbm]  %-8s S=%-3d NRMSE all %.4f nonocc %s\n", r.scene.c_str(), r.numDisparities, r.all,
+                            mdNum(r.nonocc, 4).c_str());
+                s += r.scene + "," + std::to_string(r.numDisparities) + "," + num(r.all, 4) + "," + num(r.nonocc, 4) + "," +
+                     num(r.ms, 2) + "\n";
+            }
+            writeText(outDir / "sgbm_maps.csv", s);
+        }
+
         // --- sweeps ---------------------------------------------------------------------------
         std::vector<Row> medianRows, truncRows;
         std::vector<const SceneData*> sweepScenes;
@@ -959,6 +1052,12 @@ int main(int argc, char** argv)
                   "the back end alone (warping + HoleHandler, s = 0.5). splat = ForwardWarper (the paper), "
                   "forward = DisparityFirstWarper.\n\n"
                << truthTable(truthRows);
+        if (!sgbmRows.empty())
+            md << "\n## StereoSGBM's maps + our back end\n\n"
+                  "OpenCV StereoSGBM (3-way, block 5, P1 = 8*3*25, P2 = 32*3*25, uniqueness 10, speckle 100 / 2) "
+                  "for the left and the mirrored right view, given as CV_16S to DisparityFirstWarper "
+                  "(photometric holes, l = 40) + HoleHandler (the view's background), s = 0.5.\n\n"
+               << sgbmTable(sgbmRows);
         md << "\n## All results\n\n" << mdTable(rows);
         if (sweeps)
         {
