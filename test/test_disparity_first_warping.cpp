@@ -501,6 +501,17 @@ TEST(DisparityFirstWarping, InvalidRunsTakeTheBackgroundNeighbour)
     expectRight.row(0).colRange(14, 18).setTo(4.f);
     expectRight.row(0).colRange(18, 20).setTo(12.f);
     EXPECT_EQ(norm(Ds, expectRight, NORM_INF), 0.0);
+    // the same colours as float, and as 3 channels: the same fill
+    Mat If, I3;
+    I.convertTo(If, CV_32F);
+    cvtColor(I, I3, COLOR_GRAY2BGR);
+    for (const Mat& J : { If, I3 })
+    {
+        w->warp(J, J, D0, D0, 0.0, view, holes, Ds);
+        EXPECT_EQ(norm(Ds, expectLeft, NORM_INF), 0.0) << typeToString(J.type());
+        w->warp(J, J, D0, D0, 1.0, view, holes, Ds);
+        EXPECT_EQ(norm(Ds, expectRight, NORM_INF), 0.0) << typeToString(J.type());
+    }
     // a step within gapThreshold is one surface: both runs filled
     w->setGapThreshold(8.5);
     w->warp(I, I, D0, D0, 0.0, view, holes, Ds);
