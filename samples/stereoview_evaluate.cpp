@@ -306,6 +306,15 @@ struct TruthRow
 
 double meanOf(const std::vector<double>& v);
 
+//! One of the six 2005 scenes, whose means the tables report apart.
+bool isScene2005(const std::string& name)
+{
+    for (const char* n : { "Art", "Books", "Dolls", "Laundry", "Moebius", "Reindeer" })
+        if (name == n)
+            return true;
+    return false;
+}
+
 TruthRow runTrueDisparities(const SceneData& sd)
 {
     const Scene& sc = sd.scene;
@@ -377,9 +386,8 @@ std::string truthTable(const std::vector<TruthRow>& rows)
     for (const auto& r : rows)
     {
         all.push_back(&r);
-        for (const char* n : { "Art", "Books", "Dolls", "Laundry", "Moebius", "Reindeer" })
-            if (r.scene == n)
-                six.push_back(&r);
+        if (isScene2005(r.scene))
+            six.push_back(&r);
     }
     if (rows.size() > 1)
         meanRow("**mean**", all);
@@ -447,12 +455,11 @@ std::string sgbmTable(const std::vector<SgbmRow>& rows)
     {
         os << "| " << r.scene << " | " << r.numDisparities << " | " << mdNum(r.all, 4) << " | " << mdNum(r.nonocc, 4)
            << " | " << mdNum(r.ms, 1) << " |\n";
-        for (const char* n : { "Art", "Books", "Dolls", "Laundry", "Moebius", "Reindeer" })
-            if (r.scene == n)
-            {
-                a6.push_back(r.all);
-                n6.push_back(r.nonocc);
-            }
+        if (isScene2005(r.scene))
+        {
+            a6.push_back(r.all);
+            n6.push_back(r.nonocc);
+        }
     }
     if (a6.size() == 6 && rows.size() > 6)
         os << "| **mean of the six 2005 scenes** | | " << mdNum(meanOf(a6), 4) << " | " << mdNum(meanOf(n6), 4) << " | |\n";

@@ -54,12 +54,21 @@ String disparityFirstOpts(int cn, int depth, int interpolation)
 }
 } // namespace
 
+namespace {
+//! The build options of a kernel that reads a camera's pixels `pix` (DeviceImages, to_pixels():
+//! float, or float4 B, G, R, 0) of a map's size.
+String pixelOpts(const UMat& pix, Size mapSize)
+{
+    CV_Assert(pix.size() == mapSize && (pix.type() == CV_32FC1 || pix.type() == CV_32FC4));
+    return disparityFirstOpts(pix.channels() == 4 ? 3 : 1, CV_32F, INTER_LINEAR);
+}
+} // namespace
+
 bool fillInvalidDisparitiesDevice(const UMat& D, const UMat& pix, bool rightCamera, float edgeJump, UMat& f)
 {
-    CV_Assert(pix.size() == D.size() && (pix.type() == CV_32FC1 || pix.type() == CV_32FC4));
+    const String opts = pixelOpts(pix, D.size());
     f.create(D.size(), CV_32FC1);
-    const int cn = pix.channels() == 4 ? 3 : 1; // to_pixels(): float, or float4 B, G, R, 0
-    Launch l("dfw_fill_invalid", ocl::stereoview::disparity_first_warping_oclsrc, disparityFirstOpts(cn, CV_32F, INTER_LINEAR));
+    Launch l("dfw_fill_invalid", ocl::stereoview::disparity_first_warping_oclsrc, opts);
     return l.args(KA::ReadOnlyNoSize(D), KA::WriteOnlyNoSize(f), KA::ReadOnlyNoSize(pix), D.rows, D.cols,
                   (int)rightCamera, edgeJump)
         .run(D.rows, 0); // a row per work-item
@@ -68,12 +77,11 @@ bool fillInvalidDisparitiesDevice(const UMat& D, const UMat& pix, bool rightCame
 bool crossCheckDisparitiesDevice(const UMat& D0, const UMat& D1, float gap, const UMat& pix0, const UMat& pix1,
                                  UMat& c0, UMat& c1)
 {
-    CV_Assert(pix0.size() == D0.size() && pix1.size() == D0.size() && pix0.type() == pix1.type() &&
-              (pix0.type() == CV_32FC1 || pix0.type() == CV_32FC4));
+    CV_Assert(pix1.type() == pix0.type() && pix1.size() == pix0.size());
+    const String opts = pixelOpts(pix0, D0.size());
     c0.create(D0.size(), CV_32FC1);
     c1.create(D1.size(), CV_32FC1);
-    const int cn = pix0.channels() == 4 ? 3 : 1; // to_pixels(): float, or float4 B, G, R, 0
-    Launch l("dfw_cross_check", ocl::stereoview::disparity_first_warping_oclsrc, disparityFirstOpts(cn, CV_32F, INTER_LINEAR));
+    Launch l("dfw_cross_check", ocl::stereoview::disparity_first_warping_oclsrc, opts);
     return l.args(KA::ReadOnlyNoSize(D0), KA::ReadOnlyNoSize(D1), KA::WriteOnlyNoSize(c0), KA::WriteOnlyNoSize(c1),
                   KA::ReadOnlyNoSize(pix0), KA::ReadOnlyNoSize(pix1), D0.rows, D0.cols, gap)
         .run(D0.rows, 0); // a row per work-item
@@ -282,16 +290,16 @@ public:
         Mat D0 = detail::readDisparity32F(leftDisparity, bufD0, "leftDisparity (D0)", size, (float)W, changed);
         Mat D1 = haveD1 ? detail::readDisparity32F(rightDisparity, bufD1, "rightDisparity (D1)", size, (float)W, changed)
                         : Mat();
+        Mat I0 = left.getMat(), I1 = right.getMat();
         if (fillInvalid_)
         {
-            detail::fillInvalidDisparities(D0, left.getMat(), false, (float)gapThreshold_);
+            detail::fillInvalidDisparities(D0, I0, false, (float)gapThreshold_);
             if (haveD1)
-                detail::fillInvalidDisparities(D1, right.getMat(), true, (float)gapThreshold_);
+                detail::fillInvalidDisparities(D1, I1, true, (float)gapThreshold_);
         }
         if (haveD1 && crossCheck_)
-            detail::crossCheckDisparities(D0, D1, (float)gapThreshold_, left.getMat(), right.getMat());
+            detail::crossCheckDisparities(D0, D1, (float)gapThreshold_, I0, I1);
 
-        Mat I0 = left.getMat(), I1 = right.getMat();
         _view.create(size, type);
         _holeMask.create(size, CV_8UC1);
         Mat view = _view.getMat(), H = _holeMask.getMat();

@@ -343,11 +343,13 @@ void textureRow(const Params& p, const T* I0, const T* I1, const float* D0, cons
     }
 }
 
-//! One row of a camera's image for the fill of unknown disparities: CV_8U or CV_32F, cn channels.
+//! One row of a camera's image for the fill of unknown disparities: CV_8U or CV_32F, cn channels;
+//! no row (the background throughout) for an empty image.
 struct FillColours
 {
     const uchar* row;
     int depth, cn;
+    static FillColours of(const Mat& I, int y) { return FillColours{ I.empty() ? nullptr : I.ptr(y), I.depth(), I.channels() }; }
     //! Sum over the channels of |I(i) - I(j)|, in float (exact for 8-bit images).
     float distance(int i, int j) const
     {
@@ -366,8 +368,7 @@ struct FillColours
    camera) is the nearer surface's silhouette first: from that end inwards, its pixels take the
    nearer disparity while their colour is at least as close to the nearer end's pixel as to the
    farther end's, and the rest of the run the farther one. */
-void fillBackground(float* d, const uchar* flag, int W, bool rightCamera = false, float edgeJump = 0.f,
-                    const FillColours* colours = nullptr)
+void fillBackground(float* d, const uchar* flag, int W, bool rightCamera, float edgeJump, const FillColours& colours)
 {
     int x = 0;
     while (x < W)
@@ -383,16 +384,17 @@ void fillBackground(float* d, const uchar* flag, int W, bool rightCamera = false
         const float l = a > 0 ? d[a - 1] : -1.f, r = x < W ? d[x] : -1.f;
         const float v = l >= 0.f && r >= 0.f ? std::min(l, r) : std::max(l, r);
         int k0 = a, k1 = x; // the pixels [k0, k1) take v
-        if (colours && edgeJump > 0.f && l >= 0.f && r >= 0.f && (rightCamera ? r - l : l - r) > edgeJump)
+        if (colours.row && edgeJump > 0.f && l >= 0.f && r >= 0.f && (rightCamera ? r - l : l - r) > edgeJump)
         {
-            const float fg = std::max(l, r);
-            const int near = rightCamera ? x : a - 1, far = rightCamera ? a - 1 : x;
-            if (!rightCamera)
-                for (; k0 < x && colours->distance(k0, near) <= colours->distance(k0, far); k0++)
-                    d[k0] = fg;
+            // from the nearer end inwards (the far end is the run's other neighbour)
+            const int step = rightCamera ? -1 : 1, near = rightCamera ? x : a - 1, far = rightCamera ? a - 1 : x;
+            int k = near + step;
+            for (; k != far && colours.distance(k, near) <= colours.distance(k, far); k += step)
+                d[k] = std::max(l, r);
+            if (rightCamera)
+                k1 = k + 1;
             else
-                for (; k1 > a && colours->distance(k1 - 1, near) <= colours->distance(k1 - 1, far); k1--)
-                    d[k1 - 1] = fg;
+                k0 = k;
         }
         for (int k = k0; k < k1; k++)
             d[k] = v >= 0.f ? v : INVALID_DISPARITY;
@@ -400,7 +402,7 @@ void fillBackground(float* d, const uchar* flag, int W, bool rightCamera = false
 }
 
 //! The runs of invalid pixels of row d take the background neighbour (flag: W bytes of scratch).
-void fillInvalidRow(float* d, uchar* flag, int W, bool rightCamera, float edgeJump, const FillColours* colours)
+void fillInvalidRow(float* d, uchar* flag, int W, bool rightCamera, float edgeJump, const FillColours& colours)
 {
     for (int x = 0; x < W; x++)
         flag[x] = d[x] < 0.f;
@@ -611,11 +613,8 @@ void crossCheckDisparities(Mat& D0, Mat& D1, float gap, const Mat& I0, const Mat
             // the rejected runs take the background neighbour (half-occlusions are background),
             // a run beside a depth step where its camera has no half-occlusions the nearer
             // surface's silhouette first (fillBackground(); with the images)
-            const bool col = !I0.empty() && !I1.empty();
-            const FillColours c0 = { col ? I0.ptr(y) : nullptr, I0.depth(), I0.channels() };
-            const FillColours c1 = { col ? I1.ptr(y) : nullptr, I1.depth(), I1.channels() };
-            fillBackground(d0, bad0.data(), W, false, col ? gap : 0.f, col ? &c0 : nullptr);
-            fillBackground(d1, bad1.data(), W, true, col ? gap : 0.f, col ? &c1 : nullptr);
+            fillBackground(d0, bad0.data(), W, false, gap, FillColours::of(I0, y));
+            fillBackground(d1, bad1.data(), W, true, gap, FillColours::of(I1, y));
         }
     });
 }
@@ -632,8 +631,7 @@ void fillInvalidDisparities(Mat& D, const Mat& I, bool rightCamera, float edgeJu
         std::vector<uchar> bad(W);
         for (int y = r.start; y < r.end; y++)
         {
-            const FillColours c = { I.empty() ? nullptr : I.ptr(y), I.depth(), I.channels() };
-            fillInvalidRow(D.ptr<float>(y), bad.data(), W, rightCamera, edgeJump, I.empty() ? nullptr : &c);
+            fillInvalidRow(D.ptr<float>(y), bad.data(), W, rightCamera, edgeJump, FillColours::of(I, y));
         }
     });
 }
@@ -701,10 +699,7 @@ void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Ma
                 projectRow(d0, W, -1.f, p.gap, rbuf.data(), proj);
                 closeCracks(rbuf.data(), W, p.gap);
                 if (fillRightOnly)
-                {
-                    const FillColours c = { I1.ptr(y), I1.depth(), I1.channels() };
-                    fillInvalidRow(rbuf.data(), unknown.data(), W, true, p.gap, &c);
-                }
+                    fillInvalidRow(rbuf.data(), unknown.data(), W, true, p.gap, FillColours::of(I1, y));
                 d1 = rbuf.data();
             }
             for (int v = 0; v < nViews; v++)

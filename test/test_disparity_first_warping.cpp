@@ -19,6 +19,18 @@ const double kSlantedMeanErr[2] = { 2.836, 5.562 }; // slanted plane, s = 0.5 an
 // RejectedRunsTakeTheSilhouetteOnArt, measured NRMSE nonocc: the background throughout, the silhouette first
 const double kArtBackground = 2.0189, kArtSilhouette = 1.3940;
 
+//! A half-size 2005 scene's true disparity map (stored value / 2), unknown truth (0) invalid;
+//! empty when the file cannot be read.
+Mat trueHalfSizeDisparity(const std::string& file)
+{
+    const Mat g = stereoview_io::readGray(file);
+    if (g.empty())
+        return Mat();
+    Mat D = g * 0.5;
+    D.setTo(INVALID_DISPARITY, g == 0);
+    return D;
+}
+
 //! A scene of one slanted textured plane over the whole image: d = d0 + slope * x0.
 Scene slantedPlane(double d0, double slope, Size size = Size(192, 96))
 {
@@ -370,11 +382,8 @@ TEST(DisparityFirstWarping, TrueMapsOfTheMiddleburyScenes)
         const std::string dir = stereoview_test::middleburyDir() + "/" + sc.name + "/";
         const Mat L = stereoview_io::readImage(dir + "view1.png"), C = stereoview_io::readImage(dir + "view3.png"),
                   R = stereoview_io::readImage(dir + "view5.png");
-        const Mat g0 = stereoview_io::readGray(dir + sc.d0), g1 = stereoview_io::readGray(dir + sc.d1);
-        ASSERT_FALSE(L.empty() || C.empty() || R.empty() || g0.empty() || g1.empty()) << sc.name;
-        Mat D0 = g0 * 0.5, D1 = g1 * 0.5; // half size: stored value / 2
-        D0.setTo(INVALID_DISPARITY, g0 == 0); // unknown truth
-        D1.setTo(INVALID_DISPARITY, g1 == 0);
+        const Mat D0 = trueHalfSizeDisparity(dir + sc.d0), D1 = trueHalfSizeDisparity(dir + sc.d1);
+        ASSERT_FALSE(L.empty() || C.empty() || R.empty() || D0.empty() || D1.empty()) << sc.name;
         Ptr<DisparityFirstWarper> w = DisparityFirstWarper::create();
         Ptr<HoleHandler> hh = HoleHandler::create();
         hh->setFillMethod(HoleHandler::FILL_FROM_VIEW_BACKGROUND);
@@ -422,11 +431,9 @@ TEST(DisparityFirstWarping, RejectedRunsTakeTheSilhouetteOnArt)
     const Mat L = stereoview_io::readImage(dir + "view1.png"), C = stereoview_io::readImage(dir + "view3.png"),
               R = stereoview_io::readImage(dir + "view5.png");
     ASSERT_FALSE(L.empty() || C.empty() || R.empty());
-    const Mat g0 = stereoview_io::readGray(dir + "disp1.png"), g1 = stereoview_io::readGray(dir + "disp5.png");
-    ASSERT_FALSE(g0.empty() || g1.empty());
-    Mat T0 = g0 * 0.5, T1 = g1 * 0.5, nonocc; // half size: stored value / 2
-    T0.setTo(INVALID_DISPARITY, g0 == 0);
-    T1.setTo(INVALID_DISPARITY, g1 == 0);
+    const Mat T0 = trueHalfSizeDisparity(dir + "disp1.png"), T1 = trueHalfSizeDisparity(dir + "disp5.png");
+    ASSERT_FALSE(T0.empty() || T1.empty());
+    Mat nonocc;
     computeNonOccludedMask(T0, T1, 0.5, nonocc);
     Ptr<DisparityEstimator> est = DisparityEstimator::create(createCostAggregator("sq"), 128);
     est->setDerivativeWeight(0.5); // the disparity-first mode's front end

@@ -53,14 +53,15 @@ inline void fill_background(__global float* d, int W, int right_camera, float ed
         int k0 = a, k1 = x;
         if (px && edge_jump > 0.f && l >= 0.f && r >= 0.f && (right_camera ? r - l : l - r) > edge_jump)
         {
-            const float fg = max(l, r);
-            const int near = right_camera ? x : a - 1, far = right_camera ? a - 1 : x;
-            if (!right_camera)
-                for (; k0 < x && colour_distance(px, k0, near) <= colour_distance(px, k0, far); k0++)
-                    d[k0] = fg;
+            // from the nearer end inwards (the far end is the run's other neighbour)
+            const int step = right_camera ? -1 : 1, near = right_camera ? x : a - 1, far = right_camera ? a - 1 : x;
+            int k = near + step;
+            for (; k != far && colour_distance(px, k, near) <= colour_distance(px, k, far); k += step)
+                d[k] = max(l, r);
+            if (right_camera)
+                k1 = k + 1;
             else
-                for (; k1 > a && colour_distance(px, k1 - 1, near) <= colour_distance(px, k1 - 1, far); k1--)
-                    d[k1 - 1] = fg;
+                k0 = k;
         }
         for (int k = k0; k < k1; k++)
             d[k] = v >= 0.f ? v : INVALID;

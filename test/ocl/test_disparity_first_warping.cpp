@@ -152,8 +152,8 @@ TEST(OCL_DisparityFirstWarping, FillInvalidMatchesCpu)
         const Rect in = r & Rect(0, 0, D0.cols, D0.rows);
         (i % 2 ? D0 : D1)(in).setTo(INVALID_DISPARITY);
     }
-    // unknown runs on the occluding side of each depth step (D0: right of a nearer surface, D1:
-    // left of it), which the edge rule leaves invalid
+    // unknown runs on the side of each depth step where the camera has no half-occlusions (D0:
+    // right of a nearer surface, D1: left of it), which take the silhouette rule
     int edgeRuns = 0;
     for (int y = 20; y < D0.rows; y += 9)
         for (int x = 1; x + 4 < D0.cols; x++)
