@@ -29,11 +29,12 @@ void fillInvalidDisparities(Mat& D, const Mat& I, bool rightCamera, float edgeJu
 static void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Mat& D1,
                                   const std::vector<double>& s, float colorThreshold, float gapThreshold,
                                   float mixedPixelThreshold, bool cubic, bool photometricHoles, bool fillRightOnly,
-                                  std::vector<Mat>& view, std::vector<Mat>& H, std::vector<Mat>& Ds)
+                                  float rightConsistency, std::vector<Mat>& view, std::vector<Mat>& H,
+                                  std::vector<Mat>& Ds)
 {
     CV_CPU_DISPATCH(disparityFirstWarpCpu,
                     (I0, I1, D0, D1, s, colorThreshold, gapThreshold, mixedPixelThreshold, cubic, photometricHoles,
-                     fillRightOnly, view, H, Ds),
+                     fillRightOnly, rightConsistency, view, H, Ds),
                     CV_CPU_DISPATCH_MODES_ALL);
 }
 
@@ -96,7 +97,7 @@ bool dropMixedPixelsDevice(const UMat& D, float jump, UMat& m)
 
 bool disparityFirstWarpDevice(const DeviceImages& im, const UMat& D0, const UMat& D1, double s, double l, double gap,
                               double mixedPixelThreshold, int interpolation, bool photometricHoles, bool fillInvalid,
-                              UMat& view, UMat& hole, UMat& viewDisparity)
+                              double rightConsistency, UMat& view, UMat& hole, UMat& viewDisparity)
 {
     const Size size = im.left.size();
     const int W = size.width, H = size.height;
@@ -128,8 +129,17 @@ bool disparityFirstWarpDevice(const DeviceImages& im, const UMat& D0, const UMat
         right = &d1;
         if (fillInvalid)
         {
-            // the right camera's own pixels (D0 does not describe them): the background
-            // neighbour, projected like a given D1 (the CPU path's fillRightOnly)
+            // the right camera's own pixels (D0 does not describe them, or its colour says they
+            // are another surface's): the background neighbour, projected like a given D1 (the
+            // CPU path's fillRightOnly)
+            if (rightConsistency > 0.0)
+            {
+                Launch c("dfw_right_consistency", src, opts);
+                if (!c.args(KA::ReadWriteNoSize(d1), KA::ReadOnlyNoSize(im.leftPix), KA::ReadOnlyNoSize(im.rightPix), H,
+                            W, (float)rightConsistency)
+                         .run(W, H))
+                    return false;
+            }
             UMat& p1 = deviceScratch<DisparityFirstDeviceBuffers>().p1;
             if (!fillInvalidDisparitiesDevice(d1, im.rightPix, true, fgap, p1))
                 return false;
@@ -171,8 +181,9 @@ bool disparityFirstWarpDevice(const DeviceImages& im, const UMat& D0, const UMat
 //! The public warp() on the device: validated float maps, outputs that alias no input.
 static bool ocl_disparityFirstWarp(InputArray left, InputArray right, InputArray leftDisparity,
                                    InputArray rightDisparity, double s, double l, double gap,
-                                   double mixedPixelThreshold, int interpolation, bool fillInvalid, bool crossCheck,
-                                   bool photometricHoles, OutputArray _view, OutputArray _holeMask,
+                                   double mixedPixelThreshold, int interpolation, bool fillInvalid,
+                                   double rightConsistency, bool crossCheck, bool photometricHoles,
+                                   OutputArray _view, OutputArray _holeMask,
                                    OutputArray _viewDisparity)
 {
     const UMat D0 = leftDisparity.getUMat(), D1 = rightDisparity.empty() ? UMat() : rightDisparity.getUMat();
@@ -209,7 +220,7 @@ static bool ocl_disparityFirstWarp(InputArray left, InputArray right, InputArray
         Ds = _viewDisparity.getUMat();
     }
     return disparityFirstWarpDevice(im, *a0, *a1, s, l, gap, mixedPixelThreshold, interpolation, photometricHoles,
-                                    fillInvalid, view, hole, Ds);
+                                    fillInvalid, rightConsistency, view, hole, Ds);
 }
 
 } // namespace detail
@@ -242,6 +253,13 @@ const double kDefaultMixedPixelThreshold = 6.0;
 void checkMixedPixelThreshold(double v)
 {
     checkFiniteParameter(v, "mixedPixelThreshold", false, "pixels, default 6, 0 = off");
+}
+
+const double kDefaultRightConsistencyThreshold = 15.0;
+
+void checkRightConsistencyThreshold(double v)
+{
+    checkFiniteParameter(v, "rightConsistencyThreshold", false, "luma levels, default 15, 0 = off");
 }
 
 class DisparityFirstWarperImpl CV_FINAL : public DisparityFirstWarper
@@ -279,7 +297,8 @@ public:
                        leftDisparity.size() == size && (!haveD1 || rightDisparity.size() == size),
                    detail::ocl_disparityFirstWarp(left, right, leftDisparity, rightDisparity, s, colorThreshold_,
                                                   gapThreshold_, mixedPixelThreshold_, interpolation_, fillInvalid_,
-                                                  crossCheck_, photometricHoles_, _view, _holeMask, _viewDisparity))
+                                                  rightConsistencyThreshold_, crossCheck_, photometricHoles_, _view,
+                                                  _holeMask, _viewDisparity))
         // float copies kept per thread between calls: a fresh 0.7 MiB map per call and view cost
         // ~1.5 ms of page faults at Teddy size on the 2-core VM
         // (disparityFirstWarpCpu reads them on other threads: it gets the headers D0, D1, not these)
@@ -319,13 +338,16 @@ public:
         std::vector<Mat> views(1, view), holes(1, H), disparities(1, Ds);
         detail::disparityFirstWarpCpu(I0, I1, D0, D1, std::vector<double>(1, s), (float)colorThreshold_,
                                       (float)gapThreshold_, (float)mixedPixelThreshold_, interpolation_ == INTER_CUBIC,
-                                      photometricHoles_, fillInvalid_, views, holes, disparities);
+                                      photometricHoles_, fillInvalid_, (float)rightConsistencyThreshold_, views,
+                                      holes, disparities);
     }
 
     STEREOVIEW_IMPL_PROPERTY_CHECKED(double, ColorThreshold, colorThreshold_, checkColorThreshold(value))
     STEREOVIEW_IMPL_PROPERTY_CHECKED(double, GapThreshold, gapThreshold_, checkGapThreshold(value))
     STEREOVIEW_IMPL_PROPERTY_CHECKED(double, MixedPixelThreshold, mixedPixelThreshold_,
                                      checkMixedPixelThreshold(value))
+    STEREOVIEW_IMPL_PROPERTY_CHECKED(double, RightConsistencyThreshold, rightConsistencyThreshold_,
+                                     checkRightConsistencyThreshold(value))
     STEREOVIEW_IMPL_PROPERTY(bool, CrossCheck, crossCheck_)
     STEREOVIEW_IMPL_PROPERTY(bool, FillInvalid, fillInvalid_)
     STEREOVIEW_IMPL_PROPERTY(bool, PhotometricHoles, photometricHoles_)
@@ -336,7 +358,8 @@ public:
         writeFormat(fs);
         fs << "name" << getDefaultName() << "colorThreshold" << colorThreshold_ << "gapThreshold" << gapThreshold_
            << "interpolation" << interpolation_ << "crossCheck" << (int)crossCheck_ << "fillInvalid" << (int)fillInvalid_
-           << "photometricHoles" << (int)photometricHoles_ << "mixedPixelThreshold" << mixedPixelThreshold_;
+           << "photometricHoles" << (int)photometricHoles_ << "mixedPixelThreshold" << mixedPixelThreshold_
+           << "rightConsistencyThreshold" << rightConsistencyThreshold_;
     }
     void read(const FileNode& fn) CV_OVERRIDE
     {
@@ -348,11 +371,14 @@ public:
         detail::readParam(fn, "fillInvalid", *this, &DisparityFirstWarperImpl::setFillInvalid);
         detail::readParam(fn, "photometricHoles", *this, &DisparityFirstWarperImpl::setPhotometricHoles);
         detail::readParam(fn, "mixedPixelThreshold", *this, &DisparityFirstWarperImpl::setMixedPixelThreshold);
+        detail::readParam(fn, "rightConsistencyThreshold", *this,
+                          &DisparityFirstWarperImpl::setRightConsistencyThreshold);
     }
     String getDefaultName() const CV_OVERRIDE { return "StereoView.DisparityFirstWarper"; }
 
 private:
-    double colorThreshold_, gapThreshold_, mixedPixelThreshold_ = kDefaultMixedPixelThreshold;
+    double colorThreshold_, gapThreshold_, mixedPixelThreshold_ = kDefaultMixedPixelThreshold,
+           rightConsistencyThreshold_ = kDefaultRightConsistencyThreshold;
     int interpolation_;
     bool crossCheck_ = false, fillInvalid_ = true, photometricHoles_ = false;
 };
@@ -381,7 +407,7 @@ void disparityFirstWarpViews(InputArray left, InputArray right, const Mat& D0, c
     }
     disparityFirstWarpCpu(I0, I1, D0, D1, s, (float)w.getColorThreshold(), (float)w.getGapThreshold(),
                           (float)w.getMixedPixelThreshold(), w.getInterpolation() == INTER_CUBIC,
-                          w.getPhotometricHoles(), false, views, holes, viewDisparities);
+                          w.getPhotometricHoles(), false, 0.f, views, holes, viewDisparities);
 }
 } // namespace detail
 

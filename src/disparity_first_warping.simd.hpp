@@ -29,11 +29,13 @@ empty: D0 projected to the right view), all of one size and allocated by the cal
 not depend on s (the right map from D0, the maps without their mixed pixels, the float planes
 of the images, the maps' window maxima) is made once per row for all the views. fillRightOnly
 (D1 empty): the pixels of the right view that D0 does not describe take the background
-neighbour, and the right camera projects them. */
+neighbour, and the right camera projects them; before that, with rightConsistency > 0, the
+pixels of that map whose colour disagrees with the left pixel it sends them to by more than
+rightConsistency (dropInconsistentRight()) count as not described. */
 void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Mat& D1, const std::vector<double>& s,
                            float colorThreshold, float gapThreshold, float mixedPixelThreshold, bool cubic,
-                           bool photometricHoles, bool fillRightOnly, std::vector<Mat>& view, std::vector<Mat>& H,
-                           std::vector<Mat>& Ds);
+                           bool photometricHoles, bool fillRightOnly, float rightConsistency, std::vector<Mat>& view,
+                           std::vector<Mat>& H, std::vector<Mat>& Ds);
 
 #ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
 namespace {
@@ -409,6 +411,29 @@ void fillInvalidRow(float* d, uchar* flag, int W, bool rightCamera, float edgeJu
     fillBackground(d, flag, W, rightCamera, edgeJump, colours);
 }
 
+/* Without D1 (DisparityFirstWarper::setRightConsistencyThreshold): the right camera's row d of
+   D0 projected to s = 1 loses every pixel x whose colour I1(x) differs from the left sample
+   I0(x + d(x)) (linear) by more than l (luma-weighted sum of the channels' absolute differences,
+   the texture step's test). There the right camera sees a surface the left one does not (one
+   beyond the left image's border, or hidden behind a nearer one in the left view), which the
+   z-buffer of D0 cannot know; the fill then treats the pixel as the right camera's own. */
+template <typename T>
+void dropInconsistentRight(float* d, const T* I0, const T* I1, int W, int cn, const float* g, float l)
+{
+    float v0[3];
+    for (int x = 0; x < W; x++)
+    {
+        if (!(d[x] >= 0.f))
+            continue;
+        sampleLinear(I0, W, cn, (float)x + d[x], v0);
+        float diff = 0.f;
+        for (int c = 0; c < cn; c++)
+            diff += g[c] * std::abs(v0[c] - (float)I1[x * cn + c]);
+        if (diff > l)
+            d[x] = INVALID_DISPARITY;
+    }
+}
+
 /* Mixed pixels (DisparityFirstWarper::setMixedPixelThreshold): out = the row D with every valid
    pixel that has a pixel nearer by more than `jump` within kEdgeRadius on its row made invalid.
    Such a pixel lies on the background side of a depth edge, and its colour may be partly the
@@ -638,8 +663,8 @@ void fillInvalidDisparities(Mat& D, const Mat& I, bool rightCamera, float edgeJu
 
 void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Mat& D1, const std::vector<double>& s,
                            float colorThreshold, float gapThreshold, float mixedPixelThreshold, bool cubic,
-                           bool photometricHoles, bool fillRightOnly, std::vector<Mat>& view, std::vector<Mat>& H,
-                           std::vector<Mat>& Ds)
+                           bool photometricHoles, bool fillRightOnly, float rightConsistency, std::vector<Mat>& view,
+                           std::vector<Mat>& H, std::vector<Mat>& Ds)
 {
     static const float gray[1] = { 1.f };
     static const float luma[3] = { kLumaB, kLumaG, kLumaR };
@@ -699,7 +724,18 @@ void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Ma
                 projectRow(d0, W, -1.f, p.gap, rbuf.data(), proj);
                 closeCracks(rbuf.data(), W, p.gap);
                 if (fillRightOnly)
+                {
+                    if (rightConsistency > 0.f)
+                    {
+                        if (is8u)
+                            dropInconsistentRight(rbuf.data(), I0.ptr<uchar>(y), I1.ptr<uchar>(y), W, cn, p.g,
+                                                  rightConsistency);
+                        else
+                            dropInconsistentRight(rbuf.data(), I0.ptr<float>(y), I1.ptr<float>(y), W, cn, p.g,
+                                                  rightConsistency);
+                    }
                     fillInvalidRow(rbuf.data(), unknown.data(), W, true, p.gap, FillColours::of(I1, y));
+                }
                 d1 = rbuf.data();
             }
             for (int v = 0; v < nViews; v++)

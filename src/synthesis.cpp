@@ -419,8 +419,8 @@ private:
                 if (!disparityFirstWarpDevice(im, premixed ? buf.mixedD0 : buf.checkedD0,
                                               premixed ? buf.mixedD1 : buf.checkedD1, s, w.getColorThreshold(),
                                               w.getGapThreshold(), premixed ? 0.0 : w.getMixedPixelThreshold(),
-                                              w.getInterpolation(), w.getPhotometricHoles(), w.getFillInvalid(), view,
-                                              buf.hole, buf.viewDisparity))
+                                              w.getInterpolation(), w.getPhotometricHoles(), w.getFillInvalid(),
+                                              w.getRightConsistencyThreshold(), view, buf.hole, buf.viewDisparity))
                     return false;
             }
             else

@@ -58,11 +58,13 @@ bool dropMixedPixelsDevice(const UMat& D, float jump, UMat& m);
 
 /** DisparityFirstWarper::warp() of the pair `im` on the device, without the left-right check
 (the caller runs crossCheckDisparitiesDevice() once per pair of maps): D0, D1 validated
-CV_32FC1 (D1 empty: D0 projected to the right view); view, hole mask and the view's
+CV_32FC1 (D1 empty: D0 projected to the right view, its pixels inconsistent by more than
+rightConsistency dropped first when > 0, as the CPU path); view, hole mask and the view's
 disparity Ds (all of the image size, allocated here). */
 bool disparityFirstWarpDevice(const DeviceImages& im, const UMat& D0, const UMat& D1, double s, double colorThreshold,
                               double gapThreshold, double mixedPixelThreshold, int interpolation,
-                              bool photometricHoles, bool fillInvalid, UMat& view, UMat& hole, UMat& viewDisparity);
+                              bool photometricHoles, bool fillInvalid, double rightConsistency, UMat& view, UMat& hole,
+                              UMat& viewDisparity);
 
 /** The views at the positions s of DisparityFirstWarper `w` on the host, from the checked maps of
 ViewSynthesizer's CPU path (CV_32FC1 D0 and D1 of the image size; images and positions validated

@@ -361,7 +361,9 @@ TEST(DisparityFirstWarping, MixedPixelsAreNeitherProjectedNorSeen)
    1.047 (off) to 0.847, and filling the unknown runs on a depth edge's occluding side from the
    nearer surface's silhouette (by colour) instead of the background from 0.912 (every run the
    background: the maps filled beforehand, setFillInvalid(false)) to 0.847 (doc/evaluation.md,
-   "True disparities + our back end"). */
+   "True disparities + our back end"). With D0 alone (the defaults), per scene at most the
+   measured value + 3 %; the colour test of the right camera's map made from D0 brings the mean
+   from 1.430 (setRightConsistencyThreshold(0)) to 1.260. */
 TEST(DisparityFirstWarping, TrueMapsOfTheMiddleburyScenes)
 {
     SKIP_WITHOUT_MIDDLEBURY("Art/view3.png");
@@ -369,14 +371,15 @@ TEST(DisparityFirstWarping, TrueMapsOfTheMiddleburyScenes)
     {
         const char *name, *d0, *d1;
         double nrmseOn, nrmseOff; // measured, mixedPixelThreshold 6 and 0
+        double nrmseAlone;        // measured, D0 alone (defaults)
     };
-    const TrueScene scenes[] = { { "Art", "disp1.png", "disp5.png", 1.1296, 1.9084 },
-                                 { "Books", "disp1.png", "disp5.png", 0.7020, 0.7109 },
-                                 { "Dolls", "disp1.png", "disp5.png", 0.6754, 0.7461 },
-                                 { "Laundry", "disp1_.png", "disp5_.png", 0.9881, 1.0017 },
-                                 { "Moebius", "disp1.png", "disp5.png", 0.7170, 0.7153 },
-                                 { "Reindeer", "disp1.png", "disp5.png", 0.8667, 1.2001 } };
-    double meanOn = 0, meanOff = 0, meanFilled = 0;
+    const TrueScene scenes[] = { { "Art", "disp1.png", "disp5.png", 1.1296, 1.9084, 1.8367 },
+                                 { "Books", "disp1.png", "disp5.png", 0.7020, 0.7109, 0.7995 },
+                                 { "Dolls", "disp1.png", "disp5.png", 0.6754, 0.7461, 1.4459 },
+                                 { "Laundry", "disp1_.png", "disp5_.png", 0.9881, 1.0017, 1.3445 },
+                                 { "Moebius", "disp1.png", "disp5.png", 0.7170, 0.7153, 0.9192 },
+                                 { "Reindeer", "disp1.png", "disp5.png", 0.8667, 1.2001, 1.2156 } };
+    double meanOn = 0, meanOff = 0, meanFilled = 0, meanAlone = 0, meanAloneOff = 0;
     for (const TrueScene& sc : scenes)
     {
         const std::string dir = stereoview_test::middleburyDir() + "/" + sc.name + "/";
@@ -405,8 +408,22 @@ TEST(DisparityFirstWarping, TrueMapsOfTheMiddleburyScenes)
         w->warp(L, R, f0, f1, 0.5, view, holes, Ds);
         hh->handle(L, R, 0.5, view, holes, Ds);
         const double filled = computeNRMSE(view, C);
-        std::printf("true D0, D1 %-8s NRMSE all: mixed pixels kept %.4f, dropped %.4f; every unknown run filled %.4f\n",
-                    sc.name, e[0], e[1], filled);
+        // D0 alone, with and without the colour test of the right camera's map made from it
+        w->setFillInvalid(true);
+        double alone[2];
+        for (int on = 0; on < 2; on++)
+        {
+            w->setRightConsistencyThreshold(on ? 15.0 : 0.0);
+            w->warp(L, R, D0, 0.5, view, holes, Ds);
+            hh->handle(L, R, 0.5, view, holes, Ds);
+            alone[on] = computeNRMSE(view, C);
+        }
+        std::printf("true D0, D1 %-8s NRMSE all: mixed pixels kept %.4f, dropped %.4f; every unknown run filled %.4f; "
+                    "true D0 alone %.4f, without the right map's colour test %.4f\n",
+                    sc.name, e[0], e[1], filled, alone[1], alone[0]);
+        EXPECT_LE(alone[1], sc.nrmseAlone * 1.03) << sc.name;
+        meanAlone += alone[1] / 6;
+        meanAloneOff += alone[0] / 6;
         EXPECT_LE(e[1], sc.nrmseOn * 1.03) << sc.name;
         EXPECT_LE(e[0], sc.nrmseOff * 1.03) << sc.name;
         meanOn += e[1] / 6;
@@ -416,6 +433,8 @@ TEST(DisparityFirstWarping, TrueMapsOfTheMiddleburyScenes)
     EXPECT_LE(meanOn, 0.8465 * 1.03);
     EXPECT_GT(meanOff - meanOn, 0.15) << "the mixed-pixel rule no longer pays (measured 1.047 -> 0.847)";
     EXPECT_GT(meanFilled - meanOn, 0.04) << "the edge runs' rule no longer pays (measured 0.912 -> 0.847)";
+    EXPECT_LE(meanAlone, 1.2602 * 1.03);
+    EXPECT_GT(meanAloneOff - meanAlone, 0.085) << "the right map's colour test no longer pays (measured 1.430 -> 1.260)";
 }
 
 /* The left-right check's rejected runs of estimated maps (the synthesizer's
@@ -534,6 +553,47 @@ TEST(DisparityFirstWarping, InvalidRunsTakeTheBackgroundNeighbour)
 /* What the fill is for: a block of unknown disparities inside a textured background (as
    ground truth and StereoSGBM leave them) is rendered from the cameras, right to the
    interpolation error, instead of becoming a hole for HoleHandler. */
+/* Without D1 the right camera's map is D0 projected to s = 1. A box beyond the left image's
+   right border (left-image x0 >= 156 of 160, d = 12, over a background at d = 4) fills the right
+   view's last 16 columns, but D0 holds only its first 4 columns; the projection puts background
+   where the right camera sees the box, and the fill of the rest of the row takes the background
+   neighbour. The colour test (setRightConsistencyThreshold) drops the background pixels whose
+   left colour disagrees with the right one, so that the fill carries the box's disparity in from
+   its visible edge. In the view the box covers [150, 160); its columns [154, 160) are the ones
+   D0 does not describe. Measured there: 222 / 288 pixels at d = 12 with the test (a row keeps
+   the background where one of its four wrongly projected pixels passes the test by chance),
+   0 without; mean per-pixel max error 14.5 against 70.0 grey levels. */
+TEST(DisparityFirstWarping, RightConsistencyFindsWhatOnlyTheRightCameraSees)
+{
+    Scene sc;
+    sc.size = Size(160, 48);
+    sc.layers.push_back({ Rect2d(0, 0, 0, 0), 4.0, 0.0, 3u });
+    sc.layers.push_back({ Rect2d(156, 0, 40, 48), 12.0, 0.0, 11u });
+    Rendered in = renderInputs(sc);
+    Mat C, Dc;
+    sc.render(0.5, C, Dc);
+    const Rect strip(154, 0, 6, 48);
+    ASSERT_EQ(countNonZero(Dc(Rect(150, 0, 10, 48)) == 12.f), 10 * 48);
+    Ptr<DisparityFirstWarper> w = DisparityFirstWarper::create();
+    w->setInterpolation(INTER_LINEAR);
+    EXPECT_EQ(w->getRightConsistencyThreshold(), 15.0);
+    int onBox[2];
+    double err[2];
+    for (int on = 0; on < 2; on++)
+    {
+        w->setRightConsistencyThreshold(on ? 15.0 : 0.0);
+        Mat view, holes, Ds;
+        w->warp(in.I0, in.I1, in.D0, 0.5, view, holes, Ds);
+        onBox[on] = countNonZero(Ds(strip) == 12.f);
+        err[on] = mean(stereoview_test::maxAbsDiffPerPixel(view, C)(strip))[0];
+    }
+    std::printf("box columns D0 misses: %d / %d pixels at d = 12 with the colour test, %d without; mean max error "
+                "%.1f / %.1f\n", onBox[1], strip.area(), onBox[0], err[1], err[0]);
+    EXPECT_GE(onBox[1], strip.area() * 7 / 10);
+    EXPECT_EQ(onBox[0], 0);
+    EXPECT_LT(err[1], err[0] * 0.5);
+}
+
 TEST(DisparityFirstWarping, UnknownDisparitiesAreRenderedFromTheCameras)
 {
     const Scene sc = stereoview_test::frontoParallelScene(3, Size(192, 144), 6, 21);
@@ -772,6 +832,19 @@ TEST(DisparityFirstWarping, BadInputIsRejected)
         }
     }
     EXPECT_EQ(w->getMixedPixelThreshold(), 6.0);
+    for (double bad : { -1.0, std::nan(""), std::numeric_limits<double>::infinity() })
+    {
+        try
+        {
+            w->setRightConsistencyThreshold(bad);
+            ADD_FAILURE() << "rightConsistencyThreshold " << bad << " accepted";
+        }
+        catch (const cv::Exception& e)
+        {
+            EXPECT_NE(std::string(e.what()).find("rightConsistencyThreshold = "), std::string::npos) << e.what();
+        }
+    }
+    EXPECT_EQ(w->getRightConsistencyThreshold(), 15.0);
 }
 
 TEST(DisparityFirstWarping, ReadWriteRoundTrip)
@@ -784,13 +857,16 @@ TEST(DisparityFirstWarping, ReadWriteRoundTrip)
     EXPECT_TRUE(b->getFillInvalid());
     EXPECT_FALSE(b->getPhotometricHoles());
     EXPECT_EQ(b->getMixedPixelThreshold(), 6.0);
+    EXPECT_EQ(b->getRightConsistencyThreshold(), 15.0);
     a->setFillInvalid(false);
     a->setPhotometricHoles(true);
     a->setMixedPixelThreshold(0.0);
+    a->setRightConsistencyThreshold(22.5);
     auto c = stereoview_test::roundTrip(*a);
     EXPECT_FALSE(c->getFillInvalid());
     EXPECT_TRUE(c->getPhotometricHoles());
     EXPECT_EQ(c->getMixedPixelThreshold(), 0.0);
+    EXPECT_EQ(c->getRightConsistencyThreshold(), 22.5);
     EXPECT_EQ(b->getDefaultName(), "StereoView.DisparityFirstWarper");
     // a node of another algorithm is refused
     Ptr<HoleHandler> hh = HoleHandler::create();

@@ -85,6 +85,42 @@ __kernel void dfw_fill_invalid(__global const uchar* d, int d_step, int d_offset
     fill_background(o, W, right_camera, edge_jump, DROW(pix, pix_step, pix_offset, y));
 }
 
+// One right pixel per work-item, in place (dropInconsistentRight() of the CPU path): without D1,
+// the right camera's map d (D0 projected to s = 1) loses the pixels whose colour differs from the
+// left sample at x + d (linear) by more than l (luma-weighted |I0 - I1|): there the right camera
+// sees a surface that the left one does not.
+__kernel void dfw_right_consistency(__global uchar* d, int d_step, int d_offset,
+                                    __global const uchar* left, int left_step, int left_offset,
+                                    __global const uchar* right, int right_step, int right_offset,
+                                    int rows, int cols, float l)
+{
+    const int x = get_global_id(0), y = get_global_id(1), W = cols;
+    if (x >= cols || y >= rows)
+        return;
+    __global float* D = DROW(d, d_step, d_offset, y);
+    const float dx = D[x];
+    if (!(dx >= 0.f))
+        return;
+    __global const float* L = DROW(left, left_step, left_offset, y);
+    __global const float* R = DROW(right, right_step, right_offset, y);
+#if CN == 3
+    const float g[3] = { LUMA_B, LUMA_G, LUMA_R };
+#else
+    const float g[1] = { 1.f };
+#endif
+    const float p = (float)x + dx, fl = floor(p), t = p - fl;
+    const int i = (int)fl, Wm1 = W - 1;
+    float diff = 0.f;
+    for (int c = 0; c < CN; c++)
+    {
+        // sample() without CUBIC: the CPU's sampleLinear()
+        const float a = L[clamp(i, 0, Wm1) * PS + c], b = L[clamp(i + 1, 0, Wm1) * PS + c];
+        diff += g[c] * fabs(a + t * (b - a) - R[x * PS + c]);
+    }
+    if (diff > l)
+        D[x] = INVALID;
+}
+
 // One row per work-item: c0, c1 = D0, D1 with the inconsistent pixels flagged, then filled
 // (the silhouette rule with the cameras' pixels pix0, pix1).
 __kernel void dfw_cross_check(__global const uchar* d0, int d0_step, int d0_offset,

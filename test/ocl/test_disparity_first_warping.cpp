@@ -205,6 +205,57 @@ TEST(OCL_DisparityFirstWarping, FillInvalidMatchesCpu)
     EXPECT_LT(differingFraction(uds.getMat(ACCESS_READ), ds), 0.005);
 }
 
+// Without D1, the colour test of the right camera's map made from D0
+// (setRightConsistencyThreshold, default 15) on the device, on a scene without and one with a
+// surface that only the right camera sees: the map the warper returns at s = 1
+// is the CPU's but for a comparison that sits on the threshold (the CPU path may fuse the
+// luma weights' multiply-adds), and on a box that only the right camera sees (the CPU test
+// RightConsistencyFindsWhatOnlyTheRightCameraSees) the view's strip gets the box's disparity
+// where the CPU's does.
+TEST(OCL_DisparityFirstWarping, RightConsistencyMatchesCpu)
+{
+    OCL_REQUIRE_DEVICE();
+    Scene box;
+    box.size = Size(160, 48);
+    box.layers.push_back({ Rect2d(0, 0, 0, 0), 4.0, 0.0, 3u });
+    box.layers.push_back({ Rect2d(156, 0, 40, 48), 12.0, 0.0, 11u });
+    const Scene scenes[2] = { layeredScene(3, Size(192, 144)), box };
+    for (int k = 0; k < 2; k++)
+    {
+        Mat I0, D0, I1, D1;
+        scenes[k].renderEnds(I0, D0, I1, D1);
+        const UMat uI0 = I0.getUMat(ACCESS_READ), uI1 = I1.getUMat(ACCESS_READ), uD0 = D0.getUMat(ACCESS_READ);
+        Ptr<DisparityFirstWarper> w = DisparityFirstWarper::create(80.0, 2.0, INTER_LINEAR);
+        for (double s : { 1.0, 0.5 })
+        {
+            Mat v, h, ds, v0, h0, ds0;
+            w->setRightConsistencyThreshold(0.0);
+            w->warp(I0, I1, D0, s, v0, h0, ds0);
+            w->setRightConsistencyThreshold(15.0);
+            w->warp(I0, I1, D0, s, v, h, ds);
+            // the layered scene's inputs are exact and its surfaces all in D0: nothing to drop
+            // there; the box's four wrongly projected columns are dropped
+            if (k == 0)
+                EXPECT_EQ(differingFraction(ds0, ds), 0.0) << "s " << s << ": a consistent pixel dropped";
+            else
+                EXPECT_GT(differingFraction(ds0, ds), 0.0) << "s " << s << ": the test dropped nothing";
+            UMat uv, uh, uds;
+            const int64_t before = launches();
+            w->warp(uI0, uI1, uD0, s, uv, uh, uds);
+            EXPECT_GT(launches() - before, 0) << "the renderer did not run on the device";
+            const Mat dds = uds.getMat(ACCESS_READ);
+            EXPECT_LT(differingFraction(dds, ds), 0.005) << "scene " << k << " s " << s;
+            EXPECT_LT(differingFraction(uv.getMat(ACCESS_READ), v, 1.0), 0.005) << "scene " << k << " s " << s;
+            if (k == 1 && s == 0.5)
+            {
+                const Rect strip(154, 0, 6, 48);
+                EXPECT_EQ(countNonZero(dds(strip) == 12.f), countNonZero(ds(strip) == 12.f));
+                EXPECT_GE(countNonZero(dds(strip) == 12.f), strip.area() * 7 / 10);
+            }
+        }
+    }
+}
+
 // The whole chain in DISPARITY_FIRST_WARPING mode on UMat: D0 and D1 estimated on the device,
 // checked once, every view rendered and hole-filled there. Tolerances as OCL_Synthesis.
 TEST(OCL_DisparityFirstWarping, ChainMatchesCpu)

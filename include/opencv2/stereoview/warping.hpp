@@ -185,6 +185,19 @@ public:
     behind); true D0 alone 1.526 -> 1.430. */
     CV_WRAP virtual bool getFillInvalid() const = 0;
     CV_WRAP virtual void setFillInvalid(bool fillInvalid) = 0;
+    /** Without D1, with setFillInvalid(): the colour test of the right camera's map made from D0
+    (default 15, luma levels; 0 = off). D0 projected to s = 1 says what the right camera sees
+    wherever the left camera sees it too, but the right camera may see something else there: a
+    surface beyond the left image's border, or one that a nearer surface hides from the left
+    camera, neither of which D0 describes. A right pixel whose colour differs from the left pixel
+    the map sends it to (luma-weighted sum of |I1(x) - I0(x + d)|, I0 sampled linearly, as the
+    texture step's test) by more than this threshold counts as not described by D0, and takes
+    the fill of such pixels (the silhouette rule, then the background). Measured with the true D0
+    alone of the six 2005 scenes and HoleHandler::FILL_FROM_VIEW_BACKGROUND (mean NRMSE all):
+    off 1.430, 10 1.268, 15 1.260, 20 1.269, 30 1.313 (Moebius 1.451 -> 0.919 at 15, Art
+    2.099 -> 1.837, Dolls 1.556 -> 1.446; doc/evaluation.md). Unused when D1 is given. */
+    CV_WRAP virtual double getRightConsistencyThreshold() const = 0;
+    CV_WRAP virtual void setRightConsistencyThreshold(double rightConsistencyThreshold) = 0;
     /** Photometric holes (default off): a rendered view pixel whose two samples (I0 at
     x + s*d, I1 at x - (1-s)*d, both inside their images) differ by more than `colorThreshold`
     is a hole, InverseWarper's hole detection, whichever camera the maps say sees it (estimated
