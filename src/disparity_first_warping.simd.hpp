@@ -418,10 +418,10 @@ void fillInvalidRow(float* d, uchar* flag, int W, bool rightCamera, float edgeJu
    beyond the left image's border, or hidden behind a nearer one in the left view), which the
    z-buffer of D0 cannot know; the fill then treats the pixel as the right camera's own. */
 template <typename T>
-void dropInconsistentRight(float* d, const T* I0, const T* I1, int W, int cn, const float* g, float l)
+void dropInconsistentRight(float* d, const T* I0, const T* I1, int W, int cn, const float* g, float l, int x0 = 0)
 {
     float v0[3];
-    for (int x = 0; x < W; x++)
+    for (int x = x0; x < W; x++)
     {
         if (!(d[x] >= 0.f))
             continue;
@@ -433,6 +433,43 @@ void dropInconsistentRight(float* d, const T* I0, const T* I1, int W, int cn, co
             d[x] = INVALID_DISPARITY;
     }
 }
+
+#if CV_SIMD
+/* dropInconsistentRight() VL pixels at a time on the rows' float planes L, R (loadPlanes); the
+   left samples of lanes on one or two runs of consecutive pixels are contiguous loads
+   (LaneRows), the others gathers. Returns where the scalar tail starts. */
+int dropInconsistentRightSimd(float* d, const float* const* L, const float* const* R, int W, int cn, const float* g,
+                              float l)
+{
+    const int VL = v_float32::nlanes;
+    const v_float32 vl = vx_setall_f32(l), vzero = vx_setzero_f32(), vinv = vx_setall_f32(INVALID_DISPARITY);
+    const v_int32 vWm1 = vx_setall_s32(W - 1), vizero = vx_setzero_s32(), vione = vx_setall_s32(1);
+    const v_int32 vlaneI = laneIndices();
+    const v_float32 vlane = laneIndicesF();
+    v_float32 vg[3];
+    for (int c = 0; c < cn; c++)
+        vg[c] = vx_setall_f32(g[c]);
+    int x = 0;
+    for (; x <= W - VL; x += VL)
+    {
+        const v_float32 dv = vx_load(d + x);
+        const v_float32 valid = dv >= vzero;
+        const v_float32 p = vx_setall_f32((float)x) + vlane + v_max(dv, vzero);
+        const v_int32 i = v_floor(p);
+        const v_float32 t = p - v_cvt_f32(i);
+        const v_int32 a = v_min(v_max(i, vizero), vWm1), b = v_min(v_max(i + vione, vizero), vWm1);
+        const LaneRows rows(i, vlaneI, 0, W - VL - 1);
+        v_float32 diff = vzero;
+        for (int c = 0; c < cn; c++)
+        {
+            const v_float32 lo = rows.at(L[c], a, 0), hi = rows.at(L[c], b, 1);
+            diff = v_fma(vg[c], v_absdiff(lo + t * (hi - lo), vx_load(R[c] + x)), diff);
+        }
+        v_store(d + x, v_select(valid & (diff > vl), vinv, dv));
+    }
+    return x;
+}
+#endif
 
 /* Mixed pixels (DisparityFirstWarper::setMixedPixelThreshold): out = the row D with every valid
    pixel that has a pixel nearer by more than `jump` within kEdgeRadius on its row made invalid.
@@ -714,6 +751,23 @@ void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Ma
         for (int y = r.start; y < r.end; y++)
         {
             const float* d0 = D0.ptr<float>(y);
+            // the colour test of the right map made from D0 reads the images' rows too
+            const bool testRight = !haveD1 && fillRightOnly && rightConsistency > 0.f;
+#if CV_SIMD
+            if (between || testRight)
+            {
+                if (is8u)
+                {
+                    loadPlanes(I0.ptr<uchar>(y), cn, W, Lp);
+                    loadPlanes(I1.ptr<uchar>(y), cn, W, Rp);
+                }
+                else
+                {
+                    loadPlanes(I0.ptr<float>(y), cn, W, Lp);
+                    loadPlanes(I1.ptr<float>(y), cn, W, Rp);
+                }
+            }
+#endif
             // the right camera's disparity: D1, or D0 projected to s = 1
             const float* d1 = nullptr;
             if (haveD1)
@@ -725,14 +779,18 @@ void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Ma
                 closeCracks(rbuf.data(), W, p.gap);
                 if (fillRightOnly)
                 {
-                    if (rightConsistency > 0.f)
+                    if (testRight)
                     {
+                        int x0 = 0;
+#if CV_SIMD
+                        x0 = dropInconsistentRightSimd(rbuf.data(), Lp, Rp, W, cn, p.g, rightConsistency);
+#endif
                         if (is8u)
                             dropInconsistentRight(rbuf.data(), I0.ptr<uchar>(y), I1.ptr<uchar>(y), W, cn, p.g,
-                                                  rightConsistency);
+                                                  rightConsistency, x0);
                         else
                             dropInconsistentRight(rbuf.data(), I0.ptr<float>(y), I1.ptr<float>(y), W, cn, p.g,
-                                                  rightConsistency);
+                                                  rightConsistency, x0);
                     }
                     fillInvalidRow(rbuf.data(), unknown.data(), W, true, p.gap, FillColours::of(I1, y));
                 }
@@ -762,16 +820,6 @@ void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Ma
                 d1 = mbuf.data() + W;
             }
 #if CV_SIMD
-            if (is8u)
-            {
-                loadPlanes(I0.ptr<uchar>(y), cn, W, Lp);
-                loadPlanes(I1.ptr<uchar>(y), cn, W, Rp);
-            }
-            else
-            {
-                loadPlanes(I0.ptr<float>(y), cn, W, Lp);
-                loadPlanes(I1.ptr<float>(y), cn, W, Rp);
-            }
             windowMax(d0, W, mx0);
             windowMax(d1, W, mx1);
 #endif

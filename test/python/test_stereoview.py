@@ -116,6 +116,11 @@ class StereoviewTest(unittest.TestCase):
             w.setMixedPixelThreshold(-1.0)
         self.assertIn('mixedPixelThreshold', str(ctx.exception))
         w.setMixedPixelThreshold(6.0)
+        # without D1: the colour test of the right camera's map made from D0
+        self.assertEqual(w.getRightConsistencyThreshold(), 15.0)
+        with self.assertRaises(cv.error) as ctx:
+            w.setRightConsistencyThreshold(float('nan'))
+        self.assertIn('rightConsistencyThreshold', str(ctx.exception))
         view, holes, vd = w.warp(self.small_left, self.small_right, d, d, 0.5)
         self.assertEqual(view.shape, self.small_left.shape)
         self.assertGreater(np.count_nonzero(holes), 0)  # a wrong disparity: photometric holes

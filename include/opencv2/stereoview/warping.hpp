@@ -104,7 +104,10 @@ Without D1, the right camera's disparity is D0 projected to s = 1 (steps 1 and 2
 alone). Its unknown pixels are the parts of the right view that the left camera does not see:
 with setFillInvalid() (default) they take the background neighbour on their row, as unknown
 pixels of a given map do, and this map is projected to the view like a given D1; without it
-the right camera sees only what D0 describes.
+the right camera sees only what D0 describes. Where the right camera sees a surface the left
+one does not (beyond the left image's border, or hidden from the left camera), the projection
+puts the wrong surface; its pixels whose colour disagrees with the left pixel they are sent to
+count as unknown first (setRightConsistencyThreshold()).
 What is left (disocclusions, borders) is a hole for HoleHandler: holeMask 255, view pixel 0,
 viewDisparity #INVALID_DISPARITY. s = 0 gives I0 and s = 1 gives I1 back exactly, without
 holes (viewDisparity = D0 at s = 0, D1 at s = 1, D0 projected to s = 1 without D1).
