@@ -197,7 +197,7 @@ public:
     texture step's test) by more than this threshold counts as not described by D0, and takes
     the fill of such pixels (the silhouette rule, then the background). Measured with the true D0
     alone of the six 2005 scenes and HoleHandler::FILL_FROM_VIEW_BACKGROUND (mean NRMSE all):
-    off 1.430, 10 1.268, 15 1.260, 20 1.269, 30 1.313 (Moebius 1.451 -> 0.919 at 15, Art
+    off 1.430, 10 1.268, 15 1.260, 20 1.269, 30 1.313, 80 1.392 (Moebius 1.451 -> 0.919 at 15, Art
     2.099 -> 1.837, Dolls 1.556 -> 1.446; doc/evaluation.md). Unused when D1 is given. */
     CV_WRAP virtual double getRightConsistencyThreshold() const = 0;
     CV_WRAP virtual void setRightConsistencyThreshold(double rightConsistencyThreshold) = 0;
