@@ -819,32 +819,29 @@ TEST(DisparityFirstWarping, BadInputIsRejected)
         EXPECT_NE(std::string(e.what()).find("interpolation = 0"), std::string::npos) << e.what();
     }
     EXPECT_EQ(w->getGapThreshold(), 2.0);
-    for (double bad : { -1.0, std::nan(""), std::numeric_limits<double>::infinity() })
-    {
-        try
+    // the thresholds in pixels or grey levels: negative, NaN or infinite rejected by name, the
+    // value kept
+    typedef void (DisparityFirstWarper::*Setter)(double);
+    typedef double (DisparityFirstWarper::*Getter)() const;
+    auto rejectsBadValues = [&](Setter set, Getter get, const std::string& name, double kept) {
+        for (double bad : { -1.0, std::nan(""), std::numeric_limits<double>::infinity() })
         {
-            w->setMixedPixelThreshold(bad);
-            ADD_FAILURE() << "mixedPixelThreshold " << bad << " accepted";
+            try
+            {
+                ((*w).*set)(bad);
+                ADD_FAILURE() << name << " " << bad << " accepted";
+            }
+            catch (const cv::Exception& e)
+            {
+                EXPECT_NE(std::string(e.what()).find(name + " = "), std::string::npos) << e.what();
+            }
         }
-        catch (const cv::Exception& e)
-        {
-            EXPECT_NE(std::string(e.what()).find("mixedPixelThreshold = "), std::string::npos) << e.what();
-        }
-    }
-    EXPECT_EQ(w->getMixedPixelThreshold(), 6.0);
-    for (double bad : { -1.0, std::nan(""), std::numeric_limits<double>::infinity() })
-    {
-        try
-        {
-            w->setRightConsistencyThreshold(bad);
-            ADD_FAILURE() << "rightConsistencyThreshold " << bad << " accepted";
-        }
-        catch (const cv::Exception& e)
-        {
-            EXPECT_NE(std::string(e.what()).find("rightConsistencyThreshold = "), std::string::npos) << e.what();
-        }
-    }
-    EXPECT_EQ(w->getRightConsistencyThreshold(), 15.0);
+        EXPECT_EQ(((*w).*get)(), kept) << name;
+    };
+    rejectsBadValues(&DisparityFirstWarper::setMixedPixelThreshold, &DisparityFirstWarper::getMixedPixelThreshold,
+                     "mixedPixelThreshold", 6.0);
+    rejectsBadValues(&DisparityFirstWarper::setRightConsistencyThreshold,
+                     &DisparityFirstWarper::getRightConsistencyThreshold, "rightConsistencyThreshold", 15.0);
 }
 
 TEST(DisparityFirstWarping, ReadWriteRoundTrip)
