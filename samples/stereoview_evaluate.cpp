@@ -63,8 +63,8 @@ static const char* kUsage =
     "  --true-disparities on|off  the back end alone with the scenes' true D0 (and D1):\n"
     "                         true_disparities.csv and a section of results.md (default on)\n"
     "  --sgbm-maps on|off     OpenCV StereoSGBM's left and right maps (the peers' settings)\n"
-    "                         through this module's back end: sgbm_maps.csv and a section\n"
-    "                         of results.md (default on)\n"
+    "                         through this module's back end, and its left map alone:\n"
+    "                         sgbm_maps.csv and a section of results.md (default on)\n"
     "  --help                 this text\n"
     "\n"
     "Columns of results.csv (and of the sweep CSVs):\n"
@@ -404,12 +404,14 @@ the mirrored pair, the right view, given as CV_16S to DisparityFirstWarper (its 
 unknown pixels, photometric holes at l = 40, no left-right check of its own: SGBM's uniqueness
 test has rejected those pixels already) + HoleHandler (the view's background, boundary
 smoothing as the synthesizer). What a user who glues StereoSGBM to this module's renderer gets,
-beside the peers' StereoSGBM + a standard DIBR renderer. */
+beside the peers' StereoSGBM + a standard DIBR renderer; and the same with SGBM's left map
+alone (the renderer makes the right camera's map from it). */
 struct SgbmRow
 {
     std::string scene;
     int numDisparities = 0;
     double all = NaN, nonocc = NaN, ms = NaN; //!< ms: the renderer and hole handling, one view
+    double allD0 = NaN, nonoccD0 = NaN;       //!< SGBM's left map alone
 };
 
 SgbmRow runSgbmMaps(const SceneData& sd)
@@ -443,26 +445,34 @@ SgbmRow runSgbmMaps(const SceneData& sd)
     r.ms = (cv::getTickCount() - t) * 1000.0 / cv::getTickFrequency();
     r.all = sv::computeNRMSE(view, sc.centre);
     r.nonocc = sd.nonoccCentre.empty() ? NaN : sv::computeNRMSE(view, sc.centre, sd.nonoccCentre);
+    dfw->warp(sc.left, sc.right, d0, 0.5, view, mask, vd);
+    holes->handle(sc.left, sc.right, 0.5, view, mask, vd);
+    r.allD0 = sv::computeNRMSE(view, sc.centre);
+    r.nonoccD0 = sd.nonoccCentre.empty() ? NaN : sv::computeNRMSE(view, sc.centre, sd.nonoccCentre);
     return r;
 }
 
 std::string sgbmTable(const std::vector<SgbmRow>& rows)
 {
     std::ostringstream os;
-    os << "| scene | S (SGBM) | NRMSE all | NRMSE nonocc | ms (renderer + holes) |\n| --- | ---: | ---: | ---: | ---: |\n";
-    std::vector<double> a6, n6;
+    os << "| scene | S (SGBM) | NRMSE all | NRMSE nonocc | ms (renderer + holes) | left map alone: all | nonocc |\n"
+       << "| --- | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+    std::vector<double> a6, n6, a06, n06;
     for (const auto& r : rows)
     {
         os << "| " << r.scene << " | " << r.numDisparities << " | " << mdNum(r.all, 4) << " | " << mdNum(r.nonocc, 4)
-           << " | " << mdNum(r.ms, 1) << " |\n";
+           << " | " << mdNum(r.ms, 1) << " | " << mdNum(r.allD0, 4) << " | " << mdNum(r.nonoccD0, 4) << " |\n";
         if (isScene2005(r.scene))
         {
             a6.push_back(r.all);
             n6.push_back(r.nonocc);
+            a06.push_back(r.allD0);
+            n06.push_back(r.nonoccD0);
         }
     }
     if (a6.size() == 6 && rows.size() > 6)
-        os << "| **mean of the six 2005 scenes** | | " << mdNum(meanOf(a6), 4) << " | " << mdNum(meanOf(n6), 4) << " | |\n";
+        os << "| **mean of the six 2005 scenes** | | " << mdNum(meanOf(a6), 4) << " | " << mdNum(meanOf(n6), 4) << " | | "
+           << mdNum(meanOf(a06), 4) << " | " << mdNum(meanOf(n06), 4) << " |\n";
     return os.str();
 }
 
@@ -918,15 +928,15 @@ int main(int argc, char** argv)
         std::vector<SgbmRow> sgbmRows;
         if (sgbmMaps)
         {
-            std::string s = "scene,num_disparities,nrmse_all,nrmse_nonocc,ms\n";
+            std::string s = "scene,num_disparities,nrmse_all,nrmse_nonocc,ms,nrmse_all_left_only,nrmse_nonocc_left_only\n";
             for (const auto& sd : scenes)
             {
                 const SgbmRow r = runSgbmMaps(sd);
                 sgbmRows.push_back(r);
-                std::printf("[sgbm]  %-8s S=%-3d NRMSE all %.4f nonocc %s\n", r.scene.c_str(), r.numDisparities, r.all,
-                            mdNum(r.nonocc, 4).c_str());
+                std::printf("[sgbm]  %-8s S=%-3d NRMSE all %.4f nonocc %s; left map alone %.4f / %s\n", r.scene.c_str(),
+                            r.numDisparities, r.all, mdNum(r.nonocc, 4).c_str(), r.allD0, mdNum(r.nonoccD0, 4).c_str());
                 s += r.scene + "," + std::to_string(r.numDisparities) + "," + num(r.all, 4) + "," + num(r.nonocc, 4) + "," +
-                     num(r.ms, 2) + "\n";
+                     num(r.ms, 2) + "," + num(r.allD0, 4) + "," + num(r.nonoccD0, 4) + "\n";
             }
             writeText(outDir / "sgbm_maps.csv", s);
         }
@@ -1063,7 +1073,8 @@ int main(int argc, char** argv)
             md << "\n## StereoSGBM's maps + our back end\n\n"
                   "OpenCV StereoSGBM (3-way, block 5, P1 = 8*3*25, P2 = 32*3*25, uniqueness 10, speckle 100 / 2) "
                   "for the left and the mirrored right view, given as CV_16S to DisparityFirstWarper "
-                  "(photometric holes, l = 40) + HoleHandler (the view's background), s = 0.5.\n\n"
+                  "(photometric holes, l = 40) + HoleHandler (the view's background), s = 0.5; \"left map alone\": "
+                  "the same renderer given SGBM's left map only.\n\n"
                << sgbmTable(sgbmRows);
         md << "\n## All results\n\n" << mdTable(rows);
         if (sweeps)
