@@ -195,7 +195,10 @@ public:
     camera, neither of which D0 describes. A right pixel whose colour differs from the left pixel
     the map sends it to (luma-weighted sum of |I1(x) - I0(x + d)|, I0 sampled linearly, as the
     texture step's test) by more than this threshold counts as not described by D0, and takes
-    the fill of such pixels (the silhouette rule, then the background). Measured with the true D0
+    the fill of such pixels (the silhouette rule, then the background). With cv::StereoSGBM's
+    left map alone (`CV_16S`, photometric holes at l = 40) the six 2005 scenes score 3.311 off and
+    2.760 at 15, better than SGBM's left and right maps given together (3.191; both
+    `stereoview_evaluate`'s sgbm_maps.csv). Measured with the true D0
     alone of the six 2005 scenes and HoleHandler::FILL_FROM_VIEW_BACKGROUND (mean NRMSE all):
     off 1.430, 10 1.268, 15 1.260, 20 1.269, 30 1.313, 80 1.392 (Moebius 1.451 -> 0.919 at 15, Art
     2.099 -> 1.837, Dolls 1.556 -> 1.446; doc/evaluation.md). Unused when D1 is given. */
