@@ -728,6 +728,8 @@ void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Ma
     // projected to the view like a given D1
     const bool projectD1 = haveD1 || fillRightOnly;
     const bool mixed = mixedPixelThreshold > 0.f;
+    // the colour test of the right map made from D0 (it reads the images' rows too)
+    const bool testRight = !haveD1 && fillRightOnly && rightConsistency > 0.f;
     parallel_for_(Range(0, I0.rows), [&](const Range& r) {
         std::vector<float> zbuf(W), rbuf(W), mbuf(mixed ? 2 * W : 0);
         std::vector<uchar> unknown(fillRightOnly && !haveD1 ? W : 0);
@@ -751,8 +753,6 @@ void disparityFirstWarpCpu(const Mat& I0, const Mat& I1, const Mat& D0, const Ma
         for (int y = r.start; y < r.end; y++)
         {
             const float* d0 = D0.ptr<float>(y);
-            // the colour test of the right map made from D0 reads the images' rows too
-            const bool testRight = !haveD1 && fillRightOnly && rightConsistency > 0.f;
 #if CV_SIMD
             if (between || testRight)
             {

@@ -85,6 +85,16 @@ __kernel void dfw_fill_invalid(__global const uchar* d, int d_step, int d_offset
     fill_background(o, W, right_camera, edge_jump, DROW(pix, pix_step, pix_offset, y));
 }
 
+// The linear sample at p of a row of pixels (PS floats apart), channel c, border replicated: the
+// CPU's sampleLinear(); sample() below without CUBIC.
+inline float sample_linear(__global const float* row, int W, float p, int c)
+{
+    const float fl = floor(p), t = p - fl;
+    const int i = (int)fl, Wm1 = W - 1;
+    const float l = row[clamp(i, 0, Wm1) * PS + c], h = row[clamp(i + 1, 0, Wm1) * PS + c];
+    return l + t * (h - l);
+}
+
 // One right pixel per work-item, in place (dropInconsistentRight() of the CPU path): without D1,
 // the right camera's map d (D0 projected to s = 1) loses the pixels whose colour differs from the
 // left sample at x + d (linear) by more than l (luma-weighted |I0 - I1|): there the right camera
@@ -108,15 +118,9 @@ __kernel void dfw_right_consistency(__global uchar* d, int d_step, int d_offset,
 #else
     const float g[1] = { 1.f };
 #endif
-    const float p = (float)x + dx, fl = floor(p), t = p - fl;
-    const int i = (int)fl, Wm1 = W - 1;
     float diff = 0.f;
     for (int c = 0; c < CN; c++)
-    {
-        // sample() without CUBIC: the CPU's sampleLinear()
-        const float a = L[clamp(i, 0, Wm1) * PS + c], b = L[clamp(i + 1, 0, Wm1) * PS + c];
-        diff += g[c] * fabs(a + t * (b - a) - R[x * PS + c]);
-    }
+        diff += g[c] * fabs(sample_linear(L, W, (float)x + dx, c) - R[x * PS + c]);
     if (diff > l)
         D[x] = INVALID;
 }
@@ -289,9 +293,9 @@ inline int sees(__global const float* D, int W, float p, float d, float gap)
 // convolution (Keys, a = -0.75 as cv::INTER_CUBIC) with a replicated border.
 inline float sample(__global const float* row, int W, float p, int c)
 {
+#ifdef CUBIC
     const float fl = floor(p), t = p - fl;
     const int i = (int)fl, Wm1 = W - 1;
-#ifdef CUBIC
     // the CPU's sampleCubic() operation by operation: the outer taps' polynomial at t + 1, the
     // inner ones' at t and 1 - t (two lanes), the last weight from the sum
     const float A = -0.75f, t1 = t + 1.f;
@@ -302,8 +306,7 @@ inline float sample(__global const float* row, int W, float p, int c)
     return w0 * row[clamp(i - 1, 0, Wm1) * PS + c] + w12.x * row[clamp(i, 0, Wm1) * PS + c] +
            w12.y * row[clamp(i + 1, 0, Wm1) * PS + c] + w3 * row[clamp(i + 2, 0, Wm1) * PS + c];
 #else
-    const float l = row[clamp(i, 0, Wm1) * PS + c], h = row[clamp(i + 1, 0, Wm1) * PS + c];
-    return l + t * (h - l);
+    return sample_linear(row, W, p, c);
 #endif
 }
 
