@@ -183,5 +183,17 @@ inline Scene frontoParallelScene(int channels = 3, cv::Size size = cv::Size(192,
     return sc;
 }
 
+/** A background (d = 4) and a box (d = 12) that lies beyond the left image's right border but
+for its first 4 columns (left-image x0 in [156, 196) of a 160-px width): the right view's last
+16 columns show the box, which the left image's disparity describes only at its edge. */
+inline Scene boxBeyondTheLeftBorder()
+{
+    Scene sc;
+    sc.size = cv::Size(160, 48);
+    sc.layers.push_back({ cv::Rect2d(0, 0, 0, 0), 4.0, 0.0, 3u });
+    sc.layers.push_back({ cv::Rect2d(156, 0, 40, 48), 12.0, 0.0, 11u });
+    return sc;
+}
+
 } // namespace stereoview_test
 #endif

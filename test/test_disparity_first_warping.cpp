@@ -565,10 +565,7 @@ TEST(DisparityFirstWarping, InvalidRunsTakeTheBackgroundNeighbour)
    0 without; mean per-pixel max error 14.5 against 70.0 grey levels. */
 TEST(DisparityFirstWarping, RightConsistencyFindsWhatOnlyTheRightCameraSees)
 {
-    Scene sc;
-    sc.size = Size(160, 48);
-    sc.layers.push_back({ Rect2d(0, 0, 0, 0), 4.0, 0.0, 3u });
-    sc.layers.push_back({ Rect2d(156, 0, 40, 48), 12.0, 0.0, 11u });
+    const Scene sc = stereoview_test::boxBeyondTheLeftBorder();
     Rendered in = renderInputs(sc);
     Mat C, Dc;
     sc.render(0.5, C, Dc);

@@ -215,11 +215,7 @@ TEST(OCL_DisparityFirstWarping, FillInvalidMatchesCpu)
 TEST(OCL_DisparityFirstWarping, RightConsistencyMatchesCpu)
 {
     OCL_REQUIRE_DEVICE();
-    Scene box;
-    box.size = Size(160, 48);
-    box.layers.push_back({ Rect2d(0, 0, 0, 0), 4.0, 0.0, 3u });
-    box.layers.push_back({ Rect2d(156, 0, 40, 48), 12.0, 0.0, 11u });
-    const Scene scenes[2] = { layeredScene(3, Size(192, 144)), box };
+    const Scene scenes[2] = { layeredScene(3, Size(192, 144)), boxBeyondTheLeftBorder() };
     for (int k = 0; k < 2; k++)
     {
         Mat I0, D0, I1, D1;
