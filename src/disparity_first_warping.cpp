@@ -407,7 +407,8 @@ void disparityFirstWarpViews(InputArray left, InputArray right, const Mat& D0, c
     }
     disparityFirstWarpCpu(I0, I1, D0, D1, s, (float)w.getColorThreshold(), (float)w.getGapThreshold(),
                           (float)w.getMixedPixelThreshold(), w.getInterpolation() == INTER_CUBIC,
-                          w.getPhotometricHoles(), false, 0.f, views, holes, viewDisparities);
+                          w.getPhotometricHoles(), false, (float)w.getRightConsistencyThreshold(), views, holes,
+                          viewDisparities);
 }
 } // namespace detail
 

@@ -39,6 +39,14 @@
 #define PIX float
 #endif
 
+// The weights g of g . |a - b| for kernels that loop over the CN channels of separate samples:
+// const float g[CN] = CHANNEL_WEIGHTS; (the CPU path's luma[] or gray[]).
+#if CN == 3
+#define CHANNEL_WEIGHTS { LUMA_B, LUMA_G, LUMA_R }
+#else
+#define CHANNEL_WEIGHTS { 1.f }
+#endif
+
 // g . |a - b| (eq. 6), accumulated like the CPU path: B, then G, then R.
 inline float lumaAbsDiff(PIX a, PIX b)
 {

@@ -113,11 +113,7 @@ __kernel void dfw_right_consistency(__global uchar* d, int d_step, int d_offset,
         return;
     __global const float* L = DROW(left, left_step, left_offset, y);
     __global const float* R = DROW(right, right_step, right_offset, y);
-#if CN == 3
-    const float g[3] = { LUMA_B, LUMA_G, LUMA_R };
-#else
-    const float g[1] = { 1.f };
-#endif
+    const float g[CN] = CHANNEL_WEIGHTS;
     float diff = 0.f;
     for (int c = 0; c < CN; c++)
         diff += g[c] * fabs(sample_linear(L, W, (float)x + dx, c) - R[x * PS + c]);
@@ -355,11 +351,7 @@ __kernel void dfw_texture(__global const uchar* left, int left_step, int left_of
     hole[hole_offset + y * hole_step + x] = 0;
     __global const float* L = (__global const float*)(left + left_offset + y * left_step);
     __global const float* R = (__global const float*)(right + right_offset + y * right_step);
-#if CN == 3
-    const float g[3] = { LUMA_B, LUMA_G, LUMA_R };
-#else
-    const float g[1] = { 1.f };
-#endif
+    const float g[CN] = CHANNEL_WEIGHTS;
     float v0[CN], v1[CN];
     float diff = 0.f;
     // photometric holes: both samples inside the images (whatever the visibility) and further

@@ -122,11 +122,7 @@ __kernel void hole_fill(__global const uchar* left, int left_step, int left_offs
     __global const T* I0 = (__global const T*)(left + left_offset + y * left_step);
     __global const T* I1 = (__global const T*)(right + right_offset + y * right_step);
     const float sf = (float)s, s1 = 1.f - sf;
-#if CN == 3
-    const float g[3] = { LUMA_B, LUMA_G, LUMA_R };
-#else
-    const float g[1] = { 1.f };
-#endif
+    const float g[CN] = CHANNEL_WEIGHTS;
     // At s = 0 (s = 1) the view is the left (right) camera, which sees all of it: every
     // lookup goes to that image (HoleHandler's srcBegin / srcEnd).
     const int srcBegin = s == (REAL)1 ? 1 : 0, srcEnd = s == (REAL)0 ? 1 : 2;

@@ -37,11 +37,7 @@ __kernel void inverse_warp(__global const uchar* left, int left_step, int left_o
     const int a1 = clamp(i1, 0, Wm1) * PS, b1 = clamp(i1 + 1, 0, Wm1) * PS;
     __global DST_T* dst = (__global DST_T*)(view + view_offset + y * view_step) + x * CN;
     float diff = 0.f;
-#if CN == 3
-    const float g[3] = { LUMA_B, LUMA_G, LUMA_R };
-#else
-    const float g[1] = { 1.f };
-#endif
+    const float g[CN] = CHANNEL_WEIGHTS;
     #pragma unroll
     for (int c = 0; c < CN; c++)
     {
